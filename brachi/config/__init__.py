@@ -1,0 +1,25 @@
+"""brachi's YAML files: models, the safe loader and the one error type for bad input."""
+
+from brachi.config.errors import ConfigError, Problem
+from brachi.config.loader import (
+    Document,
+    apply_overrides,
+    load_behaviour,
+    load_scenario,
+    load_yaml,
+    parse_yaml,
+)
+from brachi.config.models import *  # noqa: F403
+from brachi.config.models import __all__ as _models
+
+__all__ = [
+    "ConfigError",
+    "Document",
+    "Problem",
+    "apply_overrides",
+    "load_behaviour",
+    "load_scenario",
+    "load_yaml",
+    "parse_yaml",
+    *_models,
+]

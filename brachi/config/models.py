@@ -1,0 +1,312 @@
+"""Frozen pydantic models of brachi's YAML files.
+
+Units: seconds, metres, radians, kilograms, newtons. Every model forbids unknown keys and is
+frozen; change one with ``model_copy(update=...)``.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Annotated, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+__all__ = [
+    "Behaviour",
+    "BehaviourTree",
+    "Coordinator",
+    "GripSpec",
+    "IndexSpec",
+    "Knot",
+    "LadderSpec",
+    "LearningSpec",
+    "RobotSpec",
+    "Scenario",
+    "TrackerSpec",
+    "TrialSpec",
+]
+
+Finite = Annotated[float, Field(allow_inf_nan=False)]
+Name = Annotated[str, Field(min_length=1, pattern=r"^[A-Za-z_][A-Za-z0-9_ ]*$")]
+
+
+class Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=False)
+
+
+# --------------------------------------------------------------------------- behaviour tree
+
+
+class Knot(Strict):
+    """One cubic-spline knot: a time (s from the coordinator's start) and an angle (rad) per
+    channel of the behaviour's joint group."""
+
+    model_config = ConfigDict(extra="allow", frozen=True)
+
+    t: Finite = Field(description="knot time, s from the coordinator's start")
+
+    @property
+    def angles(self) -> dict[str, float]:
+        """Channel name -> angle (rad)."""
+        return {k: float(v) for k, v in (self.model_extra or {}).items()}
+
+    @model_validator(mode="after")
+    def _finite_angles(self) -> Knot:
+        for key, value in (self.model_extra or {}).items():
+            if isinstance(value, bool) or not isinstance(value, int | float):
+                raise ValueError(f"{key}: angle must be a number (rad), got {value!r}")
+            if not math.isfinite(value):
+                raise ValueError(f"{key}: angle must be finite, got {value!r}")
+        return self
+
+
+class Behaviour(Strict):
+    """A local behaviour: a feed-forward primitive for one joint group."""
+
+    group: Name = Field(description="joint group driven by this behaviour")
+    knots: list[Knot] = Field(min_length=2, description="cubic-spline knots, times increasing")
+    amplitude: list[Name] = Field(
+        default_factory=list,
+        description="coefficient names whose product r_k scales the motion (Eqs. 1 and 4)",
+    )
+    timing: Name | None = Field(
+        default=None, description="coefficient name t_k that moves the motion in time (Eq. 2)"
+    )
+    onset: Finite | None = Field(
+        default=None,
+        gt=0,
+        description="s from the coordinator's start: the primitive moment that t_k moves (Eq. 2);"
+        " default: the middle of the first and last knot times",
+    )
+
+    @model_validator(mode="after")
+    def _knots_increase(self) -> Behaviour:
+        times = [k.t for k in self.knots]
+        for i in range(1, len(times)):
+            if times[i] <= times[i - 1]:
+                raise ValueError(
+                    f"knots[{i}].t: knot times must increase ({times[i - 1]} then {times[i]})"
+                )
+        channels = set(self.knots[0].angles)
+        for i, knot in enumerate(self.knots):
+            if set(knot.angles) != channels:
+                raise ValueError(
+                    f"knots[{i}]: every knot must give the same channels "
+                    f"({sorted(channels)}), got {sorted(knot.angles)}"
+                )
+        return self
+
+    @property
+    def onset_time(self) -> float:
+        """s from the coordinator start that the timing coefficient moves."""
+        if self.onset is not None:
+            return self.onset
+        return 0.5 * (self.knots[0].t + self.knots[-1].t)
+
+
+class Coordinator(Strict):
+    """A behaviour coordinator: a window of time and the local behaviours it runs."""
+
+    start: Finite = Field(ge=0, description="t_st^m, s from the trial's start")
+    release: Literal["none", "free hand"] = Field(
+        default="none", description="which grip opens at the coordinator's start"
+    )
+    behaviours: dict[Name, Behaviour] = Field(min_length=1)
+
+
+class BehaviourTree(Strict):
+    """A behaviour file: joint groups, coordinators in time order, and the resting posture."""
+
+    schema_: str | None = Field(default=None, alias="$schema")
+    name: Name
+    description: str = ""
+    posture: dict[Name, Finite] = Field(
+        default_factory=dict, description="joint -> rad held where no behaviour drives it"
+    )
+    joint_groups: dict[Name, dict[Name, list[Name]]] = Field(
+        description="group -> channel -> joints driven together by one spline"
+    )
+    coordinators: dict[Name, Coordinator] = Field(min_length=1)
+    end: Finite = Field(gt=0, description="s: the end of the last coordinator's window")
+
+    @model_validator(mode="after")
+    def _consistent(self) -> BehaviourTree:
+        names = list(self.coordinators)
+        starts = [c.start for c in self.coordinators.values()]
+        for i in range(1, len(starts)):
+            if starts[i] <= starts[i - 1]:
+                raise ValueError(
+                    f"coordinators.{names[i]}.start: coordinators must start in increasing "
+                    f"time order ({starts[i - 1]} then {starts[i]})"
+                )
+        if self.end <= starts[-1]:
+            raise ValueError(f"end: must come after the last coordinator's start ({starts[-1]})")
+        for cname, coord in self.coordinators.items():
+            for bname, beh in coord.behaviours.items():
+                where = f"coordinators.{cname}.behaviours.{bname}"
+                if beh.group not in self.joint_groups:
+                    raise ValueError(f"{where}.group: no joint group named {beh.group!r}")
+                channels = set(self.joint_groups[beh.group])
+                given = set(beh.knots[0].angles)
+                if given != channels:
+                    raise ValueError(
+                        f"{where}.knots: channels {sorted(given)} do not match group "
+                        f"{beh.group!r} channels {sorted(channels)}"
+                    )
+        return self
+
+    def windows(self) -> dict[str, tuple[float, float]]:
+        """Coordinator name -> (t_st^m, t_st^(m+1)) in seconds."""
+        names = list(self.coordinators)
+        starts = [self.coordinators[n].start for n in names] + [self.end]
+        return {n: (starts[i], starts[i + 1]) for i, n in enumerate(names)}
+
+    def coefficient_names(self) -> list[str]:
+        """Every coefficient named by a behaviour, in file order."""
+        seen: dict[str, None] = {}
+        for coord in self.coordinators.values():
+            for beh in coord.behaviours.values():
+                for name in [*beh.amplitude, *([beh.timing] if beh.timing else [])]:
+                    seen.setdefault(name, None)
+        return list(seen)
+
+
+# --------------------------------------------------------------------------- scenario
+
+
+class RobotSpec(Strict):
+    mass_scale: Finite = Field(
+        default=1.0, gt=0.2, lt=5.0, description="multiplies every body mass"
+    )
+    free_hand: Literal["left", "right"] = Field(
+        default="left", description="the hand that lets go and reaches for the target bar"
+    )
+
+
+class LadderSpec(Strict):
+    spacing: Finite = Field(default=0.40, gt=0.05, le=2.0, description="m between bar axes along y")
+    height: Finite = Field(default=2.0, gt=1.2, le=10.0, description="m, bar axes above the floor")
+    count: int = Field(default=3, ge=2, le=50, description="number of bars")
+    radius: Finite = Field(default=0.015, gt=0.005, le=0.02, description="m, bar radius")
+    length: Finite = Field(default=1.2, gt=0.2, le=5.0, description="m, bar length along x")
+    start: int = Field(default=0, ge=0, description="index of the bar the robot hangs from")
+    target: int = Field(default=1, ge=0, description="index of the bar to catch")
+
+    @model_validator(mode="after")
+    def _bars_exist(self) -> LadderSpec:
+        for key in ("start", "target"):
+            if getattr(self, key) >= self.count:
+                raise ValueError(
+                    f"{key}: bar {getattr(self, key)} does not exist (count {self.count})"
+                )
+        if self.start == self.target:
+            raise ValueError("target: must differ from start")
+        return self
+
+
+class GripSpec(Strict):
+    reach: Finite = Field(
+        default=0.05, gt=0, le=0.05, description="m: the gripper closes when its axis is this close"
+    )
+    max_speed: Finite = Field(
+        default=1.5, gt=0, description="m/s: fastest hand speed at which the gripper can close"
+    )
+    max_misalignment: Finite = Field(
+        default=0.6, gt=0, le=1.6, description="rad: largest angle between hand and bar axes"
+    )
+    hold_force: Finite = Field(
+        default=800.0, gt=0, description="N: the grip slips when its pin force exceeds this"
+    )
+    release_delay: Finite = Field(
+        default=0.3, ge=0, description="s after a catch when the rear hand lets go"
+    )
+
+
+class TrialSpec(Strict):
+    timestep: Finite = Field(default=0.002, gt=0.0002, le=0.005, description="s, physics step")
+    hold: Finite = Field(default=1.0, gt=0, description="s the robot must hang after the catch")
+
+
+class TrackerSpec(Strict):
+    rate: Finite = Field(default=60.0, gt=1, le=1000, description="Hz, marker sampling rate")
+    noise: Finite = Field(default=0.0, ge=0, le=0.05, description="m, std of marker noise")
+    markers: list[Name] = Field(
+        default_factory=lambda: ["hand_l", "hand_r", "elbow_l", "elbow_r", "shoulder_l",
+                                 "shoulder_r", "neck", "pelvis", "knee_l", "ankle_l"],
+        description="robot marker sites the tracker follows",
+    )
+
+
+Quantity = Literal["marker", "cog", "com"]
+
+
+class IndexSpec(Strict):
+    """One performance index, written from a small vocabulary.
+
+    kind:
+      min_distance: min over the approach window of |P - Q| restricted to `axes`;
+      angle: signed angle at the catch moment between the axis `of` (two markers) and
+             `reference`, measured in the plane `axes`;
+      deviation: signed (P - Q) along the single axis `axes` at the catch moment.
+    P is a marker (`of: marker_name`), the tracker's centre of gravity (`of: cog`) or the
+    true centre of mass (`of: com`); Q is `to`: target_bar (its axis) or target_point.
+    """
+
+    kind: Literal["min_distance", "angle", "deviation"]
+    of: Name | list[Name] = Field(description="marker name, 'cog', 'com', or [marker, marker]")
+    to: Literal["target_bar", "target_point"] = "target_point"
+    axes: Literal["x", "y", "z", "xy", "yz", "xz", "xyz"] = "xyz"
+    reference: list[Finite] | None = Field(default=None, description="angle reference direction")
+    target: Finite = Field(description="desired value p* (m or rad)")
+    tolerance: Finite = Field(gt=0, description="|p - p*| counted as achieved (m or rad)")
+    scale: Finite = Field(default=1.0, gt=0, description="unit divisor used in reports")
+
+    @model_validator(mode="after")
+    def _shape(self) -> IndexSpec:
+        if self.kind == "angle":
+            if not (isinstance(self.of, list) and len(self.of) == 2):
+                raise ValueError("of: an angle needs two markers [from, to]")
+            if self.reference is None or len(self.reference) != 3:
+                raise ValueError("reference: an angle needs a 3-vector")
+            if len(self.axes) != 2:
+                raise ValueError("axes: an angle is measured in a plane (e.g. yz)")
+        elif isinstance(self.of, list):
+            raise ValueError(f"of: {self.kind} takes one marker, 'cog' or 'com'")
+        if self.kind == "deviation" and len(self.axes) != 1:
+            raise ValueError("axes: a deviation is along one axis (x, y or z)")
+        return self
+
+
+class LearningSpec(Strict):
+    learner: Literal["newton"] = "newton"
+    coefficients: list[Name] = Field(min_length=1, description="coefficients learned, in order")
+    alpha: Finite = Field(default=0.05, gt=0, le=0.5, description="perturbation of each trial")
+    max_steps: int = Field(default=5, ge=1, le=100)
+    max_change: Finite = Field(
+        default=0.5, gt=0, description="largest |dr| per coefficient per step (safety clamp)"
+    )
+    success: Literal["catch", "catch_and_tolerance"] = Field(
+        default="catch", description="what ends learning: a held catch, or also every index "
+        "within tolerance"
+    )
+
+
+class Scenario(Strict):
+    """A scenario file: the behaviour file, robot, ladder and what to learn."""
+
+    schema_: str | None = Field(default=None, alias="$schema")
+    name: Name
+    description: str = ""
+    behaviour: str = Field(description="path of the behaviour file, relative to this file")
+    seed: int = Field(default=0, ge=0)
+    coefficients: dict[Name, Finite] = Field(
+        default_factory=dict, description="initial values; every other coefficient starts at 1"
+    )
+    robot: RobotSpec = Field(default_factory=RobotSpec)
+    ladder: LadderSpec = Field(default_factory=LadderSpec)
+    grip: GripSpec = Field(default_factory=GripSpec)
+    trial: TrialSpec = Field(default_factory=TrialSpec)
+    tracker: TrackerSpec = Field(default_factory=TrackerSpec)
+    indices: dict[Name, IndexSpec] = Field(min_length=1)
+    learning: LearningSpec
+

@@ -1,0 +1,27 @@
+"""Feed-forward control: primitive splines and the trajectory equations (numpy/scipy only)."""
+
+from brachi.control.spline import Primitive
+from brachi.control.trajectory import (
+    ONSET_MARGIN,
+    amplitude,
+    behaviour_primitive,
+    behaviour_trajectory,
+    coefficient_product,
+    desired_trajectories,
+    joint_sources,
+    moved_onset,
+    timing_warp,
+)
+
+__all__ = [
+    "ONSET_MARGIN",
+    "Primitive",
+    "amplitude",
+    "behaviour_primitive",
+    "behaviour_trajectory",
+    "coefficient_product",
+    "desired_trajectories",
+    "joint_sources",
+    "moved_onset",
+    "timing_warp",
+]

@@ -1,0 +1,156 @@
+"""Performance indices p(s) computed from a tracker `Track` (Kajima et al. 2003, Eq. 12).
+
+Each index is an `IndexSpec` from a small vocabulary:
+
+- ``min_distance``: min over the track samples with window[0] <= t <= window[1] of |P - Q|,
+  using only the components named by `axes`;
+- ``angle``: at the track sample nearest the grasp moment, the signed angle in the plane
+  `axes` from `reference` to the axis from point of[0] to point of[1];
+- ``deviation``: at the track sample nearest the grasp moment, (P - Q) along the one axis.
+
+P is the track point named by `of` (a marker, ``cog`` or ``com``). Q is `to`:
+
+- ``target_point``: the given (x, y, z) point;
+- ``target_bar``: the bar's axis, a line along x through (y, z) = target_bar. A line along x
+  has no x of its own, so where `axes` includes x the target point's x stands in for it.
+
+Angle sign: with `axes` = "uw" (e.g. "yz"), both vectors are projected onto the (u, w) plane
+and angle = atan2(ref_u * v_w - ref_w * v_u, ref_u * v_u + ref_w * v_w), in (-pi, pi]. It is
+positive when the reference turns toward the axis in the sense from +u toward +w: a
+right-handed turn about u x w (yz: about +x, counterclockwise when seen from +x looking back
+at the origin; xy: about +z; xz: about -y). Example: of = [pelvis, neck], reference (0, 0, 1),
+axes "yz": a body leaning toward +y (the moving direction) has a negative angle.
+
+Units: m and rad; times in s. numpy only.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+
+import numpy as np
+
+from brachi.config.models import IndexSpec
+from brachi.tracking import Track
+
+__all__ = ["errors", "evaluate", "grasp_moment", "signed_angle", "within_tolerance"]
+
+_AXIS = {"x": 0, "y": 1, "z": 2}
+
+
+def _components(axes: str) -> list[int]:
+    return [_AXIS[a] for a in axes]
+
+
+def _target(
+    to: str, target_bar: tuple[float, float], target_point: tuple[float, float, float]
+) -> np.ndarray:
+    """Q as a 3-vector (m): for the bar, (target point x, bar y, bar z)."""
+    if to == "target_point":
+        return np.asarray(target_point, dtype=float)
+    if to == "target_bar":
+        return np.array([target_point[0], target_bar[0], target_bar[1]], dtype=float)
+    raise ValueError(f"to: unknown target {to!r}")
+
+
+def _window_mask(track: Track, window: tuple[float, float]) -> np.ndarray:
+    lo, hi = window
+    mask = (track.time >= lo) & (track.time <= hi)
+    if not mask.any():
+        raise ValueError(
+            f"window [{lo}, {hi}] s holds no track sample (track spans "
+            f"{track.time[0] if track.time.size else 'nothing'} to "
+            f"{track.time[-1] if track.time.size else 'nothing'} s)"
+        )
+    return mask
+
+
+def signed_angle(reference: np.ndarray, axis: np.ndarray, axes: str) -> float:
+    """Signed angle (rad) in the plane `axes` from `reference` to `axis` (both 3-vectors).
+
+    Positive from the plane's first axis toward its second (see the module docstring).
+    Raises ValueError if either vector has no component in the plane.
+    """
+    if len(axes) != 2:
+        raise ValueError(f"axes: an angle is measured in a plane, got {axes!r}")
+    u, w = _components(axes)
+    r = np.asarray(reference, dtype=float)
+    v = np.asarray(axis, dtype=float)
+    if math.hypot(r[u], r[w]) == 0:
+        raise ValueError(f"reference {r.tolist()} has no component in the {axes} plane")
+    if math.hypot(v[u], v[w]) == 0:
+        raise ValueError(f"axis {v.tolist()} has no component in the {axes} plane")
+    cross = r[u] * v[w] - r[w] * v[u]
+    dot = r[u] * v[u] + r[w] * v[w]
+    return float(math.atan2(cross, dot))
+
+
+def _index(
+    spec: IndexSpec,
+    track: Track,
+    window: tuple[float, float],
+    grasp_time: float,
+    target_bar: tuple[float, float],
+    target_point: tuple[float, float, float],
+) -> float:
+    comps = _components(spec.axes)
+    if spec.kind == "min_distance":
+        mask = _window_mask(track, window)
+        q = _target(spec.to, target_bar, target_point)
+        diff = track.point(spec.of)[mask][:, comps] - q[comps]
+        return float(np.min(np.linalg.norm(diff, axis=1)))
+    k = track.nearest(grasp_time)
+    if spec.kind == "angle":
+        a, b = spec.of
+        axis = track.point(b)[k] - track.point(a)[k]
+        return signed_angle(np.asarray(spec.reference), axis, spec.axes)
+    if spec.kind == "deviation":
+        q = _target(spec.to, target_bar, target_point)
+        return float(track.point(spec.of)[k][comps[0]] - q[comps[0]])
+    raise ValueError(f"kind: unknown index kind {spec.kind!r}")
+
+
+def evaluate(
+    specs: Mapping[str, IndexSpec],
+    track: Track,
+    window: tuple[float, float],
+    grasp_time: float,
+    target_bar: tuple[float, float],
+    target_point: tuple[float, float, float],
+) -> dict[str, float]:
+    """The performance vector p(s): index name -> value (m or rad), in spec order.
+
+    window: (start, end) s, inclusive, the approach window of the min_distance indices;
+    grasp_time: s, the catch moment (or `grasp_moment` when nothing was caught) for angle and
+    deviation indices; target_bar: (y, z) m of the target bar's axis; target_point:
+    (x, y, z) m.
+    """
+    return {
+        name: _index(spec, track, window, grasp_time, target_bar, target_point)
+        for name, spec in specs.items()
+    }
+
+
+def errors(specs: Mapping[str, IndexSpec], perf: Mapping[str, float]) -> dict[str, float]:
+    """e = p* - p per index (m or rad), in spec order."""
+    return {name: float(spec.target - perf[name]) for name, spec in specs.items()}
+
+
+def within_tolerance(specs: Mapping[str, IndexSpec], perf: Mapping[str, float]) -> dict[str, bool]:
+    """Index name -> |p* - p| <= tolerance, in spec order (a non-finite p is never within)."""
+    return {
+        name: bool(math.isfinite(perf[name]) and abs(spec.target - perf[name]) <= spec.tolerance)
+        for name, spec in specs.items()
+    }
+
+
+def grasp_moment(
+    track: Track, hand: str, window: tuple[float, float], target_bar: tuple[float, float]
+) -> float:
+    """Time (s) of the track sample in `window` (inclusive) where marker `hand` is nearest,
+    in the yz plane, to the target bar's axis at (y, z) = target_bar (m); the earliest such
+    sample on a tie. Stands in for the catch moment when the hand caught nothing."""
+    mask = _window_mask(track, window)
+    yz = track.point(hand)[mask][:, 1:] - np.asarray(target_bar, dtype=float)
+    return float(track.time[mask][int(np.argmin(np.linalg.norm(yz, axis=1)))])

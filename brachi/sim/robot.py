@@ -1,0 +1,46 @@
+"""The robot as a dm_control Composer entity."""
+
+from __future__ import annotations
+
+from dm_control import composer, mjcf
+
+from brachi.assets import ROBOT_XML
+
+SIDES = ("l", "r")
+HAND_OF = {"left": "l", "right": "r"}
+GRIP_HALF_WIDTH = 0.025  # m: the two pin anchors sit this far either side of the grip site
+
+
+class GorillaII(composer.Entity):
+    """Gorilla-Robot-II-class body: 20 PD-servoed hinge joints, wrist F/T sensors, markers."""
+
+    def _build(self, mass_scale: float = 1.0, name: str = "gorilla_ii") -> None:
+        self._mjcf_root = mjcf.from_path(str(ROBOT_XML))
+        self._mjcf_root.model = name
+        if mass_scale != 1.0:
+            for geom in self._mjcf_root.find_all("geom"):
+                if geom.mass is not None:
+                    geom.mass = geom.mass * mass_scale
+
+    @property
+    def mjcf_model(self) -> mjcf.RootElement:
+        return self._mjcf_root
+
+    @property
+    def actuators(self) -> list:
+        return list(self._mjcf_root.find_all("actuator"))
+
+    @property
+    def root_body(self):
+        return self._mjcf_root.find("body", "torso")
+
+    def hand(self, side: str):
+        """The hand body of side 'l' or 'r'."""
+        return self._mjcf_root.find("body", f"hand_{side}")
+
+    def grip_site(self, side: str):
+        return self._mjcf_root.find("site", f"grip_{side}")
+
+    def markers(self) -> list:
+        return [s for s in self._mjcf_root.find_all("site") if s.dclass is not None
+                and s.dclass.dclass == "marker"]

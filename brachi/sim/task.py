@@ -1,0 +1,121 @@
+"""The brachiation task: robot and ladder joined by a Composer task."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+from dm_control import composer
+
+from brachi.config.models import Scenario
+from brachi.sim.grip import NO_BAR, SLIP_TIME_CONSTANT, Grips, GripState, add_grip_constraints
+from brachi.sim.ladder import Ladder
+from brachi.sim.robot import HAND_OF, SIDES, GorillaII
+
+PREFIX = "gorilla_ii/"
+
+
+class Brachiation(composer.Task):
+    """Hang from the start bar with both hands; the free hand catches the target bar.
+
+    Actions are the 20 servo set-points (rad, actuator order). Grips close by themselves where
+    a real gripper could (see `brachi.sim.grip`); `release(physics, side)` opens one.
+    """
+
+    def __init__(self, scenario: Scenario, posture: dict[str, float] | None = None) -> None:
+        self._scenario = scenario
+        self._robot = GorillaII(mass_scale=scenario.robot.mass_scale)
+        self._arena = Ladder(scenario.ladder)
+        self._arena.mjcf_model.option.timestep = scenario.trial.timestep
+        self._arena.add_free_entity(self._robot)
+        add_grip_constraints(self._arena.mjcf_model, self._robot)
+        self._posture = dict(posture or {})
+        self.set_timesteps(control_timestep=scenario.trial.timestep,
+                           physics_timestep=scenario.trial.timestep)
+        self.grip_state = GripState()
+        self._grips: Grips | None = None
+
+    # -- composer.Task -------------------------------------------------------------------
+    @property
+    def root_entity(self) -> Ladder:
+        return self._arena
+
+    @property
+    def robot(self) -> GorillaII:
+        return self._robot
+
+    @property
+    def scenario(self) -> Scenario:
+        return self._scenario
+
+    def grips(self, physics) -> Grips:
+        if self._grips is None:
+            self._grips = Grips(physics.model.ptr, PREFIX, self._scenario.ladder,
+                                self._scenario.grip)
+        return self._grips
+
+    def initialize_episode(self, physics, random_state) -> None:
+        self.grip_state = hang(physics.model.ptr, physics.data.ptr, self.grips(physics),
+                               self._scenario, self._posture)
+
+    def before_step(self, physics, action, random_state) -> None:
+        physics.set_control(action)
+
+    def after_step(self, physics, random_state) -> None:
+        update_grips(physics.model.ptr, physics.data.ptr, self.grips(physics), self.grip_state)
+
+    def get_reward(self, physics) -> float:
+        return 0.0
+
+    def should_terminate_episode(self, physics) -> bool:
+        return all(b == NO_BAR for b in self.grip_state.holding.values())
+
+    def release(self, physics, side: str) -> None:
+        """Open the gripper of `side` ('left'/'right' or 'l'/'r')."""
+        self.grips(physics).open(physics.data.ptr, self.grip_state, HAND_OF.get(side, side))
+
+
+def actuated_joints(model: mujoco.MjModel) -> list[str]:
+    """Joint names (without prefix) in actuator order."""
+    return [model.joint(model.actuator_trnid[i, 0]).name.removeprefix(PREFIX)
+            for i in range(model.nu)]
+
+
+def hang(model: mujoco.MjModel, data: mujoco.MjData, grips: Grips, scenario: Scenario,
+         posture: dict[str, float]) -> GripState:
+    """Reset to hanging from the start bar by both hands, at rest, servos at `posture`."""
+    mujoco.mj_resetData(model, data)
+    for i, name in enumerate(actuated_joints(model)):
+        angle = posture.get(name, 0.0)
+        data.qpos[model.jnt_qposadr[model.actuator_trnid[i, 0]]] = angle
+        data.ctrl[i] = angle
+    mujoco.mj_kinematics(model, data)
+    grip_mid = 0.5 * (data.site_xpos[grips.site["l"]] + data.site_xpos[grips.site["r"]])
+    bar = scenario.ladder.start
+    target = np.array([0.0, bar * scenario.ladder.spacing, scenario.ladder.height])
+    root = model.jnt_qposadr[int(np.flatnonzero(model.jnt_type == mujoco.mjtJoint.mjJNT_FREE)[0])]
+    data.qpos[root:root + 3] += target - grip_mid
+    mujoco.mj_forward(model, data)
+    state = GripState()
+    for side in SIDES:
+        grips.close(model, data, state, side, bar)
+    state.events.clear()
+    mujoco.mj_forward(model, data)
+    return state
+
+
+def update_grips(model: mujoco.MjModel, data: mujoco.MjData, grips: Grips,
+                 state: GripState) -> str | None:
+    """Close open grippers that can close, open those that slip. Returns 'l'/'r' on a catch."""
+    caught = None
+    blend = min(1.0, model.opt.timestep / SLIP_TIME_CONSTANT)
+    for side in SIDES:
+        if state.holding[side] == NO_BAR:
+            bar = grips.reachable_bar(model, data, state, side)
+            if bar != NO_BAR:
+                grips.close(model, data, state, side, bar)
+                caught = side
+        else:
+            state.load[side] += blend * (grips.load(data, side) - state.load[side])
+            if state.load[side] > grips.spec.hold_force:
+                grips.open(data, state, side, why="slip")
+    return caught

@@ -1,0 +1,219 @@
+"""One trial: coefficients in; motion, catch and performance indices out.
+
+The compiled model of the Composer task is built once per `TrialRunner` and stepped with
+`mujoco.mj_step` directly: desired trajectories are computed up front as one array, so a
+physics step costs a copy of 20 set-points, the step, and a cheap grip check.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+from dm_control import mjcf
+
+from brachi import indices
+from brachi.config.models import BehaviourTree, Scenario
+from brachi.control import desired_trajectories
+from brachi.sim.cog_model import cog_model
+from brachi.sim.grip import NO_BAR, GripState
+from brachi.sim.robot import HAND_OF, SIDES
+from brachi.sim.task import PREFIX, Brachiation, actuated_joints, hang, update_grips
+from brachi.tracking import Record, Track, sample
+
+DIVERGED_SPEED = 50.0  # m/s or rad/s: no joint of this robot moves that fast unless unstable
+
+
+@dataclass
+class TrialResult:
+    """What one trial did. Times in s, torques in N m, indices in m or rad."""
+
+    coefficients: dict[str, float]
+    caught: bool
+    held: bool
+    catch_time: float | None
+    release_time: float | None
+    bar_to_bar: float | None
+    performance: dict[str, float]
+    errors: dict[str, float]
+    within_tolerance: dict[str, bool]
+    peak_torque: dict[str, float]
+    failure: str | None = None
+    events: list = field(default_factory=list)
+    track: Track | None = None
+    desired: np.ndarray | None = None
+    actual: np.ndarray | None = None
+    torque: np.ndarray | None = None
+
+    @property
+    def success(self) -> bool:
+        return self.caught and self.held and self.failure is None
+
+    def summary(self) -> dict:
+        """JSON-ready fields of result.json's `trials` entries."""
+        return {
+            "coefficients": self.coefficients,
+            "performance": self.performance,
+            "error": self.errors,
+            "within_tolerance": self.within_tolerance,
+            "caught": self.caught,
+            "held": self.held,
+            "catch_time": self.catch_time,
+            "release_time": self.release_time,
+            "bar_to_bar": self.bar_to_bar,
+            "peak_torque": self.peak_torque,
+            "failure": self.failure,
+        }
+
+
+class TrialRunner:
+    """Runs trials of one scenario and behaviour tree on one compiled model."""
+
+    def __init__(self, scenario: Scenario, tree: BehaviourTree) -> None:
+        self.scenario = scenario
+        self.tree = tree
+        self.task = Brachiation(scenario)
+        self.physics = mjcf.Physics.from_mjcf_model(self.task.root_entity.mjcf_model)
+        self.model: mujoco.MjModel = self.physics.model.ptr
+        self.data: mujoco.MjData = self.physics.data.ptr
+        self.grips = self.task.grips(self.physics)
+        self.joints = actuated_joints(self.model)
+        self.free = HAND_OF[scenario.robot.free_hand]
+        self.support = next(s for s in SIDES if s != self.free)
+        self.markers = list(scenario.tracker.markers)
+        for name in (f"hand_{self.free}",):
+            if name not in self.markers:
+                self.markers.append(name)
+        self._site_ids = [self.model.site(f"{PREFIX}{n}").id for n in self.markers]
+        self._torso = self.model.body(f"{PREFIX}torso").id
+        self.cog = cog_model(self.model, scenario.robot.free_hand, prefix=PREFIX)
+        windows = tree.windows()
+        self.locomotion_start = next(
+            tree.coordinators[c].start for c in tree.coordinators
+            if tree.coordinators[c].release == "free hand"
+        )
+        self.window = (self.locomotion_start, windows[list(windows)[-1]][1])
+        ladder = scenario.ladder
+        self.target_bar = (ladder.target * ladder.spacing, ladder.height)
+        self.dt = self.model.opt.timestep
+        self.n_steps = int(math.ceil((tree.end + scenario.grip.release_delay
+                                      + scenario.trial.hold) / self.dt))
+        self.times = np.arange(self.n_steps + 1) * self.dt
+        self.limits = self.model.actuator_forcerange.copy()
+
+    def coefficients(self, values: dict[str, float] | None = None) -> dict[str, float]:
+        """Every coefficient of the tree: scenario initial values, then `values`."""
+        coeffs = dict.fromkeys(self.tree.coefficient_names(), 1.0)
+        coeffs.update(self.scenario.coefficients)
+        coeffs.update(values or {})
+        return coeffs
+
+    def run(self, values: dict[str, float] | None = None, seed: int = 0,
+            keep: bool = False) -> TrialResult:
+        """One trial with `values` for the named coefficients (the rest as the scenario says).
+
+        seed drives the tracker noise. keep=True keeps the track and joint histories.
+        """
+        coeffs = self.coefficients(values)
+        model, data, grips = self.model, self.data, self.grips
+        desired = desired_trajectories(self.tree, self.joints, coeffs, self.times)
+        posture = dict(zip(self.joints, desired[0], strict=True))
+        state = hang(model, data, grips, self.scenario, posture)
+        n = self.n_steps
+        sites = np.empty((n + 1, len(self._site_ids), 3))
+        com = np.empty((n + 1, 3))
+        torque = np.empty((n + 1, model.nu))
+        actual = np.empty((n + 1, model.nu)) if keep else None
+        qadr = model.jnt_qposadr[model.actuator_trnid[:, 0]]
+        release_step = int(round(self.locomotion_start / self.dt))
+        catch_step = rear_release_step = end_step = None
+        failure = None
+        hold_steps = int(round(self.scenario.trial.hold / self.dt))
+        delay_steps = int(round(self.scenario.grip.release_delay / self.dt))
+        last = n
+        for i in range(n + 1):
+            sites[i] = data.site_xpos[self._site_ids]
+            com[i] = data.subtree_com[self._torso]
+            torque[i] = data.actuator_force
+            if keep:
+                actual[i] = data.qpos[qadr]
+            if i == n or (end_step is not None and i >= end_step):
+                last = i
+                break
+            if i == release_step:
+                grips.open(data, state, self.free, why="release")
+            if i == rear_release_step and state.holding[self.support] != NO_BAR:
+                grips.open(data, state, self.support, why="release")
+            data.ctrl[:] = desired[i if catch_step is None else catch_step]
+            mujoco.mj_step(model, data)
+            caught = update_grips(model, data, grips, state)
+            if caught == self.free and catch_step is None and i >= release_step:
+                catch_step = i + 1
+                rear_release_step = catch_step + delay_steps
+                end_step = catch_step + hold_steps
+            if i % 25 == 0 and _diverged(data):
+                failure = f"simulation diverged at t={data.time:.3f} s"
+                last = i + 1
+                break
+            if catch_step is None and i > release_step and all(
+                    b == NO_BAR for b in state.holding.values()):
+                failure = None  # fell: a legitimate miss, indices still measured
+                end_step = i + 1
+            if catch_step is None and self.times[i] > self.window[1] + 0.1:
+                end_step = i + 1  # the window closed without a catch
+        return self._result(coeffs, desired, sites[:last + 1], com[:last + 1],
+                            torque[:last + 1], actual, state, catch_step, failure, seed, keep,
+                            last)
+
+    def _result(self, coeffs, desired, sites, com, torque, actual, state: GripState,
+                catch_step, failure, seed, keep, last) -> TrialResult:
+        time = self.times[:last + 1]
+        target = self.scenario.ladder.target
+        caught = catch_step is not None and any(
+            e[1] == "close" and e[2] == self.free and e[3] == target for e in state.events)
+        held = bool(caught and state.holding[self.free] == target
+                    and state.holding[self.support] == NO_BAR and failure is None
+                    and time[-1] >= time[catch_step] + self.scenario.trial.hold - 1e-9)
+        catch_time = float(time[catch_step]) if catch_step is not None else None
+        release_time = float(self.locomotion_start)
+        perf: dict[str, float]
+        if failure is None and np.all(np.isfinite(sites)):
+            record = Record(time=time, sites=dict(zip(self.markers, sites.transpose(1, 0, 2),
+                                                      strict=True)), com=com)
+            rng = np.random.default_rng(seed)
+            track = sample(record, self.markers, rate=self.scenario.tracker.rate,
+                           noise=self.scenario.tracker.noise, rng=rng, cog_model=self.cog)
+            end = catch_time if catch_time is not None else self.window[1]
+            window = (self.window[0], min(end, float(time[-1])))
+            grasp = catch_time if catch_time is not None else indices.grasp_moment(
+                track, f"hand_{self.free}", window, self.target_bar)
+            free_x = float(sites[0, self.markers.index(f"hand_{self.free}"), 0])
+            target_point = (free_x, *self.target_bar)
+            perf = indices.evaluate(self.scenario.indices, track, window, grasp,
+                                    self.target_bar, target_point)
+        else:
+            track = None
+            perf = {name: float("nan") for name in self.scenario.indices}
+        errs = indices.errors(self.scenario.indices, perf)
+        peak = np.nanmax(np.abs(torque), axis=0)
+        return TrialResult(
+            coefficients={k: float(v) for k, v in coeffs.items()},
+            caught=bool(caught), held=held, catch_time=catch_time,
+            release_time=release_time,
+            bar_to_bar=(catch_time - release_time) if catch_time is not None else None,
+            performance=perf, errors=errs,
+            within_tolerance=indices.within_tolerance(self.scenario.indices, perf),
+            peak_torque={j: float(v) for j, v in zip(self.joints, peak, strict=True)},
+            failure=failure, events=list(state.events),
+            track=track if keep else None,
+            desired=desired[:last + 1] if keep else None,
+            actual=actual[:last + 1] if keep else None,
+            torque=torque if keep else None,
+        )
+
+
+def _diverged(data: mujoco.MjData) -> bool:
+    return (not np.all(np.isfinite(data.qacc))) or float(np.max(np.abs(data.qvel))) > \
+        DIVERGED_SPEED
