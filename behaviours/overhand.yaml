@@ -82,8 +82,8 @@ coordinators:
         onset: 0.64
         knots:
           - {t: 0.0, hip_pitch: 0.278, knee: 0.0}
-          - {t: 0.64, hip_pitch: 1.65, knee: 0.0}
-          - {t: 1.28, hip_pitch: 0.067, knee: 0.0}
+          - {t: 0.64, hip_pitch: 1.813, knee: 0.0}
+          - {t: 1.28, hip_pitch: 0.151, knee: 0.0}
           - {t: 2.0, hip_pitch: 0.278, knee: 0.0}
       body rotation 2:      # k = 4: a short turn about the supporting arm
         group: supporting yaw
@@ -92,8 +92,8 @@ coordinators:
         onset: 0.64
         knots:
           - {t: 0.0, yaw: 0.0}
-          - {t: 0.64, yaw: 0.12}
-          - {t: 1.28, yaw: 0.0}
+          - {t: 0.64, yaw: 0.229}
+          - {t: 1.28, yaw: 0.279}
           - {t: 2.0, yaw: 0.0}
       body lift:            # k = 5: pull up on the supporting arm
         group: supporting arm
@@ -101,8 +101,8 @@ coordinators:
         timing: t5
         knots:
           - {t: 0.0, shoulder_pitch: 0.0, elbow: 0.0}
-          - {t: 0.64, shoulder_pitch: 0.489, elbow: 0.78}
-          - {t: 1.28, shoulder_pitch: -0.575, elbow: 1.52}
+          - {t: 0.64, shoulder_pitch: -0.052, elbow: 0.223}
+          - {t: 1.28, shoulder_pitch: -0.482, elbow: 1.039}
           - {t: 2.0, shoulder_pitch: 0.0, elbow: 0.0}
       arm reaching:         # k = 6: swing the free arm forward to the next bar
         group: free arm
@@ -110,7 +110,7 @@ coordinators:
         timing: t6
         knots:
           - {t: 0.0, shoulder_pitch: 0.0, elbow: 0.0}
-          - {t: 0.64, shoulder_pitch: 0.003, elbow: 0.784}
-          - {t: 1.28, shoulder_pitch: 0.897, elbow: 0.311}
+          - {t: 0.64, shoulder_pitch: 0.093, elbow: 0.479}
+          - {t: 1.28, shoulder_pitch: 0.474, elbow: 0.072}
           - {t: 2.0, shoulder_pitch: 0.0, elbow: 0.0}
 end: 6.88

@@ -1,0 +1,37 @@
+"""brachi: learn brachiation for a simulated Gorilla Robot II from YAML (Kajima et al. 2003).
+
+    import brachi
+    env = brachi.load("scenarios/overhand.yaml")   # a dm_control Composer environment
+
+``import brachi`` stays cheap: ``load`` (and with it MuJoCo and dm_control) is imported on
+first use.
+"""
+
+from __future__ import annotations
+
+import os
+from importlib.metadata import PackageNotFoundError, version
+from typing import TYPE_CHECKING, Any
+
+# Before anything imports dm_control: on a machine without a display, render offscreen with EGL
+# instead of letting dm_control try GLFW and warn that DISPLAY is missing.
+if not os.environ.get("MUJOCO_GL") and not os.environ.get("DISPLAY"):
+    os.environ["MUJOCO_GL"] = "egl"
+
+try:
+    __version__ = version("brachi")
+except PackageNotFoundError:  # running from a source tree that was never installed
+    __version__ = "0+unknown"
+
+if TYPE_CHECKING:
+    from brachi.env import load
+
+__all__ = ["__version__", "load"]
+
+
+def __getattr__(name: str) -> Any:
+    if name == "load":
+        from brachi.env import load
+
+        return load
+    raise AttributeError(f"module 'brachi' has no attribute {name!r}")

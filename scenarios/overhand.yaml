@@ -35,36 +35,36 @@ indices:
     of: hand_l
     to: target_point
     axes: x
-    target: 0.0
+    target: 0.14
     tolerance: 0.05
   g_cog:        # minimum distance between the centre of gravity and the target bar
     kind: min_distance
     of: cog
     to: target_bar
     axes: yz
-    target: 0.60
-    tolerance: 0.10
+    target: 0.62
+    tolerance: 0.05
   theta_body:   # tilt of the body (pelvis -> neck) from vertical at the grasping moment
     kind: angle
     of: [pelvis, neck]
     reference: [0, 0, 1]
     axes: yz
-    target: 0.0
-    tolerance: 0.5
+    target: 0.15
+    tolerance: 0.15
   theta_shld:   # rotation of the shoulder line from the bars' direction at the grasping moment
     kind: angle
     of: [shoulder_l, shoulder_r]
     reference: [1, 0, 0]
     axes: xy
-    target: 0.0
-    tolerance: 0.3
+    target: -0.23
+    tolerance: 0.15
   x_neck:       # deviation of the neck along x from the target point at the grasping moment
     kind: deviation
     of: neck
     to: target_point
     axes: x
-    target: 0.19
-    tolerance: 0.1
+    target: 0.22
+    tolerance: 0.05
 
 learning:
   learner: newton

@@ -285,6 +285,9 @@ class LearningSpec(Strict):
     max_change: Finite = Field(
         default=0.5, gt=0, description="largest |dr| per coefficient per step (safety clamp)"
     )
+    bounds: tuple[Finite, Finite] = Field(
+        default=(0.25, 2.5), description="every learned coefficient is kept inside [low, high]"
+    )
     success: Literal["catch", "catch_and_tolerance"] = Field(
         default="catch", description="what ends learning: a held catch, or also every index "
         "within tolerance"

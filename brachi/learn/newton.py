@@ -65,3 +65,13 @@ def clamp_step(dr: np.ndarray, max_change: float) -> np.ndarray:
     """Scale dr down (keeping its direction) so no component exceeds max_change."""
     peak = float(np.max(np.abs(dr))) if dr.size else 0.0
     return dr if peak <= max_change else dr * (max_change / peak)
+
+
+def damped_step(R: np.ndarray, P: np.ndarray, target: np.ndarray,
+                damping: float = 1e-3) -> np.ndarray:
+    """A Levenberg-style step for when W is ill-conditioned: the least-squares solution of
+    W dr = e damped by `damping` times W's largest singular value squared."""
+    W = P @ np.linalg.pinv(R)
+    e = target - P[:, 0]
+    lam = damping * float(np.linalg.norm(W, 2)) ** 2
+    return np.linalg.solve(W.T @ W + lam * np.eye(W.shape[1]), W.T @ e)

@@ -13,7 +13,13 @@ import numpy as np
 import yaml
 
 from brachi.config.models import BehaviourTree, Scenario
-from brachi.learn.newton import SingularStep, clamp_step, newton_step, probe_points
+from brachi.learn.newton import (
+    SingularStep,
+    clamp_step,
+    damped_step,
+    newton_step,
+    probe_points,
+)
 from brachi.trial import TrialResult, TrialRunner
 
 OnTrial = Callable[[int, int, TrialResult], None]
@@ -27,6 +33,7 @@ class LearnResult:
     coefficients: dict[str, float]
     trials: list[dict] = field(default_factory=list)
     message: str = ""
+    notes: list[str] = field(default_factory=list)
     wall_time: float = 0.0
     best: TrialResult | None = None
 
@@ -89,6 +96,7 @@ def learn(scenario: Scenario, tree: BehaviourTree, out: Path | None = None,
         return res
 
     success, message, steps, best = False, "", 0, None
+    notes: list[str] = []
     try:
         for step in range(1, spec.max_steps + 1):
             steps = step
@@ -110,18 +118,18 @@ def learn(scenario: Scenario, tree: BehaviourTree, out: Path | None = None,
                 message = f"step {step}: a trial failed, no finite performance to learn from"
                 break
             try:
-                nr = newton_step(R, P, target)
+                dr = newton_step(R, P, target).dr
             except SingularStep as err:
-                message = f"step {step}: {err}"
-                break
-            r = r + clamp_step(nr.dr, spec.max_change)
+                dr = damped_step(R, P, target)
+                notes.append(f"step {step}: {err}; took a damped least-squares step instead")
+            r = np.clip(r + clamp_step(dr, spec.max_change), *spec.bounds)
     finally:
         if log is not None:
             log.close()
     result = LearnResult(
         success=success, steps=steps, n_trials=len(trials),
         coefficients=dict(zip(names, r.tolist(), strict=True)), trials=trials,
-        message=message, wall_time=time.perf_counter() - t_start, best=best)
+        message=message, notes=notes, wall_time=time.perf_counter() - t_start, best=best)
     if out is not None:
         write_results(out, scenario, result)
     return result
@@ -134,6 +142,7 @@ def write_results(out: Path, scenario: Scenario, result: LearnResult) -> None:
         "scenario": scenario.name,
         "success": result.success,
         "message": result.message,
+        "notes": result.notes,
         "steps": result.steps,
         "n_trials": result.n_trials,
         "coefficients": result.coefficients,

@@ -1,0 +1,125 @@
+"""The one-line Python entry: a scenario file compiled into a dm_control Composer environment.
+
+    import brachi
+    env = brachi.load("scenarios/overhand.yaml")
+    timestep = env.reset()            # hanging from the start bar by both hands
+    timestep = env.step(env.physics.data.ctrl.copy())   # 20 servo set-points, rad
+
+Also the compiled model's facts the CLI prints (`brachi model`).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+
+import mujoco
+import numpy as np
+from dm_control import composer, mjcf
+
+from brachi.config import BehaviourTree, Scenario, load_scenario
+from brachi.control import desired_trajectories
+from brachi.sim.task import PREFIX, Brachiation
+
+__all__ = [
+    "build_task",
+    "export_xml",
+    "initial_posture",
+    "load",
+    "robot_mass",
+    "standing_height",
+]
+
+
+def initial_posture(
+    scenario: Scenario,
+    tree: BehaviourTree,
+    joints: Sequence[str],
+    coefficients: Mapping[str, float] | None = None,
+) -> dict[str, float]:
+    """Joint -> desired angle (rad) at t = 0 s: where the servos hold the robot at reset.
+
+    Coefficients are the scenario's initial values (1 where it names none), then
+    ``coefficients``.
+    """
+    coeffs = dict.fromkeys(tree.coefficient_names(), 1.0)
+    coeffs.update(scenario.coefficients)
+    coeffs.update(coefficients or {})
+    start = desired_trajectories(tree, joints, coeffs, np.array([0.0]))[0]
+    return {j: float(a) for j, a in zip(joints, start, strict=True)}
+
+
+def build_task(
+    scenario: Scenario,
+    tree: BehaviourTree,
+    coefficients: Mapping[str, float] | None = None,
+) -> Brachiation:
+    """The Composer task of ``scenario``, its servos set to the tree's posture at t = 0 s."""
+    # The robot's actuator list gives the joint order without compiling the model.
+    probe = Brachiation(scenario)
+    joints = [_joint_name(a.joint) for a in probe.robot.actuators]
+    return Brachiation(scenario, initial_posture(scenario, tree, joints, coefficients))
+
+
+def load(
+    scenario_path: str | os.PathLike[str],
+    overrides: Sequence[str] = (),
+    *,
+    coefficients: Mapping[str, float] | None = None,
+) -> composer.Environment:
+    """A Composer environment of the scenario file, ``KEY=VALUE`` overrides applied.
+
+    Actions are the 20 servo set-points (rad, actuator order); ``reset()`` hangs the robot from
+    the start bar by both hands in the behaviour tree's posture at t = 0 s. The environment's
+    random state is seeded with the scenario's ``seed``.
+
+    Raises:
+        brachi.config.ConfigError: the scenario or its behaviour file is invalid.
+    """
+    scenario, tree = load_scenario(scenario_path, overrides)
+    task = build_task(scenario, tree, coefficients)
+    return composer.Environment(task, random_state=scenario.seed,
+                                strip_singleton_obs_buffer_dim=True)
+
+
+def export_xml(task: Brachiation, path: str | os.PathLike[str]) -> mujoco.MjModel:
+    """Write the task's compiled MJCF (and any assets beside it) to ``path``; return the model
+    MuJoCo loads back from that file, proving it stands alone."""
+    out = Path(path)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    mjcf.export_with_assets(task.root_entity.mjcf_model, str(out.parent), out.name)
+    return mujoco.MjModel.from_xml_path(str(out))
+
+
+def _robot_bodies(model: mujoco.MjModel) -> np.ndarray:
+    return np.array([model.body(i).name.startswith(PREFIX) for i in range(model.nbody)])
+
+
+def robot_mass(model: mujoco.MjModel) -> float:
+    """Total mass of the robot's bodies, kg (the ladder excluded)."""
+    return float(model.body_mass[_robot_bodies(model)].sum())
+
+
+def standing_height(model: mujoco.MjModel) -> float:
+    """Height of the robot standing, m: lowest to highest point of its geoms with every joint
+    at 0 rad except the shoulder pitches at pi (arms down by the sides; at 0 they point up)."""
+    data = mujoco.MjData(model)
+    for j in range(model.njnt):
+        name = model.joint(j).name.removeprefix(PREFIX)
+        if name.startswith("shoulder_pitch_"):
+            data.qpos[model.jnt_qposadr[j]] = math.pi
+    mujoco.mj_kinematics(model, data)
+    mine = _robot_bodies(model)[model.geom_bodyid]
+    # Vertical reach of each geom's local bounding box (centre, half sizes) in the world frame.
+    aabb = model.geom_aabb[mine]
+    rows = data.geom_xmat[mine].reshape(-1, 3, 3)[:, 2, :]  # world z of each local axis
+    centre = data.geom_xpos[mine, 2] + np.einsum("gi,gi->g", rows, aabb[:, :3])
+    reach = np.einsum("gi,gi->g", np.abs(rows), aabb[:, 3:])
+    return float((centre + reach).max() - (centre - reach).min())
+
+
+def _joint_name(joint: object) -> str:
+    """An actuator's joint attribute (an MJCF element or its name) as a plain name."""
+    return str(getattr(joint, "name", joint))
