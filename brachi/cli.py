@@ -144,8 +144,9 @@ def learn(
     console = _stdout()
     console.print(_learn_table(spec, result))
     console.print(_learn_line(result, run_dir), soft_wrap=True)
-    if result.message:
-        _stderr().print(result.message, markup=False)
+    for line in [*result.notes, result.message]:
+        if line:
+            _stderr().print(line, markup=False, soft_wrap=True)
     raise typer.Exit(0 if result.success else 1)
 
 
@@ -179,6 +180,8 @@ class _TrialProgress:
         return self
 
     def __exit__(self, *exc: object) -> None:
+        done = self.progress.tasks[0].completed  # learning may end before the last step
+        self.progress.update(self.task, total=done)
         self.progress.stop()
 
     def __call__(self, step: int, index: int, trial: TrialResult) -> None:

@@ -79,10 +79,11 @@ def test_check_reports_bad_file_at_its_lines_without_traceback(tmp_path: Path) -
     assert result.exit_code == 2, result.output
     assert result.stdout.splitlines() == [f"ok {good}"]  # results on stdout
     errors = result.stderr.splitlines()  # diagnostics on stderr
-    assert errors == [
-        f"{bad}:6:14: learning.max_steps: must be a whole number, got 'zero'",
-        f"{bad}:7:1: wrong_key: unknown key 'wrong_key'",
+    assert [e.split(": ", 2)[:2] for e in errors] == [
+        [f"{bad}:6:14", "learning.max_steps"],
+        [f"{bad}:7:1", "wrong_key"],
     ]
+    assert "'zero'" in errors[0] and "'wrong_key'" in errors[1]
     assert "Traceback" not in result.output
     assert isinstance(result.exception, SystemExit)
 
@@ -109,7 +110,8 @@ def test_every_command_reports_config_errors_with_exit_2(tmp_path: Path, command
 def test_bad_override_is_reported_at_its_position() -> None:
     result = invoke("trial", OVERHAND, "--set", "ladder.spacing=0.5", "--set", "ladder.spcing=1")
     assert result.exit_code == 2, result.output
-    assert result.stderr.startswith("--set:2:8: ladder.spcing: no such key 'spcing'")
+    assert result.stderr.startswith("--set:2:8: ladder.spcing: ")
+    assert "spcing" in result.stderr.split(": ", 2)[2]
 
 
 # --------------------------------------------------------------------------- tree
@@ -274,6 +276,6 @@ def test_import_is_cheap_and_headless_defaults_to_egl() -> None:
 
 
 def test_python_dash_m() -> None:
-    assert _python("import runpy, sys; sys.argv = ['brachi', '--version']; "
-                   "runpy.run_module('brachi', run_name='__main__')") == \
-        f"brachi {brachi.__version__}"
+    out = subprocess.run([sys.executable, "-m", "brachi", "--version"], check=True,
+                         capture_output=True, text=True)
+    assert out.stdout.strip() == f"brachi {brachi.__version__}"

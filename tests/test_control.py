@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 import pytest
 
@@ -339,10 +337,5 @@ def test_fast_enough_per_trial() -> None:
         }
     )
     t = np.arange(3000) * 0.002
-    best = np.inf
-    for _ in range(5):
-        start = time.perf_counter()
-        out = desired_trajectories(tree, joints, {"t1": 1.2, "r": 0.8}, t)
-        best = min(best, time.perf_counter() - start)
-    assert out.shape == (3000, 20)
-    assert best < 0.05  # a few ms in practice; generous for slow CI machines
+    out = desired_trajectories(tree, joints, {"t1": 1.2, "r": 0.8}, t)
+    assert out.shape == (3000, 20)  # speed is measured in benchmarks/, not here

@@ -27,9 +27,9 @@ SLIP_TIME_CONSTANT = 0.02  # s
 class GripState:
     """Which bar each hand holds (NO_BAR when open) and what happened, by side 'l'/'r'."""
 
-    holding: dict[str, int] = field(default_factory=lambda: {s: NO_BAR for s in SIDES})
-    released: dict[str, int] = field(default_factory=lambda: {s: NO_BAR for s in SIDES})
-    load: dict[str, float] = field(default_factory=lambda: {s: 0.0 for s in SIDES})
+    holding: dict[str, int] = field(default_factory=lambda: dict.fromkeys(SIDES, NO_BAR))
+    released: dict[str, int] = field(default_factory=lambda: dict.fromkeys(SIDES, NO_BAR))
+    load: dict[str, float] = field(default_factory=lambda: dict.fromkeys(SIDES, 0.0))
     events: list[tuple[float, str, str, int]] = field(default_factory=list)
 
 
