@@ -25,6 +25,8 @@ joint_groups:
     elbow: [elbow_r]
   free arm:                 # shoulder and elbow of the free (left) arm
     shoulder_pitch: [shoulder_pitch_l]
+    shoulder_roll: [shoulder_roll_l]
+    shoulder_yaw: [shoulder_yaw_l]
     elbow: [elbow_l]
 
 coordinators:
@@ -109,8 +111,8 @@ coordinators:
         amplitude: [r6]
         timing: t6
         knots:
-          - {t: 0.0, shoulder_pitch: 0.0, elbow: 0.0}
-          - {t: 0.64, shoulder_pitch: 0.093, elbow: 0.479}
-          - {t: 1.28, shoulder_pitch: 0.474, elbow: 0.072}
-          - {t: 2.0, shoulder_pitch: 0.0, elbow: 0.0}
+          - {t: 0.0, shoulder_pitch: 0.0, shoulder_roll: 0.0, shoulder_yaw: 0.0, elbow: 0.0}
+          - {t: 0.64, shoulder_pitch: 0.093, shoulder_roll: 0.0, shoulder_yaw: 0.0, elbow: 0.479}
+          - {t: 1.28, shoulder_pitch: 0.474, shoulder_roll: 0.0, shoulder_yaw: 0.0, elbow: 0.072}
+          - {t: 2.0, shoulder_pitch: 0.0, shoulder_roll: 0.0, shoulder_yaw: 0.0, elbow: 0.0}
 end: 6.88

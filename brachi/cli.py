@@ -24,6 +24,7 @@ from rich.table import Table
 from rich.tree import Tree
 
 import brachi
+from brachi.cli_report import report
 from brachi.config import (
     BehaviourTree,
     ConfigError,
@@ -123,13 +124,18 @@ def learn(
         typer.Option(min=1, max=100, help="Learning steps at most (overrides learning.max_steps)."),
     ] = None,
     set_: SetOption = None,
+    no_report: Annotated[
+        bool, typer.Option("--no-report", help="Do not write report.html and report.md.")
+    ] = False,
 ) -> None:
     """Learn the scenario's coefficients with the paper's Newton-Raphson rule.
 
     Writes trials.jsonl, result.json and learned.yaml into the run folder. Exits 0 when a
     trial caught and held the target bar, 1 when learning ended without (results kept).
     """
+    from brachi.cli_report import learn_report, start_run
     from brachi.learn.run import learn as run_learning
+    from brachi.runconfig import save_run_config
 
     with _config_errors():
         spec, tree = load_scenario(scenario, set_ or ())
@@ -139,15 +145,25 @@ def learn(
         learning = spec.learning.model_copy(update={"max_steps": max_steps})
         spec = spec.model_copy(update={"learning": learning})
     run_dir = _run_folder(out, spec.name)
+    save_run_config(run_dir, scenario, [*(set_ or ()), *_cli_overrides(seed, max_steps)])
+    meta = start_run(run_dir, spec, tree)
     with _TrialProgress(spec) as on_trial:
-        result = run_learning(spec, tree, run_dir, on_trial=on_trial)
+        result = run_learning(spec, tree, run_dir, on_trial=on_trial, meta=meta)
     console = _stdout()
     console.print(_learn_table(spec, result))
     console.print(_learn_line(result, run_dir), soft_wrap=True)
     for line in [*result.notes, result.message]:
         if line:
             _stderr().print(line, markup=False, soft_wrap=True)
+    if not no_report:
+        learn_report(run_dir, spec, tree)
     raise typer.Exit(0 if result.success else 1)
+
+
+def _cli_overrides(seed: int | None, max_steps: int | None) -> list[str]:
+    """--seed and --max-steps as the --set values that mean the same."""
+    return [*([f"seed={seed}"] if seed is not None else []),
+            *([f"learning.max_steps={max_steps}"] if max_steps is not None else [])]
 
 
 def _run_folder(out: Path | None, name: str) -> Path:
@@ -343,28 +359,38 @@ def tree(
     ],
 ) -> None:
     """Show the behaviour tree: coordinators, behaviours, joints, coefficients and knots."""
+    from brachi.cli_tree import origin_marks
+
     with _config_errors():
         scenario, behaviours = _load_any(file)
+        marks = origin_marks(file)  # where each part is from, when the file extends another
     learned = list(scenario.learning.coefficients) if scenario else []
-    _stdout().print(_tree_view(behaviours, set(learned)))
+    _stdout().print(_tree_view(behaviours, set(learned), marks))
     if learned:
         _stdout().print(f"{scenario.name} learns (bold): {', '.join(learned)}")
 
 
-def _tree_view(tree: BehaviourTree, learned: set[str]) -> Tree:
-    """Rich tree; coefficients the scenario learns are shown in bold."""
+def _tree_view(tree: BehaviourTree, learned: set[str],
+               marks: Mapping[str, str] | None = None) -> Tree:
+    """Rich tree; coefficients the scenario learns are shown in bold, `marks` (dotted path ->
+    'inherited from ...', see brachi.cli_tree) after the parts they name."""
+    from brachi.cli_tree import coordinator_note, note
+
+    marks = marks or {}
     root = Tree(f"[bold]{tree.name}[/]  (end {tree.end:g} s)")
     windows = tree.windows()
     for cname, coord in tree.coordinators.items():
         t0, t1 = windows[cname]
         release = f", releases the {coord.release}" if coord.release != "none" else ""
         node = root.add(f"[bold cyan]{cname}[/]  start {coord.start:g} s, "
-                        f"window [{t0:g}, {t1:g}) s{release}")
+                        f"window [{t0:g}, {t1:g}) s{release}" + coordinator_note(marks, cname))
         for bname, beh in coord.behaviours.items():
-            leaf = node.add(f"[bold]{bname}[/]  group '{beh.group}'")
+            leaf = node.add(f"[bold]{bname}[/]  group '{beh.group}'"
+                            + note(marks, f"coordinators.{cname}.behaviours.{bname}"))
             channels = tree.joint_groups[beh.group]
             leaf.add("joints: " + "; ".join(f"{ch} -> {', '.join(js)}"
-                                            for ch, js in channels.items()))
+                                            for ch, js in channels.items())
+                     + note(marks, f"joint_groups.{beh.group}"))
             leaf.add(_coefficient_line(beh.amplitude, beh.timing, beh.onset_time,
                                        beh.onset is None, learned))
             leaf.add(_knot_table(beh.knots, list(channels)))
@@ -421,6 +447,20 @@ def _num(value: float | None, signed: bool = True) -> str:
     if value is None or not math.isfinite(value):
         return "-"
     return f"{value:+.3f}" if signed else f"{value:.3f}"
+
+
+def _register() -> None:
+    """Commands that live in their own modules."""
+    from brachi.cli_replay import replay
+
+    app.command(epilog="Example: `brachi replay runs/continuous-20261212-120000 --bars 9`")(
+        replay)
+
+
+_register()
+
+
+app.command(epilog="Example: `brachi report runs/overhand-20250101-120000`")(report)
 
 
 def main() -> None:

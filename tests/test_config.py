@@ -35,6 +35,7 @@ coordinators:
           - {t: 0.0, hips: 0.0}
           - {t: 0.5, hips: 0.8}
           - {t: 1.0, hips: 0.0}
+    release: free hand
 end: 1.5
 """
 
@@ -114,7 +115,7 @@ def test_behaviour_path_is_relative_to_the_scenario_file(
 def test_errors_in_the_behaviour_file_point_at_it(files: tuple[Path, Path]) -> None:
     scenario, behaviour = files
     write(behaviour, BEHAVIOUR.replace("end: 1.5", "end: 1.5\nextra: 1"))
-    assert set_problems(files) == [f"{behaviour}:18:1: extra: unknown key 'extra'"]
+    assert set_problems(files) == [f"{behaviour}:19:1: extra: unknown key 'extra'"]
 
 
 def test_missing_behaviour_file_points_at_the_field(files: tuple[Path, Path]) -> None:
@@ -206,7 +207,7 @@ def test_position_map_has_values_and_keys() -> None:
     assert doc.values[f"{KNOTS}.2.t"] == ("b.yaml", 16, 17)
     assert doc.keys[f"{KNOTS}.2.t"] == ("b.yaml", 16, 14)
     assert doc.values["joint_groups.legs.hips.1"] == ("b.yaml", 4, 25)
-    assert doc.keys["end"] == ("b.yaml", 17, 1) and doc.values["end"] == ("b.yaml", 17, 6)
+    assert doc.keys["end"] == ("b.yaml", 18, 1) and doc.values["end"] == ("b.yaml", 18, 6)
 
 
 # --------------------------------------------------------------------------- models
@@ -221,7 +222,7 @@ def test_unknown_key(tmp_path: Path) -> None:
 
 def test_wrong_type(tmp_path: Path) -> None:
     assert behaviour_problems(tmp_path, BEHAVIOUR.replace("end: 1.5", "end: soon")) == [
-        "17:6: end: must be a number, got 'soon'"
+        "18:6: end: must be a number, got 'soon'"
     ]
 
 
@@ -252,7 +253,7 @@ def test_coordinators_out_of_order(tmp_path: Path) -> None:
                              "      again: {group: legs, knots: [{t: 0, hips: 0}, "
                              "{t: 1, hips: 0}]}\nend: 1.5")
     assert behaviour_problems(tmp_path, text) == [
-        "18:12: coordinators.second.start: coordinators must start in increasing time order"
+        "19:12: coordinators.second.start: coordinators must start in increasing time order"
         " (0.0 then 0.0)"
     ]
 

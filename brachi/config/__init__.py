@@ -1,10 +1,12 @@
 """brachi's YAML files: models, the safe loader and the one error type for bad input."""
 
 from brachi.config.errors import ConfigError, Problem
+from brachi.config.extends import Origin
 from brachi.config.loader import (
     Document,
     apply_overrides,
     load_behaviour,
+    load_behaviour_with_origins,
     load_scenario,
     load_yaml,
     parse_yaml,
@@ -15,9 +17,11 @@ from brachi.config.models import __all__ as _models
 __all__ = [
     "ConfigError",
     "Document",
+    "Origin",
     "Problem",
     "apply_overrides",
     "load_behaviour",
+    "load_behaviour_with_origins",
     "load_scenario",
     "load_yaml",
     "parse_yaml",

@@ -26,7 +26,10 @@ __all__ = [
     "TrialSpec",
 ]
 
-Finite = Annotated[float, Field(allow_inf_nan=False)]
+# Numbers are strict: an int or float is a number, but true/false and quoted text are not
+# (pydantic's lax mode would read `true` as 1.0 and "0.4" as 0.4).
+Finite = Annotated[float, Field(strict=True, allow_inf_nan=False)]
+Int = Annotated[int, Field(strict=True)]
 Name = Annotated[str, Field(min_length=1, pattern=r"^[A-Za-z_][A-Za-z0-9_ ]*$")]
 
 
@@ -54,7 +57,8 @@ class Knot(Strict):
     def _finite_angles(self) -> Knot:
         for key, value in (self.model_extra or {}).items():
             if isinstance(value, bool) or not isinstance(value, int | float):
-                raise ValueError(f"{key}: angle must be a number (rad), got {value!r}")
+                shown = str(value).lower() if isinstance(value, bool) else repr(value)
+                raise ValueError(f"{key}: angle must be a number (rad), got {shown}")
             if not math.isfinite(value):
                 raise ValueError(f"{key}: angle must be finite, got {value!r}")
         return self
@@ -186,11 +190,11 @@ class RobotSpec(Strict):
 class LadderSpec(Strict):
     spacing: Finite = Field(default=0.40, gt=0.05, le=2.0, description="m between bar axes along y")
     height: Finite = Field(default=2.0, gt=1.2, le=10.0, description="m, bar axes above the floor")
-    count: int = Field(default=3, ge=2, le=50, description="number of bars")
+    count: Int = Field(default=3, ge=2, le=50, description="number of bars")
     radius: Finite = Field(default=0.015, gt=0.005, le=0.02, description="m, bar radius")
     length: Finite = Field(default=1.2, gt=0.2, le=5.0, description="m, bar length along x")
-    start: int = Field(default=0, ge=0, description="index of the bar the robot hangs from")
-    target: int = Field(default=1, ge=0, description="index of the bar to catch")
+    start: Int = Field(default=0, ge=0, description="index of the bar the robot hangs from")
+    target: Int = Field(default=1, ge=0, description="index of the bar to catch")
 
     @model_validator(mode="after")
     def _bars_exist(self) -> LadderSpec:
@@ -270,6 +274,10 @@ class IndexSpec(Strict):
                 raise ValueError("reference: an angle needs a 3-vector")
             if len(self.axes) != 2:
                 raise ValueError("axes: an angle is measured in a plane (e.g. yz)")
+            if self.of[0] == self.of[1]:
+                raise ValueError("of: an angle needs two different markers")
+            if not any(self.reference["xyz".index(a)] for a in self.axes):
+                raise ValueError(f"reference: has no component in the plane {self.axes}")
         elif isinstance(self.of, list):
             raise ValueError(f"of: {self.kind} takes one marker, 'cog' or 'com'")
         if self.kind == "deviation" and len(self.axes) != 1:
@@ -281,7 +289,7 @@ class LearningSpec(Strict):
     learner: Literal["newton"] = "newton"
     coefficients: list[Name] = Field(min_length=1, description="coefficients learned, in order")
     alpha: Finite = Field(default=0.05, gt=0, le=0.5, description="perturbation of each trial")
-    max_steps: int = Field(default=5, ge=1, le=100)
+    max_steps: Int = Field(default=5, ge=1, le=100)
     max_change: Finite = Field(
         default=0.5, gt=0, description="largest |dr| per coefficient per step (safety clamp)"
     )
@@ -293,6 +301,30 @@ class LearningSpec(Strict):
         "within tolerance"
     )
 
+    @model_validator(mode="after")
+    def _bounds_order(self) -> LearningSpec:
+        low, high = self.bounds
+        if not low < high:
+            raise ValueError(f"bounds: low must be below high, got [{low:g}, {high:g}]")
+        return self
+
+
+class ContinuousSpec(Strict):
+    """Continuous locomotion along the ladder (`brachi replay`)."""
+
+    moves: int = Field(default=6, ge=1, le=48, description="moves a replay makes by default")
+    secondary_from: Finite | None = Field(
+        default=None, ge=0,
+        description="s of tree time where the secondary swing starts: the latter part of the "
+        "preliminary swing; default half-way to locomotion")
+    blend: Finite = Field(default=0.3, gt=0, le=2.0,
+                          description="s to blend from the held set-points into the next move")
+    learn_periodic: bool = Field(
+        default=False, description="learn the periodic move's coefficients after the first")
+    periodic_coefficients: list[Name] = Field(
+        default_factory=list,
+        description="coefficients learned for the periodic move (default: learning's)")
+
 
 class Scenario(Strict):
     """A scenario file: the behaviour file, robot, ladder and what to learn."""
@@ -301,7 +333,7 @@ class Scenario(Strict):
     name: Name
     description: str = ""
     behaviour: str = Field(description="path of the behaviour file, relative to this file")
-    seed: int = Field(default=0, ge=0)
+    seed: Int = Field(default=0, ge=0)
     coefficients: dict[Name, Finite] = Field(
         default_factory=dict, description="initial values; every other coefficient starts at 1"
     )
@@ -312,4 +344,5 @@ class Scenario(Strict):
     tracker: TrackerSpec = Field(default_factory=TrackerSpec)
     indices: dict[Name, IndexSpec] = Field(min_length=1)
     learning: LearningSpec
+    continuous: ContinuousSpec = Field(default_factory=ContinuousSpec)
 

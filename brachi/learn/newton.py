@@ -5,15 +5,18 @@ runs n trials: r and n - 1 neighbours, each r plus alpha on one coefficient (the
 coefficients in order: Eqs. 14-18 list five perturbed vectors for six coefficients). Then
 R = [r, r', ...], P = [p, p', ...], W = P R^-1, dr = W^-1 e with e = p* - p, r <- r + dr.
 
-The learner sees only a function from coefficients to a performance vector.
+The learner sees only a function from coefficients to a performance vector: `NewtonLearner`
+is the rule behind the ask/tell interface of `brachi.learn.base`.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
+
+from brachi.learn.base import Point, Problem, step_within
 
 Evaluate = Callable[[np.ndarray], np.ndarray]
 
@@ -75,3 +78,49 @@ def damped_step(R: np.ndarray, P: np.ndarray, target: np.ndarray,
     e = target - P[:, 0]
     lam = damping * float(np.linalg.norm(W, 2)) ** 2
     return np.linalg.solve(W.T @ W + lam * np.eye(W.shape[1]), W.T @ e)
+
+
+class NewtonLearner:
+    """The paper's rule: each step proposes r and its n - 1 probes, then moves r by W^-1 e.
+
+    Safety rails: the step is scaled so no coefficient moves more than max_change, r stays
+    inside the bounds, and a damped least-squares step replaces W^-1 e when R or W is
+    ill-conditioned (a note says so). A batch with a non-finite performance stops it.
+    """
+
+    name = "newton"
+
+    def __init__(self, problem: Problem) -> None:
+        self.problem = problem
+        self.r = problem.start.astype(float).copy()
+        self.step = 0
+        self.notes: list[str] = []
+        self.stopped: str | None = None
+
+    @property
+    def estimate(self) -> np.ndarray:
+        return self.r.copy()
+
+    def propose(self) -> list[Point]:
+        if self.stopped:
+            return []
+        self.step += 1
+        R = probe_points(self.r, self.problem.alpha)
+        return [Point(R[:, 0], "current")] + [
+            Point(R[:, j], "probe", j - 1) for j in range(1, R.shape[1])]
+
+    def tell(self, points: Sequence[np.ndarray], performances: Sequence[np.ndarray]) -> None:
+        R = np.column_stack(points)
+        P = np.column_stack(performances)
+        if not np.all(np.isfinite(P)):
+            self.stopped = (f"step {self.step}: a trial failed, no finite performance to "
+                            "learn from")
+            return
+        target = self.problem.target
+        try:
+            dr = newton_step(R, P, target).dr
+        except SingularStep as err:
+            dr = damped_step(R, P, target)
+            self.notes.append(f"step {self.step}: {err}; took a damped least-squares step "
+                              "instead")
+        self.r = step_within(self.r, dr, self.problem)

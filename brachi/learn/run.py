@@ -1,4 +1,4 @@
-"""A learn run: the paper's rule driving trials, with results written as they come."""
+"""A learn run: a learner driving trials, with results written as they come."""
 
 from __future__ import annotations
 
@@ -13,13 +13,9 @@ import numpy as np
 import yaml
 
 from brachi.config.models import BehaviourTree, Scenario
-from brachi.learn.newton import (
-    SingularStep,
-    clamp_step,
-    damped_step,
-    newton_step,
-    probe_points,
-)
+from brachi.learn import make_learner
+from brachi.learn.base import Point, Problem
+from brachi.learn.loop import drive
 from brachi.trial import TrialResult, TrialRunner
 
 OnTrial = Callable[[int, int, TrialResult], None]
@@ -35,7 +31,10 @@ class LearnResult:
     message: str = ""
     notes: list[str] = field(default_factory=list)
     wall_time: float = 0.0
-    best: TrialResult | None = None
+    learner: str = "newton"
+    first_success: int | None = None  # index of the first trial of any role that succeeded
+    trial_wall: list[float] = field(default_factory=list)  # s since the start, per trial
+    best: TrialResult | None = None  # the last trial of role "current"
 
 
 def write_atomic(path: Path, text: str) -> None:
@@ -63,93 +62,102 @@ def succeeded(scenario: Scenario, trial: TrialResult) -> bool:
 
 
 def learn(scenario: Scenario, tree: BehaviourTree, out: Path | None = None,
-          on_trial: OnTrial | None = None, runner: TrialRunner | None = None) -> LearnResult:
-    """Learn the scenario's coefficients with the paper's Newton-Raphson rule.
+          on_trial: OnTrial | None = None, runner: TrialRunner | None = None,
+          learner: str | None = None, max_trials: int | None = None,
+          meta: dict | None = None) -> LearnResult:
+    """Learn the scenario's coefficients with `learner` (default: learning.learner).
 
-    Writes trials.jsonl (a line per trial, flushed), then result.json and learned.yaml into
-    `out` when given.
+    The run ends at the first held catch of a point the learner puts forward as its estimate
+    (role "current"), after `max_trials` trials (default: the trials the paper's rule takes in
+    learning.max_steps steps, `default_budget`), or when the learner stops. Writes
+    trials.jsonl (a line per trial, flushed), then result.json and learned.yaml into `out`
+    when given; `meta` (run metadata) goes into result.json as is.
     """
     runner = runner or TrialRunner(scenario, tree)
     spec = scenario.learning
+    name = learner or spec.learner
     names = list(spec.coefficients)
     start = runner.coefficients()
-    r = np.array([start[n] for n in names], float)
-    target = np.array([s.target for s in scenario.indices.values()], float)
+    problem = problem_of(scenario, np.array([start[n] for n in names], float))
+    agent = make_learner(name, problem)
+    budget = default_budget(scenario) if max_trials is None else max_trials
     trials: list[dict] = []
+    last_current: list[TrialResult] = []
     t_start = time.perf_counter()
     log = None
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)
         log = open(out / "trials.jsonl", "w", encoding="utf-8")  # noqa: SIM115
 
-    def run(step: int, values: np.ndarray, role: str) -> TrialResult:
-        index = len(trials)
-        res = runner.run(dict(zip(names, values.tolist(), strict=True)),
+    def evaluate(index: int, step: int, point: Point) -> tuple[np.ndarray, bool]:
+        res = runner.run(dict(zip(names, point.x.tolist(), strict=True)),
                          seed=trial_seed(scenario.seed, index))
+        role = point.role if point.coefficient is None else f"probe {names[point.coefficient]}"
         entry = {"index": index, "step": step, "role": role, **res.summary()}
         trials.append(entry)
+        if point.role == "current":
+            last_current[:] = [res]
         if log is not None:
             log.write(json.dumps(entry) + "\n")
             log.flush()
         if on_trial is not None:
             on_trial(step, index, res)
-        return res
+        return np.array(list(res.performance.values()), float), succeeded(scenario, res)
 
-    success, message, steps, best = False, "", 0, None
-    notes: list[str] = []
     try:
-        for step in range(1, spec.max_steps + 1):
-            steps = step
-            base = run(step, r, "current")
-            best = base
-            if succeeded(scenario, base):
-                success = True
-                message = f"caught and held at step {step}"
-                break
-            if step == spec.max_steps:
-                message = f"no held catch within {spec.max_steps} steps"
-                break
-            R = probe_points(r, spec.alpha)
-            P = np.empty((target.size, R.shape[1]))
-            P[:, 0] = list(base.performance.values())
-            for j in range(1, R.shape[1]):
-                P[:, j] = list(run(step, R[:, j], f"probe {names[j - 1]}").performance.values())
-            if not np.all(np.isfinite(P)):
-                message = f"step {step}: a trial failed, no finite performance to learn from"
-                break
-            try:
-                dr = newton_step(R, P, target).dr
-            except SingularStep as err:
-                dr = damped_step(R, P, target)
-                notes.append(f"step {step}: {err}; took a damped least-squares step instead")
-            r = np.clip(r + clamp_step(dr, spec.max_change), *spec.bounds)
+        outcome = drive(agent, evaluate, budget)
     finally:
         if log is not None:
             log.close()
     result = LearnResult(
-        success=success, steps=steps, n_trials=len(trials),
-        coefficients=dict(zip(names, r.tolist(), strict=True)), trials=trials,
-        message=message, notes=notes, wall_time=time.perf_counter() - t_start, best=best)
+        success=outcome.success, steps=outcome.steps, n_trials=len(trials),
+        coefficients=dict(zip(names, outcome.estimate.tolist(), strict=True)), trials=trials,
+        message=outcome.message, notes=list(agent.notes),
+        wall_time=time.perf_counter() - t_start, learner=name,
+        first_success=outcome.first_success, trial_wall=outcome.wall,
+        best=last_current[0] if last_current else None)
     if out is not None:
-        write_results(out, scenario, result)
+        write_results(out, scenario, result, meta)
     return result
 
 
-def write_results(out: Path, scenario: Scenario, result: LearnResult) -> None:
-    """result.json and learned.yaml, each written atomically."""
+def default_budget(scenario: Scenario) -> int:
+    """Trials the paper's rule runs in learning.max_steps steps: n a step, the last step's
+    current point alone."""
+    return (scenario.learning.max_steps - 1) * len(scenario.learning.coefficients) + 1
+
+
+def problem_of(scenario: Scenario, start: np.ndarray) -> Problem:
+    """The learner's view of a scenario: p*, tolerances, alpha, bounds, max change, seed."""
+    spec = scenario.learning
+    return Problem(
+        start=start,
+        target=np.array([s.target for s in scenario.indices.values()], float),
+        tolerance=np.array([s.tolerance for s in scenario.indices.values()], float),
+        alpha=spec.alpha, bounds=(float(spec.bounds[0]), float(spec.bounds[1])),
+        max_change=spec.max_change, seed=scenario.seed)
+
+
+def write_results(out: Path, scenario: Scenario, result: LearnResult,
+                  meta: dict | None = None) -> None:
+    """result.json (with `meta` under "meta" when given) and learned.yaml, each written
+    atomically."""
     best = result.trials[-1] if result.trials else {}
     doc = {
         "scenario": scenario.name,
+        "learner": result.learner,
         "success": result.success,
         "message": result.message,
         "notes": result.notes,
         "steps": result.steps,
         "n_trials": result.n_trials,
+        "first_success": result.first_success,
         "coefficients": result.coefficients,
         "caught": bool(best.get("caught", False)),
         "held": bool(best.get("held", False)),
         "bar_to_bar": best.get("bar_to_bar"),
         "seed": scenario.seed,
+        **({"meta": meta} if meta is not None else {}),
         "wall_time": result.wall_time,
         "trials": result.trials,
     }

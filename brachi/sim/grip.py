@@ -21,6 +21,7 @@ from brachi.sim.robot import GRIP_HALF_WIDTH, SIDES
 
 NO_BAR = -1
 SLIP_TIME_CONSTANT = 0.02  # s
+CATCH_LOAD_FRACTION = 1 / 3
 
 
 @dataclass
@@ -92,6 +93,12 @@ class Grips:
         if np.arccos(min(1.0, abs(grip_axis[0]))) > self.spec.max_misalignment:
             return NO_BAR
         return bar
+
+    def catch_threshold(self, model: mujoco.MjModel) -> float:
+        """N: a wrist load above this means the hand carries the body (a third of its weight);
+        a free hand's own weight and reaching loads stay far below it."""
+        root = model.body_rootid[self.hand_body["l"]]
+        return CATCH_LOAD_FRACTION * float(model.body_subtreemass[root]) * 9.81
 
     def load(self, data: mujoco.MjData, side: str) -> float:
         """|force| (N) read by `side`'s wrist force sensor."""

@@ -104,14 +104,20 @@ def hang(model: mujoco.MjModel, data: mujoco.MjData, grips: Grips, scenario: Sce
 
 
 def update_grips(model: mujoco.MjModel, data: mujoco.MjData, grips: Grips,
-                 state: GripState) -> str | None:
-    """Close open grippers that can close, open those that slip. Returns 'l'/'r' on a catch."""
+                 state: GripState, armed: dict[str, int] | None = None) -> str | None:
+    """Close open grippers that can close, open those that slip. Returns 'l'/'r' on a catch.
+
+    armed: side -> the one bar its controller lets it close on (a side not in it stays
+    open); None lets either open gripper close on any bar but the one it let go of.
+    """
     caught = None
     blend = min(1.0, model.opt.timestep / SLIP_TIME_CONSTANT)
     for side in SIDES:
         if state.holding[side] == NO_BAR:
+            if armed is not None and side not in armed:
+                continue
             bar = grips.reachable_bar(model, data, state, side)
-            if bar != NO_BAR:
+            if bar != NO_BAR and (armed is None or armed[side] == bar):
                 grips.close(model, data, state, side, bar)
                 caught = side
         else:

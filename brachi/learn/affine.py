@@ -1,0 +1,97 @@
+"""Affine-model learners: p = W r + c fitted by least squares over every trial so far.
+
+The first batch is a simplex of n + 1 trials: r and r + alpha on each coefficient in turn
+(all n, unlike the paper's n - 1: an affine model has n + 1 unknowns per index). Then each
+step is one trial. The step starts from the best trial so far (least sum of squared scaled
+errors), takes the error measured there, e = p* - p_best, and uses the fitted slope W:
+
+- `affine`: dr solves W dr = e (the paper's safety rails; damped least squares when W is
+  ill-conditioned);
+- `damped` (Levenberg-Marquardt): dr minimises |S (W dr - e)|^2 + lambda |dr|^2 with
+  S = diag(1 / tolerance). lambda starts at `mu` times the largest squared singular value of
+  S W, grows x4 when a step makes the error worse and shrinks /3 when it makes it better.
+
+Noise averages out as trials accumulate: the fit uses all of them.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from brachi.learn.base import Point, Problem, step_within
+from brachi.learn.secant import MAX_CONDITION
+
+
+class AffineLearner:
+    """Least-squares affine model over all trials; `damped=True` for the LM variant."""
+
+    def __init__(self, problem: Problem, damped: bool = False, mu: float = 1e-2,
+                 grow: float = 4.0, cut: float = 3.0) -> None:
+        self.problem = problem
+        self.damped = damped
+        self.name = "damped" if damped else "affine"
+        self.mu, self.grow, self.cut = mu, grow, cut
+        self.lam: float | None = None
+        self.xs: list[np.ndarray] = []
+        self.ps: list[np.ndarray] = []
+        self.best = -1
+        self.steps = 0
+        self.notes: list[str] = []
+        self.stopped: str | None = None
+
+    @property
+    def estimate(self) -> np.ndarray:
+        return (self.xs[self.best] if self.best >= 0 else self.problem.start).copy()
+
+    def propose(self) -> list[Point]:
+        self.steps += 1
+        if not self.xs:
+            r = self.problem.start.astype(float)
+            a = self.problem.alpha
+            return [Point(r.copy(), "current"), *(
+                Point(r + a * np.eye(r.size)[j], "probe", j) for j in range(r.size))]
+        W, _ = self.model()
+        x = self.xs[self.best]
+        e = self.problem.target - self.ps[self.best]
+        dr = self._damped_step(W, e) if self.damped else self._newton_step(W, e)
+        return [Point(step_within(x, dr, self.problem), "current")]
+
+    def tell(self, points: Sequence[np.ndarray], performances: Sequence[np.ndarray]) -> None:
+        before = self.problem.cost(self.ps[self.best]) if self.best >= 0 else float("inf")
+        for x, p in zip(points, performances, strict=True):
+            if np.all(np.isfinite(p)):  # a failed trial teaches the fit nothing
+                self.xs.append(np.asarray(x, float).copy())
+                self.ps.append(np.asarray(p, float).copy())
+        if not self.xs:
+            self.stopped = f"step {self.steps}: no trial with a finite performance"
+            return
+        costs = [self.problem.cost(p) for p in self.ps]
+        self.best = int(np.argmin(costs))
+        if self.damped and self.lam is not None and len(points) == 1:
+            better = costs[self.best] < before
+            self.lam = self.lam / self.cut if better else self.lam * self.grow
+
+    def model(self) -> tuple[np.ndarray, np.ndarray]:
+        """W (indices x coefficients) and c of the least-squares fit p = W r + c."""
+        X = np.column_stack([np.array(self.xs), np.ones(len(self.xs))])
+        theta, *_ = np.linalg.lstsq(X, np.array(self.ps), rcond=None)
+        return theta[:-1].T, theta[-1]
+
+    def _newton_step(self, W: np.ndarray, e: np.ndarray) -> np.ndarray:
+        cond = np.linalg.cond(W)
+        if np.isfinite(cond) and cond <= MAX_CONDITION:
+            return np.linalg.solve(W, e)
+        self.notes.append(f"step {self.steps}: W is ill-conditioned (cond {cond:.3g}); "
+                          "took a damped least-squares step")
+        lam = 1e-3 * float(np.linalg.norm(W, 2)) ** 2
+        return np.linalg.solve(W.T @ W + lam * np.eye(W.shape[1]), W.T @ e)
+
+    def _damped_step(self, W: np.ndarray, e: np.ndarray) -> np.ndarray:
+        J = W / self.problem.tolerance[:, None]
+        z = e / self.problem.tolerance
+        JtJ = J.T @ J
+        if self.lam is None:
+            self.lam = self.mu * float(np.linalg.norm(J, 2)) ** 2
+        return np.linalg.solve(JtJ + self.lam * np.eye(J.shape[1]), J.T @ z)

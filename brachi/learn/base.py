@@ -1,0 +1,99 @@
+"""What every learner shares: the problem it is given, the points it asks for, its interface.
+
+A learner sees only a function from coefficients to a performance vector, through an
+ask/tell loop: `propose()` returns the points to evaluate next, `tell()` hands back their
+performance vectors. It never sees the simulator, the catch or the success rule: the loop
+(`brachi.learn.loop.drive`) decides when to stop. numpy only.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Literal, Protocol, runtime_checkable
+
+import numpy as np
+
+Role = Literal["current", "probe"]
+
+
+@dataclass(frozen=True)
+class Problem:
+    """What a learner is told.
+
+    start: initial coefficients (dimensionless); target: p*, one value per index (m or rad);
+    tolerance: per index, the error scale (m or rad) that makes the indices comparable;
+    alpha: probe perturbation; bounds: every coefficient stays in [low, high]; max_change:
+    largest change of a coefficient in one step; seed: for learners that draw random numbers.
+    """
+
+    start: np.ndarray
+    target: np.ndarray
+    tolerance: np.ndarray
+    alpha: float = 0.05
+    bounds: tuple[float, float] = (0.25, 2.5)
+    max_change: float = 0.5
+    seed: int = 0
+
+    @property
+    def n(self) -> int:
+        """Number of coefficients."""
+        return int(self.start.size)
+
+    def scaled_error(self, p: np.ndarray) -> np.ndarray:
+        """(p - p*) / tolerance: the residual in units of each index's tolerance."""
+        return (np.asarray(p, float) - self.target) / self.tolerance
+
+    def cost(self, p: np.ndarray) -> float:
+        """Sum of squared scaled errors; inf when p is not finite."""
+        z = self.scaled_error(p)
+        return float(z @ z) if np.all(np.isfinite(z)) else float("inf")
+
+    def clip(self, r: np.ndarray) -> np.ndarray:
+        """r inside the bounds."""
+        return np.clip(r, *self.bounds)
+
+
+@dataclass(frozen=True)
+class Point:
+    """A point a learner asks to evaluate.
+
+    role "current": the learner's estimate of the answer (a held catch here ends `brachi
+    learn`); "probe": a measurement near it. `coefficient`: the index of the coefficient a
+    probe perturbs, when it perturbs one.
+    """
+
+    x: np.ndarray
+    role: Role = "current"
+    coefficient: int | None = None
+
+
+@runtime_checkable
+class Learner(Protocol):
+    """The interface of every learner (ask/tell).
+
+    `propose()` returns the next points to evaluate, an empty list when the learner has
+    nothing more to try (`stopped` then says why). `tell(points, performances)` gives back
+    the performance vector of every proposed point, in order (non-finite when a trial
+    failed). `estimate` is the learner's current answer. `notes` records safety rails used.
+    """
+
+    name: str
+    notes: list[str]
+    stopped: str | None
+
+    def propose(self) -> list[Point]: ...
+
+    def tell(self, points: Sequence[np.ndarray], performances: Sequence[np.ndarray]) -> None: ...
+
+    @property
+    def estimate(self) -> np.ndarray: ...
+
+
+def step_within(r: np.ndarray, dr: np.ndarray, problem: Problem) -> np.ndarray:
+    """r + dr with the two safety rails: dr scaled down so no coefficient moves more than
+    max_change (direction kept), then the result clipped to the bounds."""
+    peak = float(np.max(np.abs(dr))) if dr.size else 0.0
+    if peak > problem.max_change:
+        dr = dr * (problem.max_change / peak)
+    return problem.clip(r + dr)

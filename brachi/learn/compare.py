@@ -1,0 +1,143 @@
+"""Learners against each other on one scenario: seeds x noise settings, in parallel.
+
+Each run is `brachi.learn.run.learn` with one learner, scenario.seed = k (the seed of the
+tracker noise of every trial) and the tracker noise on (NOISE m unless the scenario sets its
+own) or off. A run goes on to the learner's own success (a held catch at a point it puts
+forward, as `brachi learn` does) or the trial budget, and records the first trial of any role
+that caught and held: "trials to success" counts to that trial.
+
+Runs go to a process pool; each worker builds one TrialRunner per scenario variant and
+reuses it. Trials are deterministic, so the records equal a serial run's except wall times.
+"""
+
+from __future__ import annotations
+
+import math
+import statistics
+from collections.abc import Iterable, Sequence
+from concurrent.futures import ProcessPoolExecutor
+from multiprocessing import get_context
+
+import numpy as np
+
+from brachi.config.models import BehaviourTree, Scenario
+
+NOISE = 0.002  # m, tracker noise of the "on" setting when the scenario sets none
+NOISE_SETTINGS = {"on": (True,), "off": (False,), "both": (True, False)}
+
+_runners: dict[str, object] = {}
+
+
+def variant(scenario: Scenario, seed: int, noise: bool) -> Scenario:
+    """The scenario of one run: its seed, and the tracker noise on or off."""
+    level = (scenario.tracker.noise or NOISE) if noise else 0.0
+    tracker = scenario.tracker.model_copy(update={"noise": level})
+    return scenario.model_copy(update={"seed": seed, "tracker": tracker})
+
+
+def run_one(scenario: Scenario, tree: BehaviourTree, learner: str, seed: int, noise: bool,
+            budget: int) -> dict:
+    """One learn run, as a JSON-ready record (see `compare`)."""
+    from brachi.learn.run import learn
+    from brachi.trial import TrialRunner
+
+    spec = variant(scenario, seed, noise)
+    key = spec.model_copy(update={"seed": 0}).model_dump_json() + tree.model_dump_json()
+    runner = _runners.get(key)
+    if runner is None:
+        runner = _runners[key] = TrialRunner(spec, tree)
+    result = learn(spec, tree, None, runner=runner, learner=learner, max_trials=budget)
+    first = result.first_success
+    tol = np.array([s.tolerance for s in spec.indices.values()])
+    norms = [float(np.sum(np.abs(list(t["error"].values())) / tol)) for t in result.trials]
+    return {
+        "learner": learner,
+        "noise": "on" if noise else "off",
+        "tracker_noise": spec.tracker.noise,
+        "seed": seed,
+        "success": first is not None,
+        "trials": None if first is None else first + 1,
+        "wall_s": None if first is None else result.trial_wall[first],
+        "estimate_success": result.success,
+        "estimate_trials": result.n_trials if result.success else None,
+        "n_trials": result.n_trials,
+        "total_wall_s": result.wall_time,
+        "error_norm": [x if math.isfinite(x) else None for x in norms],
+        "held": [bool(t["caught"] and t["held"]) for t in result.trials],
+        "roles": [t["role"] for t in result.trials],
+        "coefficients": result.coefficients,
+        "message": result.message,
+        "notes": result.notes,
+    }
+
+
+def _run_job(job: tuple) -> dict:
+    return run_one(*job)
+
+
+def compare(scenario: Scenario, tree: BehaviourTree, learners: Sequence[str], seeds: int,
+            noise: str = "on", budget: int = 60, workers: int = 2) -> dict:
+    """Run every learner for seeds 0..seeds-1 under each noise setting; the compare.json doc.
+
+    `learners` in the doc: one entry per learner and noise setting, keyed by the learner's
+    name when one noise setting ran, by "NAME/noise-on" and "NAME/noise-off" when both did.
+    """
+    settings = NOISE_SETTINGS[noise]
+    jobs = [(scenario, tree, name, seed, on, budget)
+            for name in learners for on in settings for seed in range(seeds)]
+    if workers > 1 and len(jobs) > 1:
+        with ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn")) as pool:
+            runs = list(pool.map(_run_job, jobs))
+    else:
+        runs = [_run_job(job) for job in jobs]
+    table: dict[str, dict] = {}
+    for name in learners:
+        for on in settings:
+            label = "on" if on else "off"
+            key = name if len(settings) == 1 else f"{name}/noise-{label}"
+            mine = [r for r in runs if r["learner"] == name and r["noise"] == label]
+            table[key] = {"learner": name, "noise": label, **summarise(mine)}
+    return {
+        "scenario": scenario.name,
+        "budget": budget,
+        "seeds": list(range(seeds)),
+        "noise": [("on" if on else "off") for on in settings],
+        "tracker_noise_on": scenario.tracker.noise or NOISE,
+        "learners": table,
+        "runs": runs,
+    }
+
+
+def summarise(runs: Iterable[dict]) -> dict:
+    """success_rate, median_trials, worst_trials, median_wall_s over runs (to the first held
+    catch of any trial), and the same counted at the learner's own estimate.
+
+    A run without success counts as infinitely many trials: a median or worst that is
+    infinite is None (more than the budget).
+    """
+    runs = list(runs)
+    return {
+        "runs": len(runs),
+        "success_rate": _rate(r["success"] for r in runs),
+        "median_trials": _stat(statistics.median, (r["trials"] for r in runs)),
+        "worst_trials": _stat(max, (r["trials"] for r in runs)),
+        "median_wall_s": _stat(statistics.median, (r["wall_s"] for r in runs)),
+        "estimate": {
+            "success_rate": _rate(r["estimate_success"] for r in runs),
+            "median_trials": _stat(statistics.median, (r["estimate_trials"] for r in runs)),
+            "worst_trials": _stat(max, (r["estimate_trials"] for r in runs)),
+        },
+    }
+
+
+def _rate(flags: Iterable[bool]) -> float:
+    flags = list(flags)
+    return sum(flags) / len(flags) if flags else 0.0
+
+
+def _stat(fn, values: Iterable[float | None]) -> float | None:
+    vals = [math.inf if v is None else float(v) for v in values]
+    if not vals:
+        return None
+    out = fn(vals)
+    return None if math.isinf(out) else out

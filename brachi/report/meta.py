@@ -1,0 +1,92 @@
+"""Run metadata: versions, git revision, seed and a hash of the resolved configuration.
+
+The resolved configuration is the scenario and its behaviour tree after every override
+(``--set``, ``--seed``, ``--max-steps``), dumped as JSON. Its sha256 is taken over canonical
+JSON (sorted keys, no whitespace), so the same settings give the same hash whatever the YAML
+looked like.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import platform
+import subprocess
+from datetime import UTC, datetime
+from importlib.metadata import PackageNotFoundError, version
+from pathlib import Path
+from typing import Any
+
+import brachi
+from brachi.config.models import BehaviourTree, Scenario
+from brachi.report.run_folder import CONFIG_FILE
+
+
+def config_doc(scenario: Scenario, tree: BehaviourTree) -> dict[str, Any]:
+    """The resolved configuration as JSON-ready data; validates back into the models."""
+    return {"scenario": scenario.model_dump(mode="json", by_alias=True),
+            "behaviour": tree.model_dump(mode="json", by_alias=True)}
+
+
+def canonical_json(doc: Any) -> str:
+    """Sorted keys, no whitespace, no NaN: one text for one value."""
+    return json.dumps(doc, sort_keys=True, separators=(",", ":"), ensure_ascii=False,
+                      allow_nan=False)
+
+
+def config_sha256(doc: dict[str, Any]) -> str:
+    """Hex sha256 of the canonical JSON of a `config_doc`."""
+    return hashlib.sha256(canonical_json(doc).encode("utf-8")).hexdigest()
+
+
+def git_revision(where: Path | None = None) -> tuple[str | None, bool | None]:
+    """(HEAD commit, whether the tree has uncommitted changes) of the checkout holding `where`
+    (default: the brachi package); (None, None) when it is not a git checkout."""
+    cwd = where or Path(brachi.__file__).resolve().parent
+
+    def git(*args: str) -> subprocess.CompletedProcess[str]:
+        return subprocess.run(["git", *args], cwd=cwd, capture_output=True, text=True,
+                              timeout=10, check=False)
+
+    try:
+        head = git("rev-parse", "HEAD")
+        if head.returncode != 0:
+            return None, None
+        dirty = git("status", "--porcelain", "--untracked-files=no")
+    except (OSError, subprocess.SubprocessError):
+        return None, None
+    return head.stdout.strip() or None, bool(dirty.stdout.strip()) if dirty.returncode == 0 \
+        else None
+
+
+def _version(dist: str) -> str | None:
+    try:
+        return version(dist)
+    except PackageNotFoundError:
+        return None
+
+
+def run_meta(scenario: Scenario, tree: BehaviourTree) -> dict[str, Any]:
+    """The ``meta`` of result.json: what made this run, enough to repeat it."""
+    revision, dirty = git_revision()
+    return {
+        "brachi": brachi.__version__,
+        "git_revision": revision,
+        "git_dirty": dirty,
+        "mujoco": _version("mujoco"),
+        "dm_control": _version("dm_control"),
+        "numpy": _version("numpy"),
+        "python": platform.python_version(),
+        "seed": scenario.seed,
+        "config_sha256": config_sha256(config_doc(scenario, tree)),
+        "config_file": CONFIG_FILE,
+        "created": datetime.now(UTC).isoformat(timespec="seconds"),
+    }
+
+
+def write_config(run_dir: Path, scenario: Scenario, tree: BehaviourTree) -> Path:
+    """Write the resolved configuration to RUN_DIR/resolved_config.json (the report reads it)."""
+    run_dir.mkdir(parents=True, exist_ok=True)
+    path = run_dir / CONFIG_FILE
+    path.write_text(json.dumps(config_doc(scenario, tree), indent=2) + "\n", encoding="utf-8")
+    return path

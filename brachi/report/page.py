@@ -1,0 +1,229 @@
+"""report.html (self-contained: figures embedded as base64 PNG) and report.md (figures as
+files under figures/) of a run folder, built from its saved results alone."""
+
+from __future__ import annotations
+
+import base64
+import html
+import math
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from brachi.report.figures import FIGURES, png_bytes
+from brachi.report.run_folder import Run, load_run
+
+FIGURE_DIR = "figures"
+HTML_FILE, MD_FILE = "report.html", "report.md"
+
+
+@dataclass
+class BuiltFigure:
+    name: str
+    title: str
+    caption: str
+    file: str  # relative to the run folder
+    png: bytes = field(repr=False)
+
+
+@dataclass
+class Report:
+    """What `build_report` wrote: the two pages, the figures, and the figures it skipped
+    (name -> why, with what to install or run to get them)."""
+
+    html: Path
+    markdown: Path
+    figures: list[BuiltFigure]
+    skipped: dict[str, str]
+
+
+def _write(path: Path, data: bytes) -> None:
+    tmp = path.with_name(f".{path.name}.tmp")
+    tmp.write_bytes(data)
+    os.replace(tmp, path)
+
+
+def build_report(folder: Path) -> Report:
+    """Draw every figure the run folder has the data for, and write report.html and
+    report.md beside result.json. Raises ReportError when `folder` is not a run folder."""
+    run = load_run(folder)
+    fig_dir = folder / FIGURE_DIR
+    fig_dir.mkdir(exist_ok=True)
+    built: list[BuiltFigure] = []
+    skipped: dict[str, str] = {}
+    for spec in FIGURES:
+        file = fig_dir / f"{spec.name}.png"
+        reason = run.missing.get(spec.needs)
+        if reason is not None:
+            skipped[spec.name] = reason
+            file.unlink(missing_ok=True)  # a stale figure would contradict the page
+            continue
+        png = png_bytes(spec.draw(run))
+        _write(file, png)
+        caption = " ".join((spec.draw.__doc__ or spec.title).split())
+        built.append(BuiltFigure(spec.name, spec.title, caption,
+                                 f"{FIGURE_DIR}/{spec.name}.png", png))
+    page = _Page(run, built, skipped)
+    _write(folder / HTML_FILE, page.html().encode("utf-8"))
+    _write(folder / MD_FILE, page.markdown().encode("utf-8"))
+    return Report(folder / HTML_FILE, folder / MD_FILE, built, skipped)
+
+
+def _num(value: Any, fmt: str = "+.3f") -> str:
+    if value is None or (isinstance(value, float) and not math.isfinite(value)):
+        return "-"
+    return format(value, fmt)
+
+
+class _Page:
+    """The report's content once, written out as HTML or Markdown."""
+
+    def __init__(self, run: Run, figures: list[BuiltFigure], skipped: dict[str, str]) -> None:
+        self.run, self.figures, self.skipped = run, figures, skipped
+        self.titles = {spec.name: spec.title for spec in FIGURES}
+
+    # -- content ---------------------------------------------------------------------------
+    def title(self) -> str:
+        return f"brachi report: {self.run.result.get('scenario', self.run.scenario['name'])}"
+
+    def summary(self) -> list[tuple[str, str]]:
+        r = self.run.result
+        b2b = r.get("bar_to_bar")
+        rows = [
+            ("outcome", ("success: " if r["success"] else "no success: ") + r.get("message", "")),
+            ("learning steps", str(r["steps"])),
+            ("trials", str(r["n_trials"])),
+            ("bar to bar", "-" if b2b is None else f"{b2b:.3f} s"),
+            ("wall time of learning", f"{r.get('wall_time', float('nan')):.1f} s"),
+            ("learned coefficients", ", ".join(f"{k} = {v:.4f}"
+                                               for k, v in r["coefficients"].items())),
+        ]
+        rows += [("note", note) for note in r.get("notes", [])]
+        return rows
+
+    def meta(self) -> list[tuple[str, str]]:
+        meta = self.run.result.get("meta")
+        if not meta:
+            return [("metadata", "result.json has no meta (not written by `brachi learn`)")]
+        labels = {"brachi": "brachi version", "git_revision": "git revision",
+                  "git_dirty": "uncommitted changes", "mujoco": "MuJoCo", "dm_control":
+                  "dm_control", "numpy": "numpy", "python": "Python", "seed": "seed",
+                  "config_sha256": "config sha256", "created": "created (UTC)"}
+        rows = [(labels.get(k, k), "unknown" if v is None else str(v)) for k, v in meta.items()
+                if k != "config_file"]
+        if "config_file" in meta:
+            rows.append(("resolved config", f"{meta['config_file']} in the run folder"))
+        return rows
+
+    def reproduction(self) -> list[str]:
+        lines = []
+        for trial in self.run.trials.values():
+            what = (f"The {trial.label} trial (trial {trial.index}, step {trial.step}) was run "
+                    "again from its recorded coefficients and seed for these figures: ")
+            if trial.exact:
+                lines.append(what + "its performance, catch and hold equal the recorded "
+                             "trial's exactly.")
+            else:
+                diffs = "; ".join(f"{k}: recorded {a}, re-run {b}"
+                                  for k, (a, b) in trial.differences.items())
+                lines.append(what + f"WARNING, it differs from the recorded trial: {diffs}.")
+        return lines
+
+    def steps_table(self) -> tuple[list[str], list[list[str]]]:
+        names = list(self.run.scenario["indices"])
+        head = ["step", "trial", "caught", "held", *(f"{n}: p (e)" for n in names)]
+        rows = []
+        for t in self.run.current:
+            cells = [f"{_num(t['performance'][n])} ({_num(t['error'][n])})"
+                     + ("" if t["within_tolerance"][n] else " ✗") for n in names]
+            rows.append([str(t["step"]), str(t["index"]), "yes" if t["caught"] else "no",
+                         "yes" if t["held"] else "no", *cells])
+        return head, rows
+
+    def indices_table(self) -> tuple[list[str], list[list[str]]]:
+        head = ["index", "kind", "of", "target p*", "tolerance"]
+        rows = [[n, s["kind"], str(s["of"]), _num(s["target"]), _num(s["tolerance"], ".3f")]
+                for n, s in self.run.scenario["indices"].items()]
+        return head, rows
+
+    # -- html ------------------------------------------------------------------------------
+    def html(self) -> str:
+        e = html.escape
+        parts = [
+            "<!DOCTYPE html>", '<html lang="en"><head><meta charset="utf-8">',
+            f"<title>{e(self.title())}</title>", f"<style>{_CSS}</style></head><body>",
+            f"<h1>{e(self.title())}</h1>",
+            _html_pairs(self.summary()),
+            "<h2>Run</h2>", _html_pairs(self.meta()),
+        ]
+        for line in self.reproduction():
+            parts.append(f"<p>{e(line)}</p>")
+        parts += ["<h2>Learning steps</h2>",
+                  "<p>p: performance index (m or rad) of the step's first trial; e = p* - p; "
+                  "✗: outside its tolerance.</p>",
+                  _html_table(*self.steps_table()), _html_table(*self.indices_table())]
+        if self.skipped:
+            parts.append('<h2>Skipped figures</h2><ul class="skipped">')
+            parts += [f"<li><b>{e(self.titles[n])}</b> ({e(n)}.png): {e(why)}</li>"
+                      for n, why in self.skipped.items()]
+            parts.append("</ul>")
+        parts.append("<h2>Figures</h2>")
+        for fig in self.figures:
+            data = base64.b64encode(fig.png).decode("ascii")
+            parts.append(f'<figure id="{e(fig.name)}"><img alt="{e(fig.title)}" '
+                         f'src="data:image/png;base64,{data}"><figcaption><b>{e(fig.title)}'
+                         f"</b>. {e(fig.caption)}</figcaption></figure>")
+        parts.append("</body></html>")
+        return "\n".join(parts) + "\n"
+
+    # -- markdown --------------------------------------------------------------------------
+    def markdown(self) -> str:
+        lines = [f"# {self.title()}", "", *_md_table(["", ""], self.summary()), "",
+                 "## Run", "", *_md_table(["", ""], self.meta()), ""]
+        for line in self.reproduction():
+            lines += [line, ""]
+        lines += ["## Learning steps", "",
+                  "p: performance index (m or rad) of the step's first trial; e = p* - p; "
+                  "✗: outside its tolerance.", "", *_md_table(*self.steps_table()), "",
+                  *_md_table(*self.indices_table()), ""]
+        if self.skipped:
+            lines += ["## Skipped figures", ""]
+            lines += [f"- **{self.titles[n]}** ({n}.png): {why}" for n, why in
+                      self.skipped.items()]
+            lines.append("")
+        lines += ["## Figures", ""]
+        for fig in self.figures:
+            lines += [f"### {fig.title}", "", f"![{fig.title}]({fig.file})", "", fig.caption, ""]
+        return "\n".join(lines)
+
+
+_CSS = ("body{font-family:system-ui,sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;"
+        "color:#222}table{border-collapse:collapse;margin:1em 0;font-size:0.9em}"
+        "td,th{border:1px solid #ccc;padding:3px 8px;text-align:left}th{background:#f3f3f3}"
+        "figure{margin:2em 0}img{max-width:100%}figcaption{font-size:0.9em;color:#444}"
+        ".skipped li{color:#a33}")
+
+
+def _html_pairs(rows: list[tuple[str, str]]) -> str:
+    e = html.escape
+    return "<table>" + "".join(f"<tr><th>{e(k)}</th><td>{e(v)}</td></tr>" for k, v in rows) \
+        + "</table>"
+
+
+def _html_table(head: list[str], rows: list[list[str]]) -> str:
+    e = html.escape
+    return ("<table><tr>" + "".join(f"<th>{e(h)}</th>" for h in head) + "</tr>"
+            + "".join("<tr>" + "".join(f"<td>{e(c)}</td>" for c in row) + "</tr>"
+                      for row in rows) + "</table>")
+
+
+def _md_cell(text: str) -> str:
+    return text.replace("|", "\\|").replace("\n", " ")
+
+
+def _md_table(head: list[str], rows: list) -> list[str]:
+    out = ["| " + " | ".join(_md_cell(h) for h in head) + " |",
+           "|" + "---|" * len(head)]
+    out += ["| " + " | ".join(_md_cell(str(c)) for c in row) + " |" for row in rows]
+    return out

@@ -1,0 +1,81 @@
+# Continuous over-hand locomotion along a 9-bar ladder: learn the first move as
+# scenarios/overhand.yaml does, then `brachi replay RUN_DIR` carries on bar after bar. Lengths in m, angles in rad, times in s.
+name: continuous
+description: Gorilla Robot II learns the first over-hand move, then moves bar to bar.
+behaviour: ../behaviours/overhand.yaml
+seed: 0
+
+robot:
+  mass_scale: 1.0           # multiplies every body mass
+  free_hand: left
+
+ladder:
+  spacing: 0.40             # m between bar axes
+  height: 2.0               # m, bar axes above the floor
+  count: 9                  # 8 moves for `brachi replay`
+  radius: 0.015             # m
+  start: 0
+  target: 1
+
+tracker:
+  rate: 60.0                # Hz
+  noise: 0.0                # m, std of marker noise
+
+# p(s) = (d_hand, x_hand, g_cog, theta_body, theta_shld, x_neck)
+indices:
+  d_hand:       # minimum distance in the yz plane between the free hand and the target bar
+    kind: min_distance
+    of: hand_l
+    to: target_bar
+    axes: yz
+    target: 0.0
+    tolerance: 0.05
+  x_hand:       # the free hand's x deviation from the target point at the grasping moment
+    kind: deviation
+    of: hand_l
+    to: target_point
+    axes: x
+    target: 0.14
+    tolerance: 0.05
+  g_cog:        # minimum distance between the centre of gravity and the target bar
+    kind: min_distance
+    of: cog
+    to: target_bar
+    axes: yz
+    target: 0.62
+    tolerance: 0.05
+  theta_body:   # tilt of the body (pelvis -> neck) from vertical at the grasping moment
+    kind: angle
+    of: [pelvis, neck]
+    reference: [0, 0, 1]
+    axes: yz
+    target: 0.15
+    tolerance: 0.15
+  theta_shld:   # rotation of the shoulder line from the bars' direction at the grasping moment
+    kind: angle
+    of: [shoulder_l, shoulder_r]
+    reference: [1, 0, 0]
+    axes: xy
+    target: -0.23
+    tolerance: 0.15
+  x_neck:       # deviation of the neck along x from the target point at the grasping moment
+    kind: deviation
+    of: neck
+    to: target_point
+    axes: x
+    target: 0.22
+    tolerance: 0.05
+
+learning:
+  learner: newton
+  coefficients: [r3, r4, r5, r6, t3, t4]
+  alpha: 0.05
+  max_steps: 5
+
+# after each catch the rear hand lets go; the tree from secondary_from (s) to locomotion is
+# the secondary swing (the latter part of the preliminary swing: its last 1.18 s, about
+# three quarters of a swing period); then locomotion again with the arms' roles swapped
+continuous:
+  secondary_from: 3.7
+  blend: 0.3
+  learn_periodic: false     # the first move's coefficients carry the periodic move
