@@ -24,6 +24,7 @@ from rich.table import Table
 from rich.tree import Tree
 
 import brachi
+from brachi.cli_compare import compare
 from brachi.cli_report import report
 from brachi.config import (
     BehaviourTree,
@@ -123,12 +124,22 @@ def learn(
         int | None,
         typer.Option(min=1, max=100, help="Learning steps at most (overrides learning.max_steps)."),
     ] = None,
+    learner: Annotated[
+        str | None,
+        typer.Option(help="Learner: newton (the paper's rule), broyden, affine, damped, cma or "
+                     "fdls; the same as --set learning.learner=NAME.", show_default=False),
+    ] = None,
+    max_trials: Annotated[
+        int | None,
+        typer.Option(min=1, max=10000, help="Trials at most; default the trials the paper's rule "
+                     "runs in learning.max_steps steps.", show_default=False),
+    ] = None,
     set_: SetOption = None,
     no_report: Annotated[
         bool, typer.Option("--no-report", help="Do not write report.html and report.md.")
     ] = False,
 ) -> None:
-    """Learn the scenario's coefficients with the paper's Newton-Raphson rule.
+    """Learn the scenario's coefficients with its learner (default: the paper's rule, newton).
 
     Writes trials.jsonl, result.json and learned.yaml into the run folder. Exits 0 when a
     trial caught and held the target bar, 1 when learning ended without (results kept).
@@ -137,6 +148,8 @@ def learn(
     from brachi.learn.run import learn as run_learning
     from brachi.runconfig import save_run_config
 
+    if learner is not None:
+        set_ = [*(set_ or ()), f"learning.learner={learner}"]
     with _config_errors():
         spec, tree = load_scenario(scenario, set_ or ())
     if seed is not None:
@@ -147,17 +160,40 @@ def learn(
     run_dir = _run_folder(out, spec.name)
     save_run_config(run_dir, scenario, [*(set_ or ()), *_cli_overrides(seed, max_steps)])
     meta = start_run(run_dir, spec, tree)
-    with _TrialProgress(spec) as on_trial:
-        result = run_learning(spec, tree, run_dir, on_trial=on_trial, meta=meta)
+    with _TrialProgress(spec, max_trials) as on_trial:
+        result = run_learning(spec, tree, run_dir, on_trial=on_trial, meta=meta,
+                              max_trials=max_trials)
     console = _stdout()
     console.print(_learn_table(spec, result))
     console.print(_learn_line(result, run_dir), soft_wrap=True)
     for line in [*result.notes, result.message]:
         if line:
             _stderr().print(line, markup=False, soft_wrap=True)
+    success = result.success
+    if success and spec.continuous.learn_periodic:
+        success = _learn_periodic(run_dir, spec, tree, result.coefficients)
     if not no_report:
         learn_report(run_dir, spec, tree)
-    raise typer.Exit(0 if result.success else 1)
+    raise typer.Exit(0 if success else 1)
+
+
+def _learn_periodic(run_dir: Path, spec: Scenario, tree: BehaviourTree,
+                    first: dict[str, float]) -> bool:
+    """The periodic move of continuous locomotion, after the first move is learned."""
+    from brachi.learn.periodic import add_periodic
+
+    err = _stderr()
+    err.print("learning the periodic move (two-move trials) ...")
+
+    def on_trial(step: int, index: int, res: TrialResult) -> None:
+        state = "caught" if res.caught else "missed"
+        err.print(f"periodic step {step} trial {index:3d} {state}", markup=False)
+
+    periodic = add_periodic(run_dir, spec, tree, first, on_trial)
+    _stdout().print(f"periodic move: {'learned' if periodic.success else 'not learned'} "
+                    f"({periodic.message}), steps {periodic.steps}, trials "
+                    f"{periodic.n_trials}", soft_wrap=True)
+    return periodic.success
 
 
 def _cli_overrides(seed: int | None, max_steps: int | None) -> list[str]:
@@ -178,11 +214,11 @@ def _run_folder(out: Path | None, name: str) -> Path:
 class _TrialProgress:
     """A progress bar over the run's trials on stderr, and one line per trial above it."""
 
-    def __init__(self, scenario: Scenario) -> None:
+    def __init__(self, scenario: Scenario, max_trials: int | None = None) -> None:
         from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
 
         n = len(scenario.learning.coefficients)
-        self.total = (scenario.learning.max_steps - 1) * n + 1  # the last step has no probes
+        self.total = max_trials or (scenario.learning.max_steps - 1) * n + 1  # last: no probes
         self.first_index = next(iter(scenario.indices))
         self.progress = Progress(
             "[progress.description]{task.description}", BarColumn(), MofNCompleteColumn(),
@@ -461,6 +497,8 @@ _register()
 
 
 app.command(epilog="Example: `brachi report runs/overhand-20250101-120000`")(report)
+app.command(epilog="Example: `brachi compare scenarios/overhand.yaml --learners newton,broyden,cma "
+            "--seeds 5`")(compare)
 
 
 def main() -> None:

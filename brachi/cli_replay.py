@@ -23,7 +23,8 @@ def replay(
     set_: Annotated[list[str] | None, typer.Option(
         "--set", "-s", metavar="KEY=VALUE", help="Override a scenario value. Repeatable.",
         show_default=False)] = None,
-    video: Annotated[bool, typer.Option(help="Render replay.gif/mp4 and strobe.png.")] = True,
+    video: Annotated[bool, typer.Option("--video/--no-video",
+                                        help="Render replay.gif/mp4 and strobe.png.")] = True,
 ) -> None:
     """Move bar to bar until the ladder ends, the robot misses or it falls.
 

@@ -105,124 +105,96 @@ class ContinuousRunner(TrialRunner):
     def replay(self, moves: int, first: dict[str, float] | None = None,
                periodic: dict[str, float] | None = None, frame_rate: float = 0.0,
                seed: int = 0) -> ReplayResult:
-        """Run up to `moves` moves; stop at a miss or a fall. frame_rate > 0 keeps qpos."""
+        """Run up to `moves` moves; stop at a miss or a fall. frame_rate > 0 keeps qpos.
+
+        first: coefficients of move 1; periodic: of the later moves (default: first's).
+        """
         ladder = self.scenario.ladder
         moves = min(moves, ladder.count - 1 - ladder.start)
         model, data, grips = self.model, self.data, self.grips
         first_c = self.coefficients(first)
         periodic_c = self.coefficients({**(first or {}), **(periodic or {})})
-        desired = self._move_desired(first_c, 0.0, self.free)
+        side, tau0 = self.free, 0.0
+        desired = self._move_desired(first_c, tau0, side)
         state = hang(model, data, grips, self.scenario,
                      dict(zip(self.joints, desired[0], strict=True)))
         threshold = grips.catch_threshold(model)
-        blend_rate = min(1.0, self.dt / SLIP_TIME_CONSTANT)
-        delay = self.scenario.grip.release_delay
-        side, bar = self.free, ladder.start
-        move = Move(0, side, bar, bar + 1, release_time=self.locomotion_start,
-                    locomotion_time=self.locomotion_start)
+        sensor_blend = min(1.0, self.dt / SLIP_TIME_CONSTANT)
+        delay_steps = int(round(self.scenario.grip.release_delay / self.dt))
+        hold_steps = int(round(self.scenario.trial.hold / self.dt))
+        blend_steps = max(1, int(round(self.blend / self.dt)))
+        move = Move(0, side, ladder.start, ladder.start + 1,
+                    release_time=self.locomotion_start, locomotion_time=self.locomotion_start)
         log = [move]
-        start_step, tau0 = 0, 0.0
-        held_ctrl = None
-        blend_from = desired[0].copy()
-        load = 0.0
-        released_free = False
-        rear_release_at = next_start_at = None
+        start, held, blend_from, load = 0, None, desired[0].copy(), 0.0
+        rear_release = stop = None
         fell, reason = False, ""
-        record_ids = list(self._all_sites.values())
         names = list(self._all_sites)
-        limit = int(math.ceil((self.tree.end + moves * (self.tree.end - self.secondary_from
-                                                          + delay + 0.5) + 1.0) / self.dt))
-        sites = np.empty((limit + 1, len(record_ids), 3))
+        ids = list(self._all_sites.values())
+        per_move = self.tree.end - self.secondary_from + self.scenario.grip.release_delay + 0.5
+        limit = int(math.ceil((self.tree.end + moves * per_move + 1.0) / self.dt))
+        sites = np.empty((limit + 1, len(ids), 3))
         com = np.empty((limit + 1, 3))
         frame_every = int(round(1.0 / (frame_rate * self.dt))) if frame_rate > 0 else 0
-        frames, frame_times = [], []
-        blend_steps = max(1, int(round(self.blend / self.dt)))
+        frames: list[np.ndarray] = []
         last = limit
         for i in range(limit + 1):
-            sites[i] = data.site_xpos[record_ids]
+            sites[i] = data.site_xpos[ids]
             com[i] = data.subtree_com[self._torso]
             if frame_every and i % frame_every == 0:
                 frames.append(data.qpos.copy())
-                frame_times.append(float(data.time))
-            if i == limit:
+            if i == limit or i == stop:
+                last = i
                 break
-            t = i * self.dt
-            k = i - start_step
-            locomotion_step = int(round((self.locomotion_start - tau0) / self.dt))
-            if move.index == 0 and not released_free and k >= locomotion_step:
+            k = i - start  # steps into this move's set-point table
+            locomotion = k >= int(round((self.locomotion_start - tau0) / self.dt))
+            if move.index == 0 and locomotion and state.holding[side] == ladder.start:
                 grips.open(data, state, side, why="release")
-                released_free = True
-            if held_ctrl is not None:
-                data.ctrl[:] = held_ctrl
+            if held is not None:
+                data.ctrl[:] = held
             else:
-                target = desired[min(k, len(desired) - 1)]
                 w = min(1.0, k / blend_steps) if move.index > 0 else 1.0
-                w = w * w * (3 - 2 * w)
-                data.ctrl[:] = (1 - w) * blend_from + w * target
+                w = w * w * (3 - 2 * w)  # smoothstep from the held set-points
+                data.ctrl[:] = (1 - w) * blend_from + w * desired[min(k, len(desired) - 1)]
             mujoco.mj_step(model, data)
-            armed = {side: move.to_bar} if k >= locomotion_step and held_ctrl is None else {}
+            t = (i + 1) * self.dt
+            armed = {side: move.to_bar} if locomotion and held is None else {}
             update_grips(model, data, grips, state, armed=armed)
-            if state.holding[side] == move.to_bar and held_ctrl is None:
-                load += blend_rate * (grips.load(data, side) - load)
+            if held is None and state.holding[side] == move.to_bar:
+                load += sensor_blend * (grips.load(data, side) - load)
                 if load > threshold:  # the catching arm's sensor says it carries the body
-                    move.catch_time, move.caught = t + self.dt, True
-                    held_ctrl = data.ctrl.copy()
-                    rear_release_at = move.catch_time + delay
-            if rear_release_at is not None and t >= rear_release_at:
-                rear = OTHER[side]
-                if state.holding[rear] != NO_BAR:
-                    grips.open(data, state, rear, why="release")
-                rear_release_at = None
-                next_start_at = t
+                    move.catch_time, move.caught = t, True
+                    held = data.ctrl.copy()
+                    rear_release = i + 1 + delay_steps
             if all(b == NO_BAR for b in state.holding.values()):
-                fell, reason = True, f"fell at t={t:.2f} s"
-                last = i + 1
+                fell, reason, last = True, f"fell at t={t:.2f} s", i + 1
                 break
             if not np.all(np.isfinite(data.qacc)):
-                fell, reason = True, f"simulation diverged at t={t:.2f} s"
-                last = i + 1
+                fell, reason, last = True, f"simulation diverged at t={t:.2f} s", i + 1
                 break
-            if held_ctrl is None and k * self.dt + tau0 > self.tree.end + 0.1:
-                reason = f"move {move.index + 1} missed bar {move.to_bar}"
-                last = i + 1
+            if held is None and tau0 + k * self.dt > self.tree.end + 0.1:
+                reason, last = f"move {move.index + 1} missed bar {move.to_bar}", i + 1
                 break
-            if next_start_at is not None:
-                next_start_at = None
-                if len(log) == moves:
-                    # hang on after the last catch to show it holds
-                    hold_until = i + int(round(self.scenario.trial.hold / self.dt))
-                    limit_hold = min(limit, hold_until)
-                    for j in range(i + 1, limit_hold + 1):
-                        sites[j] = data.site_xpos[record_ids]
-                        com[j] = data.subtree_com[self._torso]
-                        if frame_every and j % frame_every == 0:
-                            frames.append(data.qpos.copy())
-                            frame_times.append(float(data.time))
-                        data.ctrl[:] = held_ctrl
-                        mujoco.mj_step(model, data)
-                        update_grips(model, data, grips, state, armed={})
-                        if all(b == NO_BAR for b in state.holding.values()):
-                            fell, reason = True, f"fell at t={data.time:.2f} s"
-                            break
-                    last = j if not fell else j
-                    reason = reason or f"{moves} moves done"
-                    break
-                side = OTHER[side]
-                blend_from = held_ctrl.copy()
-                held_ctrl = None
-                load = 0.0
-                tau0 = self.secondary_from
-                desired = self._move_desired(periodic_c, tau0, side)
-                start_step = i + 1
-                loco_t = t + self.dt + (self.locomotion_start - tau0)
-                move = Move(len(log), side, move.to_bar, move.to_bar + 1,
-                            release_time=t + self.dt, locomotion_time=loco_t)
-                log.append(move)
+            if i + 1 != rear_release:
+                continue
+            rear_release = None
+            if state.holding[OTHER[side]] != NO_BAR:
+                grips.open(data, state, OTHER[side], why="release")
+            if len(log) == moves:  # hang on from the last bar to show it holds
+                stop, reason = i + 1 + hold_steps, f"{moves} moves done"
+                continue
+            side, tau0 = OTHER[side], self.secondary_from
+            desired = self._move_desired(periodic_c, tau0, side)
+            start, blend_from, held, load = i + 1, held, None, 0.0
+            move = Move(len(log), side, move.to_bar, move.to_bar + 1, release_time=t,
+                        locomotion_time=t + self.locomotion_start - tau0)
+            log.append(move)
+        self.last_events = list(state.events)
         self._measure_moves(log, sites[:last + 1], com[:last + 1], names, seed)
+        frame_times = np.arange(len(frames)) * frame_every * self.dt if frames else None
         return ReplayResult(
             moves=log, fell=fell, stop_reason=reason or "time limit", duration=float(data.time),
-            frames=np.array(frames) if frames else None,
-            frame_times=np.array(frame_times) if frames else None)
+            frames=np.array(frames) if frames else None, frame_times=frame_times)
 
     def _measure_moves(self, log: list[Move], sites: np.ndarray, com: np.ndarray,
                        names: list[str], seed: int) -> None:
@@ -234,7 +206,7 @@ class ContinuousRunner(TrialRunner):
         rng = np.random.default_rng(seed)
         for move in log:
             mirror = move.free_hand != self.free
-            specs = {n: _mirror_spec(s) if mirror else s
+            specs = {n: mirror_spec(s) if mirror else s
                      for n, s in self.scenario.indices.items()}
             markers = [mirrored(m) if mirror else m for m in self.markers]
             cog = self.cog if not mirror else self.cog_mirror
@@ -263,15 +235,21 @@ class ContinuousRunner(TrialRunner):
         return self._cog_mirror
 
 
-def _mirror_spec(spec: IndexSpec) -> IndexSpec:
+def mirror_flips(spec: IndexSpec) -> bool:
+    """Whether the left/right mirror image of a motion has this index's sign flipped."""
+    return (spec.kind == "angle" and "x" in spec.axes) or (
+        spec.kind == "deviation" and spec.axes == "x")
+
+
+def mirror_spec(spec: IndexSpec) -> IndexSpec:
     """The index of the left/right mirror image: a mirror across x = 0 swaps the sides'
     markers, flips x components and the sense of angles in planes containing x."""
     of = [mirrored(o) for o in spec.of] if isinstance(spec.of, list) else mirrored(spec.of)
     update: dict = {"of": of}
     if spec.kind == "angle" and "x" in spec.axes:
         x, y, z = spec.reference
-        update.update(reference=[-x, y, z], target=-spec.target)
-    if spec.kind == "deviation" and spec.axes == "x":
+        update["reference"] = [-x, y, z]
+    if mirror_flips(spec):
         update["target"] = -spec.target
     return spec.model_copy(update=update)
 

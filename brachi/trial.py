@@ -8,6 +8,8 @@ physics step costs a copy of 20 set-points, the step, and a cheap grip check.
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 
 import mujoco
@@ -42,6 +44,7 @@ class TrialResult:
     peak_torque: dict[str, float]
     failure: str | None = None
     events: list = field(default_factory=list)
+    warnings: list[str] = field(default_factory=list)  # MuJoCo's, in the order it gave them
     track: Track | None = None
     desired: np.ndarray | None = None
     actual: np.ndarray | None = None
@@ -114,8 +117,18 @@ class TrialRunner:
             keep: bool = False) -> TrialResult:
         """One trial with `values` for the named coefficients (the rest as the scenario says).
 
-        seed drives the tracker noise. keep=True keeps the track and joint histories.
+        seed drives the tracker noise. keep=True keeps the track and joint histories. A trial
+        that diverges (a MuJoCo warning, a non-finite or absurd velocity) stops there with
+        `failure` set and every performance index NaN; MuJoCo's warnings are kept in
+        `warnings`, never written to stderr or MUJOCO_LOG.TXT.
         """
+        with _mujoco_warnings() as warned:
+            result = self._run(values, seed, keep, warned)
+        result.warnings = list(warned)
+        return result
+
+    def _run(self, values: dict[str, float] | None, seed: int, keep: bool,
+             warned: list[str]) -> TrialResult:
         coeffs = self.coefficients(values)
         model, data, grips = self.model, self.data, self.grips
         desired = desired_trajectories(self.tree, self.joints, coeffs, self.times)
@@ -148,6 +161,10 @@ class TrialRunner:
                 grips.open(data, state, self.support, why="release")
             data.ctrl[:] = desired[i if catch_step is None else catch_step]
             mujoco.mj_step(model, data)
+            if warned:  # MuJoCo may have reset the state already: stop before using it
+                failure = f"simulation diverged at t={self.times[i]:.3f} s ({warned[0]})"
+                last = i
+                break
             caught = update_grips(model, data, grips, state)
             if caught == self.free and catch_step is None and i >= release_step:
                 catch_step = i + 1
@@ -155,7 +172,7 @@ class TrialRunner:
                 end_step = catch_step + hold_steps
             if i % 25 == 0 and _diverged(data):
                 failure = f"simulation diverged at t={data.time:.3f} s"
-                last = i + 1
+                last = i  # the state after step i was not recorded
                 break
             if catch_step is None and i > release_step and all(
                     b == NO_BAR for b in state.holding.values()):
@@ -216,4 +233,17 @@ class TrialRunner:
 
 def _diverged(data: mujoco.MjData) -> bool:
     return (not np.all(np.isfinite(data.qacc))) or float(np.max(np.abs(data.qvel))) > \
-        DIVERGED_SPEED
+        DIVERGED_SPEED or data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number > 0
+
+
+@contextmanager
+def _mujoco_warnings() -> Iterator[list[str]]:
+    """MuJoCo's warnings during the block, collected into a list (MuJoCo's own handler would
+    write MUJOCO_LOG.TXT into the working folder); the previous handler is restored after."""
+    previous = mujoco.get_mju_user_warning()
+    collected: list[str] = []
+    mujoco.set_mju_user_warning(collected.append)
+    try:
+        yield collected
+    finally:
+        mujoco.set_mju_user_warning(previous)

@@ -94,8 +94,9 @@ def parent_of(doc: Document, stack: Iterable[str] = ()) -> str | None:
     chain = [*stack, doc.file]
     seen = [os.path.realpath(f) for f in chain]
     if os.path.realpath(parent) in seen:
-        loop = chain[seen.index(os.path.realpath(parent)):] + [parent]
-        _raise([doc.problem(KEY, "cycle: " + " extends ".join(loop))])
+        here = os.path.dirname(doc.file) or "."
+        loop = [os.path.relpath(f, here) for f in chain[seen.index(os.path.realpath(parent)):]]
+        _raise([doc.problem(KEY, "cycle: " + " extends ".join([*loop, loop[0]]))])
     if not os.path.isfile(parent):
         _raise([doc.problem(KEY, f"no such file '{parent}'")])
     return parent

@@ -134,7 +134,9 @@ def _problem(err: dict[str, Any], doc: Document, model: type[BaseModel]) -> Prob
             path, message = _join(path, sub), match[2]
     if kind == "extra_forbidden":
         *parents, name = path.split(".")
-        close = difflib.get_close_matches(name, _keys_at(model, doc.data, parents), n=1)
+        keys = _keys_at(model, doc.data, parents)
+        close = difflib.get_close_matches(name, keys, n=1) or [
+            k for k in keys if k.startswith(name) or name.startswith(k)][:1]
         message += f" (did you mean '{close[0]}'?)" if close else ""
     return doc.problem(path, message, key=kind == "extra_forbidden" or loc[-1:] == ("[key]",))
 

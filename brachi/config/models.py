@@ -286,7 +286,7 @@ class IndexSpec(Strict):
 
 
 class LearningSpec(Strict):
-    learner: Literal["newton"] = "newton"
+    learner: Literal["newton", "broyden", "affine", "damped", "cma", "fdls"] = "newton"
     coefficients: list[Name] = Field(min_length=1, description="coefficients learned, in order")
     alpha: Finite = Field(default=0.05, gt=0, le=0.5, description="perturbation of each trial")
     max_steps: Int = Field(default=5, ge=1, le=100)
@@ -321,6 +321,9 @@ class ContinuousSpec(Strict):
                           description="s to blend from the held set-points into the next move")
     learn_periodic: bool = Field(
         default=False, description="learn the periodic move's coefficients after the first")
+    learn_moves: int = Field(
+        default=3, ge=2, le=8,
+        description="moves in one trial of the periodic learning; the last one is judged")
     periodic_coefficients: list[Name] = Field(
         default_factory=list,
         description="coefficients learned for the periodic move (default: learning's)")

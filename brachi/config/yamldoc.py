@@ -163,8 +163,11 @@ class _Builder:
             return _BAD
         if id(node) in self.seen:
             self.expanded += 1
-            if self.expanded > MAX_EXPANDED:
-                self.fail(node.start_mark, path, f"aliases expand to over {MAX_EXPANDED} values")
+            if self.expanded > MAX_EXPANDED:  # blame the top-level entry being built
+                top = path.split(".")[0]
+                where = self.doc.keys.get(top) or self.mark(node.start_mark)
+                self.problems.append(Problem(*where, top, f"aliases expand to over "
+                                             f"{MAX_EXPANDED} values"))
                 raise ConfigError(self.problems)
         self.seen.add(id(node))
         self.doc.values[path] = self.mark(node.start_mark)

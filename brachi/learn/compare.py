@@ -14,8 +14,8 @@ from __future__ import annotations
 
 import math
 import statistics
-from collections.abc import Iterable, Sequence
-from concurrent.futures import ProcessPoolExecutor
+from collections.abc import Callable, Iterable, Sequence
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from multiprocessing import get_context
 
 import numpy as np
@@ -76,20 +76,32 @@ def _run_job(job: tuple) -> dict:
 
 
 def compare(scenario: Scenario, tree: BehaviourTree, learners: Sequence[str], seeds: int,
-            noise: str = "on", budget: int = 60, workers: int = 2) -> dict:
+            noise: str = "on", budget: int = 60, workers: int = 2,
+            on_run: Callable[[dict], None] | None = None) -> dict:
     """Run every learner for seeds 0..seeds-1 under each noise setting; the compare.json doc.
 
     `learners` in the doc: one entry per learner and noise setting, keyed by the learner's
     name when one noise setting ran, by "NAME/noise-on" and "NAME/noise-off" when both did.
+    `runs`: every run's record, in the order learner, noise setting, seed. `on_run` is called
+    with each record as it finishes.
     """
     settings = NOISE_SETTINGS[noise]
     jobs = [(scenario, tree, name, seed, on, budget)
             for name in learners for on in settings for seed in range(seeds)]
+    runs: list[dict | None] = [None] * len(jobs)
     if workers > 1 and len(jobs) > 1:
-        with ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn")) as pool:
-            runs = list(pool.map(_run_job, jobs))
+        with ProcessPoolExecutor(max_workers=min(workers, len(jobs)),
+                                 mp_context=get_context("spawn")) as pool:
+            futures = {pool.submit(_run_job, job): i for i, job in enumerate(jobs)}
+            for future in as_completed(futures):
+                runs[futures[future]] = record = future.result()
+                if on_run is not None:
+                    on_run(record)
     else:
-        runs = [_run_job(job) for job in jobs]
+        for i, job in enumerate(jobs):
+            runs[i] = record = _run_job(job)
+            if on_run is not None:
+                on_run(record)
     table: dict[str, dict] = {}
     for name in learners:
         for on in settings:

@@ -72,12 +72,13 @@ def run_recorded(runner: TrialRunner, entry: dict, seed: int) -> tuple[TrialResu
     def observe(model: mujoco.MjModel, data: mujoco.MjData) -> None:
         states[round(float(data.time), 9)] = data.qpos.copy()  # last call at a time wins
 
+    previous = mujoco.get_mjcb_control()  # process-wide: put back whatever was there
     mujoco.set_mjcb_control(observe)
     try:
         result = runner.run(entry["coefficients"], seed=trial_seed(seed, entry["index"]),
                             keep=True)
     finally:
-        mujoco.set_mjcb_control(None)
+        mujoco.set_mjcb_control(previous)
     times = np.array(sorted(states))
     return result, times, np.array([states[t] for t in times])
 

@@ -286,18 +286,18 @@ def frames(run: Run) -> Figure:
 class FigureSpec:
     name: str  # file stem under figures/
     title: str
-    needs: str  # "result", "states" or "strobe"
+    needs: str  # a key of Run.missing ("states", "track", "strobe"), or "result": always
     draw: Callable[[Run], Figure]
 
 
 FIGURES: tuple[FigureSpec, ...] = (
     FigureSpec("errors", "Error of each index per learning step", "result", errors),
     FigureSpec("coefficients", "Coefficients per learning step", "result", coefficients),
-    FigureSpec("trajectory", "Free-hand trajectory, first and final trial", "states",
+    FigureSpec("trajectory", "Free-hand trajectory, first and final trial", "track",
                trajectory),
     FigureSpec("strobe", "Stroboscopic view of the final trial", "strobe", strobe),
     FigureSpec("frames", "Frames of the final trial", "strobe", frames),
-    FigureSpec("cog", "Centre of gravity: tracker estimate and true COM", "states", cog),
+    FigureSpec("cog", "Centre of gravity: tracker estimate and true COM", "track", cog),
     FigureSpec("angles", "Desired and actual angles of the learned behaviours' joints",
                "states", angles),
     FigureSpec("torques", "Torques of the learned behaviours' joints and their limits",

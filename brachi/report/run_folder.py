@@ -60,7 +60,7 @@ class Run:
     trials: dict[str, TrialData] = field(default_factory=dict)
     strobe: dict[str, np.ndarray] | None = None
     missing: dict[str, str] = field(default_factory=dict)
-    """what could not be read -> why: ``states`` and ``strobe``."""
+    """what the folder lacks -> why: ``states``, ``track`` (of the final trial), ``strobe``."""
 
     @property
     def scenario(self) -> dict[str, Any]:
@@ -97,7 +97,7 @@ def load_run(folder: Path) -> Run:
     if not states_file.exists():
         run.missing["states"] = (f"the run folder has no {STATES}/states.json (learned with "
                                  "--no-report?); run `brachi learn` again without --no-report")
-        run.missing["strobe"] = run.missing["states"]
+        run.missing["track"] = run.missing["strobe"] = run.missing["states"]
         return run
     run.states = _json(states_file)
     try:
@@ -106,6 +106,10 @@ def load_run(folder: Path) -> Run:
             run.trials[label] = TrialData(
                 label=label, index=meta["index"], step=meta["step"], exact=meta["exact"],
                 differences=meta["differences"], arrays=_npz(folder / meta["file"]))
+        final = run.trials["final"]
+        if final.arrays["track_time"].size == 0:
+            run.missing["track"] = (f"the final trial (trial {final.index}) has no track: "
+                                    "the simulation failed before the tracker saw it")
         if "strobe" in run.states:
             run.strobe = _npz(folder / run.states["strobe"]["file"])
         else:

@@ -1,0 +1,95 @@
+"""Learning the periodic move of continuous locomotion.
+
+A trial here is `continuous.learn_moves` moves in a row: the first with the coefficients
+already learned, the later ones (arms' roles swapped each move) with the coefficients being
+learned. Its performance is the indices of the first later move that missed, or of the last
+move when all caught, in the first move's frame (a right-handed move is measured on the
+mirrored markers, and its x-signed indices are flipped back). It succeeds when every move's
+catch is sensed and the robot still hangs `trial.hold` after the last. Judging the last of
+several moves learns a move that repeats itself, not one that only follows the first.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+from brachi import indices
+from brachi.config.models import BehaviourTree, Scenario
+from brachi.learn.run import LearnResult, learn
+from brachi.replay import ContinuousRunner, mirror_flips
+from brachi.trial import TrialResult
+
+
+class PeriodicTrials:
+    """The several-move trial function, shaped like `TrialRunner` for `learn`."""
+
+    def __init__(self, scenario: Scenario, tree: BehaviourTree, first: dict[str, float]):
+        self.engine = ContinuousRunner(scenario, tree)
+        self.first = dict(first)
+        self.moves = scenario.continuous.learn_moves
+        self.specs = dict(scenario.indices)
+        self.flip = {n: mirror_flips(s) for n, s in self.specs.items()}
+
+    def coefficients(self, values: dict[str, float] | None = None) -> dict[str, float]:
+        return self.engine.coefficients({**self.first, **(values or {})})
+
+    def run(self, values: dict[str, float] | None = None, seed: int = 0,
+            keep: bool = False) -> TrialResult:
+        result = self.engine.replay(self.moves, first=self.first, periodic=values, seed=seed)
+        later = result.moves[1:]
+        judged = next((m for m in later if not m.caught), later[-1] if later else None)
+        mirrored_move = judged is not None and judged.free_hand != self.engine.free
+        perf = {n: (judged.performance.get(n, math.nan) if judged else math.nan)
+                * (-1.0 if mirrored_move and self.flip[n] else 1.0) for n in self.specs}
+        caught = result.moves_completed == self.moves
+        second = judged
+        return TrialResult(
+            coefficients=self.coefficients(values), caught=caught,
+            held=caught and not result.fell and result.moves_completed == self.moves,
+            catch_time=second.catch_time if second else None,
+            release_time=second.locomotion_time if second else None,
+            bar_to_bar=second.bar_to_bar if second else None,
+            performance=perf, errors=indices.errors(self.specs, perf),
+            within_tolerance=indices.within_tolerance(self.specs, perf), peak_torque={},
+            failure=result.stop_reason if result.fell else None)
+
+
+def periodic_scenario(scenario: Scenario) -> Scenario:
+    """The scenario as the periodic learning sees it: its coefficients to learn."""
+    names = scenario.continuous.periodic_coefficients or scenario.learning.coefficients
+    return scenario.model_copy(update={
+        "learning": scenario.learning.model_copy(update={"coefficients": list(names)}),
+    })
+
+
+def learn_periodic(scenario: Scenario, tree: BehaviourTree, first: dict[str, float],
+                   on_trial: Callable | None = None) -> LearnResult:
+    """Learn the periodic move's coefficients, starting from the first move's."""
+    trials = PeriodicTrials(scenario, tree, first)
+    return learn(periodic_scenario(scenario), tree, None, on_trial=on_trial, runner=trials)
+
+
+def add_periodic(run_dir, scenario: Scenario, tree: BehaviourTree, first: dict[str, float],
+                 on_trial: Callable | None = None) -> LearnResult:
+    """Learn the periodic move and record it in the run folder: `periodic:` in learned.yaml,
+    `periodic` (success, steps, n_trials, coefficients, trials) in result.json."""
+    import json
+    from pathlib import Path
+
+    import yaml
+
+    from brachi.learn.run import write_atomic
+
+    run_dir = Path(run_dir)
+    result = learn_periodic(scenario, tree, first, on_trial)
+    learned = yaml.safe_load((run_dir / "learned.yaml").read_text(encoding="utf-8"))
+    learned["periodic"] = result.coefficients
+    learned["periodic_success"] = result.success
+    write_atomic(run_dir / "learned.yaml", yaml.safe_dump(learned, sort_keys=False))
+    doc = json.loads((run_dir / "result.json").read_text(encoding="utf-8"))
+    doc["periodic"] = {"success": result.success, "message": result.message,
+                       "steps": result.steps, "n_trials": result.n_trials,
+                       "coefficients": result.coefficients, "trials": result.trials}
+    write_atomic(run_dir / "result.json", json.dumps(doc, indent=2) + "\n")
+    return result

@@ -1,0 +1,8 @@
+# expect: 8:7: seed: must be a whole number, got false
+name: bool_as_int
+behaviour: ../../../behaviours/overhand.yaml
+indices:
+  d_hand: {kind: min_distance, of: hand_l, to: target_bar, axes: yz, target: 0.0, tolerance: 0.05}
+learning:
+  coefficients: [r3, r4]
+seed: false

@@ -1,0 +1,2 @@
+# expect: 2:10: extends: no such file '{here}/overhand.yaml'
+extends: overhand.yaml

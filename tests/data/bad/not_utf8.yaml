@@ -1,0 +1,2 @@
+# expect: 2:10: file is not UTF-8 text
+name: café

@@ -1,0 +1,204 @@
+"""A corpus of bad inputs: each is rejected with its exact ``file:line:col: path: message``,
+through the library and through the command line (exit 2, no traceback); and mutated YAML and
+``--set`` values never end in anything but a ConfigError.
+
+The corpus lives in tests/data/bad/ (see its README): each file's ``# expect:`` lines are the
+problems it must produce, its ``# set:`` lines the overrides it is loaded with.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from typer.testing import CliRunner
+
+from brachi.cli import app
+from brachi.config import ConfigError, load_behaviour, load_scenario, load_yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+BAD = Path(__file__).parent / "data" / "bad"
+CORPUS = sorted(BAD.glob("*.yaml"))
+SHIPPED = [ROOT / "scenarios" / "overhand.yaml", ROOT / "behaviours" / "overhand.yaml"]
+
+runner = CliRunner()
+
+
+def header(path: Path, key: str) -> list[str]:
+    """The values of the ``# key: value`` lines at the top of a corpus file."""
+    lines = path.read_bytes().decode("utf-8", "replace").splitlines()
+    return [line.split(": ", 1)[1] for line in lines if line.startswith(f"# {key}: ")]
+
+
+def expected(path: Path) -> list[str]:
+    """The problems a corpus file must produce, with their full file names."""
+    out = []
+    for line in header(path, "expect"):
+        line = line.replace("{here}", str(BAD)).replace("{root}", str(ROOT))
+        if line.startswith("@"):
+            out.append(str(BAD / line[1:]))
+        elif line.startswith("--set:"):
+            out.append(line)
+        else:
+            out.append(f"{path}:{line}")
+    return out
+
+
+def load_any(path: Path, overrides: list[str] | None = None) -> None:
+    """What ``brachi check`` does: a scenario (it has 'behaviour:') or a behaviour file."""
+    data = load_yaml(path).data
+    if overrides or (isinstance(data, dict) and "behaviour" in data):
+        load_scenario(path, overrides or ())
+    else:
+        load_behaviour(path)
+
+
+def test_the_corpus_is_big_enough() -> None:
+    assert len(CORPUS) >= 30
+    assert all(header(p, "expect") for p in CORPUS), "every corpus file says what it expects"
+
+
+@pytest.mark.parametrize("path", CORPUS, ids=lambda p: p.stem)
+def test_library_reports_exact_problems(path: Path) -> None:
+    with pytest.raises(ConfigError) as info:
+        load_any(path, header(path, "set"))
+    assert [str(p) for p in info.value.problems] == expected(path)
+
+
+@pytest.mark.parametrize("path", CORPUS, ids=lambda p: p.stem)
+def test_cli_reports_exact_problems_with_exit_2(path: Path) -> None:
+    overrides = [arg for o in header(path, "set") for arg in ("--set", o)]
+    # a bad override is reported alike by learn and trial; a bad file by check
+    commands = [["learn", path, *overrides], ["trial", path, *overrides]] if overrides else [
+        ["check", path]]
+    for command in commands:
+        result = runner.invoke(app, [str(a) for a in command])
+        assert result.exit_code == 2, result.output
+        assert result.stderr.splitlines() == expected(path)
+        assert result.stdout == ""
+        assert "Traceback" not in result.output
+
+
+def test_oversized_document(tmp_path: Path) -> None:
+    path = tmp_path / "big.yaml"
+    path.write_text("name: big\ndescription: " + "x" * 1_000_000 + "\n")
+    result = runner.invoke(app, ["check", str(path)])
+    assert result.exit_code == 2, result.output
+    assert result.stderr == f"{path}:1:1: file is over 1 MB (1000024 bytes)\n"
+
+
+def test_trial_and_learn_report_bad_files_alike(tmp_path: Path) -> None:
+    path = BAD / "bool_as_number.yaml"
+    for command in ("learn", "trial", "model"):
+        extra = ["--xml", str(tmp_path / "m.xml")] if command == "model" else []
+        result = runner.invoke(app, [command, str(path), *extra])
+        assert result.exit_code == 2, result.output
+        assert result.stderr.splitlines() == expected(path)
+    assert not (tmp_path / "m.xml").exists()
+
+
+# --------------------------------------------------------------------------- fuzzing
+
+TEXTS = {p: p.read_text() for p in SHIPPED}
+KEYS = ["name", "behaviour", "ladder", "spacing", "indices", "of", "learning", "coefficients",
+        "joint_groups", "coordinators", "behaviours", "knots", "start", "end", "release",
+        "group", "amplitude", "timing", "extends", "tracker", "markers", "t"]
+JUNK = list(":-[]{},&*!|>'\"#%@`\t\n ?0123456789.eE+") + ["on", "yes", "~", "1e3", ".inf",
+                                                        "<<", "!!python/name:os.system", "&a",
+                                                        "*a", "\x00", "\u00e9", "\ufeff"]
+
+
+@st.composite
+def mutated(draw: st.DrawFn) -> tuple[Path, str]:
+    """One of the shipped files, after a few random edits."""
+    path = draw(st.sampled_from(SHIPPED))
+    text = TEXTS[path]
+    for _ in range(draw(st.integers(1, 4))):
+        kind = draw(st.sampled_from(["char", "delete_line", "rename_key", "duplicate_line"]))
+        lines = text.split("\n")
+        i = draw(st.integers(0, len(lines) - 1))
+        if kind == "char":
+            at = draw(st.integers(0, len(text)))
+            junk = draw(st.sampled_from(JUNK))
+            cut = draw(st.integers(0, 3))
+            text = text[:at] + junk + text[at + cut:]
+        elif kind == "delete_line":
+            del lines[i]
+            text = "\n".join(lines)
+        elif kind == "duplicate_line":
+            lines.insert(i, lines[i])
+            text = "\n".join(lines)
+        else:
+            old, new = draw(st.sampled_from(KEYS)), draw(st.sampled_from(KEYS + ["x", "spacin"]))
+            text = text.replace(f"{old}:", f"{new}:", draw(st.integers(1, 3)))
+    return path, text
+
+
+OVERRIDE_KEYS = ["ladder.spacing", "ladder.count", "ladder.target", "robot.mass_scale",
+                 "robot.free_hand", "seed", "tracker.noise", "tracker.markers.0",
+                 "indices.d_hand.of", "indices.theta_body.of.1", "learning.coefficients.0",
+                 "learning.bounds.0", "learning.max_steps", "coefficients.t3", "trial.hold",
+                 "behaviour", "ladder", "nowhere.x", "ladder.spacing.x", "indices.x_hand.axes"]
+VALUES = st.one_of(
+    st.sampled_from(["0.4", "1e3", "true", "on", "'0.4'", ".nan", "-1", "3", "[1]", "{a: 1}",
+                     "", "~", "left", "hand_r", "cog", "&a x", "*a", "!!str 1", "0x10", "r3"]),
+    st.text(max_size=8),
+)
+
+
+def _isolated(tmp_path: Path, path: Path, text: str) -> Path:
+    """``text`` written beside a copy of the shipped behaviour file, so relative paths hold."""
+    (tmp_path / "behaviours").mkdir(exist_ok=True)
+    (tmp_path / "scenarios").mkdir(exist_ok=True)
+    behaviour = tmp_path / "behaviours" / "overhand.yaml"
+    behaviour.write_text(TEXTS[ROOT / "behaviours" / "overhand.yaml"])
+    out = tmp_path / path.parent.name / path.name
+    out.write_bytes(text.encode("utf-8", "surrogatepass"))
+    return out
+
+
+FUZZ = settings(max_examples=60, deadline=None, derandomize=True,
+                suppress_health_check=[HealthCheck.function_scoped_fixture])
+
+
+@FUZZ
+@given(mutated())
+def test_mutated_files_raise_only_config_errors(tmp_path: Path, case: tuple[Path, str]) -> None:
+    path = _isolated(tmp_path, *case)
+    try:
+        load_any(path)
+    except ConfigError as err:
+        assert err.problems and all(str(p).startswith(str(tmp_path)) for p in err.problems)
+    result = runner.invoke(app, ["check", str(path)])
+    assert result.exit_code in (0, 2), result.output
+    assert "Traceback" not in result.output
+    assert result.exception is None or isinstance(result.exception, SystemExit)
+
+
+@FUZZ
+@given(st.lists(st.tuples(st.sampled_from(OVERRIDE_KEYS), VALUES), min_size=1, max_size=3))
+def test_random_overrides_raise_only_config_errors(pairs: list[tuple[str, str]]) -> None:
+    try:
+        load_scenario(SHIPPED[0], [f"{k}={v}" for k, v in pairs])
+    except ConfigError as err:
+        assert err.problems
+
+
+@settings(max_examples=25, deadline=None, derandomize=True,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(st.lists(st.tuples(st.sampled_from(OVERRIDE_KEYS), VALUES), min_size=1, max_size=2))
+def test_random_overrides_through_the_cli(tmp_path: Path, pairs: list[tuple[str, str]]) -> None:
+    """``brachi model`` loads like learn and trial, and stops soon after: exit 0 (a good
+    override, the model written) or 2 (a bad one, nothing written), never a traceback."""
+    out = tmp_path / "m.xml"
+    out.unlink(missing_ok=True)
+    args = [arg for k, v in pairs for arg in ("--set", f"{k}={v}")]
+    result = runner.invoke(app, ["model", str(SHIPPED[0]), "--xml", str(out), *args])
+    assert result.exit_code in (0, 2), result.output
+    assert "Traceback" not in result.output
+    assert result.exception is None or isinstance(result.exception, SystemExit)
+    assert out.exists() == (result.exit_code == 0)
+    if result.exit_code == 2:
+        assert result.stderr.startswith(("--set:", str(SHIPPED[0]))), result.stderr

@@ -1,0 +1,242 @@
+"""Every learner on plain numpy maps, through the same ask/tell loop: no simulator.
+
+Trial counts are the ones theory gives: the paper's rule spends n trials a step and is exact
+in one step on a linear map through the origin; Broyden spends n, then about one a step; the
+affine fit is exact after its n + 1 simplex trials on an affine map.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from brachi.learn import LEARNERS, Learner, Point, Problem, make_learner
+from brachi.learn.loop import drive
+
+N = 6
+RNG = np.random.default_rng(11)
+W_TRUE = RNG.normal(size=(N, N)) + 3 * np.eye(N)
+R_STAR = RNG.uniform(0.8, 1.3, size=N)
+OFFSET = RNG.normal(scale=0.5, size=N)
+
+
+def linear(r: np.ndarray) -> np.ndarray:
+    return W_TRUE @ r
+
+
+def affine(r: np.ndarray) -> np.ndarray:
+    return W_TRUE @ r + OFFSET
+
+
+def mildly_nonlinear(r: np.ndarray) -> np.ndarray:
+    return W_TRUE @ r + OFFSET + 0.2 * np.sin(2 * r) + 0.1 * r**2
+
+
+def problem_for(perf, tolerance: float = 1e-3, seed: int = 0) -> Problem:
+    return Problem(start=np.ones(N), target=perf(R_STAR), tolerance=np.full(N, tolerance),
+                   alpha=0.05, bounds=(0.25, 2.5), max_change=0.5, seed=seed)
+
+
+def solve(name: str, perf, budget: int = 200, accuracy: float = 1e-7, tolerance: float = 1e-3,
+          seed: int = 0):
+    """Drive learner `name` until a *current* point lies within `accuracy` of the root."""
+    problem = problem_for(perf, tolerance, seed)
+    learner = make_learner(name, problem)
+    asked: list[Point] = []
+
+    def evaluate(index: int, step: int, point: Point) -> tuple[np.ndarray, bool]:
+        asked.append(point)
+        return perf(point.x), bool(np.max(np.abs(point.x - R_STAR)) < accuracy)
+
+    return drive(learner, evaluate, budget), asked, learner
+
+
+@pytest.mark.parametrize("name", list(LEARNERS))
+def test_every_learner_has_the_interface(name: str) -> None:
+    learner = make_learner(name, problem_for(linear))
+    assert isinstance(learner, Learner)
+    assert learner.name == name
+    first = learner.propose()
+    assert first and all(isinstance(p, Point) and p.x.shape == (N,) for p in first)
+    np.testing.assert_array_equal(learner.estimate.shape, (N,))
+
+
+def test_unknown_learner_is_refused() -> None:
+    with pytest.raises(ValueError, match="unknown learner 'gauss'"):
+        make_learner("gauss", problem_for(linear))
+
+
+# --------------------------------------------------------------------------- newton
+
+
+def test_newton_is_exact_in_one_step_on_a_linear_map_through_the_origin() -> None:
+    outcome, asked, _ = solve("newton", linear)
+    assert outcome.success and outcome.n_trials == N + 1  # r, n - 1 probes, then the root
+    assert [p.role for p in asked] == ["current"] + ["probe"] * (N - 1) + ["current"]
+    assert [p.coefficient for p in asked[1:N]] == list(range(N - 1))
+    np.testing.assert_allclose(outcome.estimate, R_STAR, atol=1e-9)
+
+
+def test_newton_converges_only_linearly_on_an_affine_map() -> None:
+    # W = P R^-1 assumes p = W r: an offset makes each step a secant through the origin
+    outcome, _, _ = solve("newton", affine, budget=400)
+    assert outcome.success
+    assert outcome.n_trials > 2 * N + 1
+
+
+# --------------------------------------------------------------------------- broyden
+
+
+def test_broyden_on_a_linear_map_needs_n_trials_then_one() -> None:
+    outcome, asked, _ = solve("broyden", linear)
+    assert outcome.success and outcome.n_trials == N + 1
+    np.testing.assert_allclose(outcome.estimate, R_STAR, atol=1e-9)
+
+
+def test_broyden_reuses_trials_on_an_affine_map() -> None:
+    newton, _, _ = solve("newton", affine, budget=400)
+    outcome, asked, _ = solve("broyden", affine)
+    assert outcome.success
+    probes = sum(p.role == "probe" for p in asked)
+    # one probe batch; then about one trial a step (Broyden ends within 2n steps on a linear
+    # system, Gay 1979)
+    assert probes == N - 1
+    assert outcome.n_trials <= N + 2 * N
+    assert outcome.n_trials < newton.n_trials / 3
+
+
+def test_broyden_reprobes_when_its_steps_stop_helping() -> None:
+    learner = make_learner("broyden", problem_for(linear))
+    first = learner.propose()
+    learner.tell([p.x for p in first], [linear(p.x) for p in first])
+    for _ in range(2):  # two steps whose error is worse than the best point's
+        (step,) = learner.propose()
+        learner.tell([step.x], [linear(step.x) + 100.0])
+    again = learner.propose()
+    assert [p.role for p in again] == ["probe"] * (N - 1)  # the best point's trial is reused
+    np.testing.assert_allclose(again[0].x - np.ones(N), 0.05 * np.eye(N)[0])
+
+
+def test_broyden_converges_on_a_mildly_nonlinear_map() -> None:
+    outcome, _, _ = solve("broyden", mildly_nonlinear, accuracy=1e-6)
+    assert outcome.success and outcome.n_trials <= 3 * N
+
+
+# --------------------------------------------------------------------------- affine, damped
+
+
+def test_affine_fits_an_affine_map_from_its_simplex_then_steps_to_the_root() -> None:
+    outcome, asked, learner = solve("affine", affine)
+    assert outcome.success and outcome.n_trials == N + 2  # n + 1 simplex trials, then the root
+    assert [p.coefficient for p in asked[1:N + 1]] == list(range(N))
+    W, c = learner.model()
+    np.testing.assert_allclose(W, W_TRUE, atol=1e-8)
+    np.testing.assert_allclose(c, OFFSET, atol=1e-8)
+
+
+@pytest.mark.parametrize("name", ["affine", "damped"])
+def test_affine_models_converge_on_a_mildly_nonlinear_map(name: str) -> None:
+    outcome, _, _ = solve(name, mildly_nonlinear, accuracy=1e-6)
+    assert outcome.success, outcome.message
+    assert outcome.n_trials <= N + 1 + 3 * N
+
+
+def test_damped_steps_are_shorter_than_undamped_ones_and_damping_adapts() -> None:
+    problem = problem_for(affine)
+    plain, damped = make_learner("affine", problem), make_learner("damped", problem)
+    for learner in (plain, damped):
+        simplex = learner.propose()
+        learner.tell([p.x for p in simplex], [affine(p.x) for p in simplex])
+    (a,), (b,) = plain.propose(), damped.propose()
+    assert 0 < np.linalg.norm(b.x - 1) < np.linalg.norm(a.x - 1)
+    lam = damped.lam
+    damped.tell([b.x], [affine(b.x)])  # closer to the root: damping shrinks
+    assert damped.lam == pytest.approx(lam / 3)
+    (c,) = damped.propose()
+    damped.tell([c.x], [affine(c.x) + 50.0])  # a worse trial: damping grows
+    assert damped.lam == pytest.approx(lam / 3 * 4)
+
+
+def test_damped_approaches_the_root_of_a_linear_map_geometrically() -> None:
+    outcome, asked, _ = solve("damped", linear, accuracy=1e-6)
+    assert outcome.success and outcome.n_trials <= N + 1 + 12
+    distances = [np.max(np.abs(p.x - R_STAR)) for p in asked[N + 1:]]
+    assert all(b < a for a, b in zip(distances, distances[1:], strict=False))
+
+
+# --------------------------------------------------------------------------- baselines
+
+
+def test_cma_finds_a_point_within_tolerance_and_is_seeded() -> None:
+    def within(perf, seed: int):
+        problem = problem_for(perf, tolerance=0.05, seed=seed)
+        learner = make_learner("cma", problem)
+        xs: list[np.ndarray] = []
+
+        def evaluate(index: int, step: int, point: Point) -> tuple[np.ndarray, bool]:
+            xs.append(point.x)
+            p = perf(point.x)
+            return p, bool(np.all(np.abs(p - problem.target) < problem.tolerance))
+
+        return drive(learner, evaluate, 600), xs
+
+    state = np.random.get_state()[1].copy()
+    first, xs = within(affine, seed=3)
+    assert first.success, first.message
+    assert np.array_equal(np.random.get_state()[1], state)  # no global random state used
+    again, ys = within(affine, seed=3)
+    other, zs = within(affine, seed=4)
+    assert again.n_trials == first.n_trials and np.array_equal(xs[0], ys[0])
+    assert not np.array_equal(xs[0], zs[0])
+    assert all(np.all((x >= 0.25) & (x <= 2.5)) for x in xs)
+
+
+def test_cma_proposes_its_default_population_around_the_start() -> None:
+    learner = make_learner("cma", problem_for(linear))
+    points = learner.propose()
+    assert len(points) == 4 + int(3 * np.log(N))  # cma's default popsize
+    spread = np.std([p.x for p in points], axis=0)
+    assert np.all((spread > 0.02) & (spread < 0.3))  # sigma0 = 0.1
+
+
+def test_fdls_differences_with_step_alpha_then_converges_on_an_affine_map() -> None:
+    outcome, asked, _ = solve("fdls", affine, accuracy=1e-5)
+    assert outcome.success, outcome.message
+    assert asked[0].role == "current"
+    probes = asked[1:N + 1]
+    assert [p.role for p in probes] == ["probe"] * N
+    np.testing.assert_allclose([p.x - 1 for p in probes], 0.05 * np.eye(N))
+    assert outcome.n_trials <= 8 * (N + 1)
+
+
+def test_fdls_replays_scipy_exactly() -> None:
+    # the replay must retrace least_squares: every point it asks for is new
+    _, asked, _ = solve("fdls", mildly_nonlinear, budget=60, accuracy=0.0)
+    keys = [p.x.tobytes() for p in asked]
+    assert len(keys) == len(set(keys))
+
+
+# --------------------------------------------------------------------------- the loop
+
+
+def test_the_loop_keeps_the_budget_and_notes_a_probe_that_succeeds() -> None:
+    learner = make_learner("newton", problem_for(linear))
+
+    def evaluate(index: int, step: int, point: Point) -> tuple[np.ndarray, bool]:
+        return linear(point.x), index == 2  # a probe "succeeds": the run goes on
+
+    outcome = drive(learner, evaluate, budget=9)
+    assert not outcome.success and outcome.n_trials == 9 and outcome.first_success == 2
+    assert outcome.steps == 2 and "within 9 trials" in outcome.message
+    assert len(outcome.wall) == 9
+
+
+def test_newton_stops_on_a_failed_trial() -> None:
+    learner = make_learner("newton", problem_for(linear))
+
+    def evaluate(index: int, step: int, point: Point) -> tuple[np.ndarray, bool]:
+        return np.full(N, np.nan) if index == 3 else linear(point.x), False
+
+    outcome = drive(learner, evaluate, budget=50)
+    assert not outcome.success and outcome.n_trials == N
+    assert "no finite performance" in outcome.message
