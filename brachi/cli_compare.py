@@ -156,7 +156,6 @@ def plot_errors(doc: dict, path: Path) -> None:
             ax.plot(np.arange(1, longest + 1), median, color=colour, lw=2, label=name)
         ax.set_title(f"tracker noise {setting}")
         ax.set_xlabel("trial")
-        ax.set_yscale("log")
         ax.grid(alpha=0.3)
     axes[0][0].set_ylabel("error norm: sum of |e| / tolerance")
     axes[0][-1].legend(title="learner (dots: held catch)", fontsize=8)

@@ -36,3 +36,24 @@ def test_overhand_learns_when_the_task_changes(override: str) -> None:
     result = learn(scenario, tree, None)
     assert result.success, result.message
     assert result.steps <= 5
+
+
+SIDEHAND = ROOT / "scenarios" / "sidehand.yaml"
+
+
+@pytest.mark.slow
+def test_sidehand_learns_from_the_redesigned_behaviours(tmp_path: Path) -> None:
+    scenario, tree = load_scenario(SIDEHAND)
+    result = learn(scenario, tree, tmp_path)
+    first = result.trials[0]
+    assert not first["caught"]  # all coefficients 1 do not already catch
+    assert result.success and result.steps <= 6
+    assert result.trials[-1]["held"]
+
+
+@pytest.mark.slow
+def test_sidehand_learns_at_a_wider_spacing() -> None:
+    scenario, tree = load_scenario(SIDEHAND, ["ladder.spacing=0.44"])
+    result = learn(scenario, tree, None)
+    assert result.success, result.message
+    assert result.steps <= 6

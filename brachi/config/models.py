@@ -131,7 +131,8 @@ class BehaviourTree(Strict):
         description="group -> channel -> joints driven together by one spline"
     )
     coordinators: dict[Name, Coordinator] = Field(min_length=1)
-    end: Finite = Field(gt=0, description="s: the end of the last coordinator's window")
+    end: Finite = Field(gt=0, le=60, description="s: the end of the last coordinator's window"
+                        " (a trial simulates at most a minute)")
 
     @model_validator(mode="after")
     def _consistent(self) -> BehaviourTree:
@@ -222,13 +223,14 @@ class GripSpec(Strict):
         default=800.0, gt=0, description="N: the grip slips when its pin force exceeds this"
     )
     release_delay: Finite = Field(
-        default=0.3, ge=0, description="s after a catch when the rear hand lets go"
+        default=0.3, ge=0, le=5, description="s after a catch when the rear hand lets go"
     )
 
 
 class TrialSpec(Strict):
     timestep: Finite = Field(default=0.002, gt=0.0002, le=0.005, description="s, physics step")
-    hold: Finite = Field(default=1.0, gt=0, description="s the robot must hang after the catch")
+    hold: Finite = Field(default=1.0, gt=0, le=10,
+                         description="s the robot must hang after the catch")
 
 
 class TrackerSpec(Strict):
