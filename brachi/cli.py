@@ -488,6 +488,10 @@ def _num(value: float | None, signed: bool = True) -> str:
 def _register() -> None:
     """Commands that live in their own modules."""
     from brachi.cli_replay import replay
+    from brachi.cli_sweep import sweep
+
+    app.command(epilog="Example: `brachi sweep scenarios/sweeps/overhand-robustness.yaml "
+                "--executor ray`")(sweep)
 
     app.command(epilog="Example: `brachi replay runs/continuous-20261212-120000 --bars 9`")(
         replay)

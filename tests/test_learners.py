@@ -105,16 +105,26 @@ def test_broyden_reuses_trials_on_an_affine_map() -> None:
     assert outcome.n_trials < newton.n_trials / 3
 
 
-def test_broyden_reprobes_when_its_steps_stop_helping() -> None:
+def test_broyden_reprobes_the_best_point_when_its_steps_stop_helping() -> None:
     learner = make_learner("broyden", problem_for(linear))
     first = learner.propose()
     learner.tell([p.x for p in first], [linear(p.x) for p in first])
+    costs = [learner.problem.cost(linear(p.x)) for p in first]
+    best = first[int(np.argmin(costs))].x  # probes count: they are measured points too
+    np.testing.assert_array_equal(learner.estimate, best)
     for _ in range(2):  # two steps whose error is worse than the best point's
         (step,) = learner.propose()
         learner.tell([step.x], [linear(step.x) + 100.0])
     again = learner.propose()
-    assert [p.role for p in again] == ["probe"] * (N - 1)  # the best point's trial is reused
-    np.testing.assert_allclose(again[0].x - np.ones(N), 0.05 * np.eye(N)[0])
+    assert [p.role for p in again] == ["current"] + ["probe"] * (N - 1)  # the paper's batch
+    np.testing.assert_array_equal(again[0].x, best)
+    np.testing.assert_allclose(again[1].x - best, 0.05 * np.eye(N)[0])
+    # a second measurement of the best point is averaged with the first
+    shifted = [linear(p.x) + (1e-4 if i == 0 else 0.0) for i, p in enumerate(again)]
+    learner.tell([p.x for p in again], shifted)
+    _, measured = learner.seen[best.tobytes()]
+    assert len(measured) == 2
+    np.testing.assert_allclose(np.mean(measured, axis=0), linear(best) + 5e-5)
 
 
 def test_broyden_converges_on_a_mildly_nonlinear_map() -> None:

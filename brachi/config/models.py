@@ -115,22 +115,29 @@ class Coordinator(Strict):
     release: Literal["none", "free hand"] = Field(
         default="none", description="which grip opens at the coordinator's start"
     )
-    behaviours: dict[Name, Behaviour] = Field(min_length=1)
+    behaviours: dict[Name, Behaviour] = Field(
+        min_length=1, description="local behaviour name -> behaviour, all run in this window"
+    )
 
 
 class BehaviourTree(Strict):
     """A behaviour file: joint groups, coordinators in time order, and the resting posture."""
 
-    schema_: str | None = Field(default=None, alias="$schema")
-    name: Name
-    description: str = ""
+    schema_: str | None = Field(
+        default=None, alias="$schema", description="URL or path of this file's JSON Schema "
+        "(for editors; brachi ignores it)"
+    )
+    name: Name = Field(description="name of the behaviour tree (text, no unit)")
+    description: str = Field(default="", description="free text for people (no unit)")
     posture: dict[Name, Finite] = Field(
         default_factory=dict, description="joint -> rad held where no behaviour drives it"
     )
     joint_groups: dict[Name, dict[Name, list[Name]]] = Field(
         description="group -> channel -> joints driven together by one spline"
     )
-    coordinators: dict[Name, Coordinator] = Field(min_length=1)
+    coordinators: dict[Name, Coordinator] = Field(
+        min_length=1, description="coordinator name -> coordinator, in increasing start time"
+    )
     end: Finite = Field(gt=0, le=60, description="s: the end of the last coordinator's window"
                         " (a trial simulates at most a minute)")
 
@@ -181,7 +188,7 @@ class BehaviourTree(Strict):
 
 class RobotSpec(Strict):
     mass_scale: Finite = Field(
-        default=1.0, gt=0.2, lt=5.0, description="multiplies every body mass"
+        default=1.0, gt=0.2, lt=5.0, description="multiplies every body mass (dimensionless)"
     )
     free_hand: Literal["left", "right"] = Field(
         default="left", description="the hand that lets go and reaches for the target bar"
@@ -258,14 +265,27 @@ class IndexSpec(Strict):
     true centre of mass (`of: com`); Q is `to`: target_bar (its axis) or target_point.
     """
 
-    kind: Literal["min_distance", "angle", "deviation"]
+    kind: Literal["min_distance", "angle", "deviation"] = Field(
+        description="min_distance (m), angle (rad) or deviation (m): see the class description"
+    )
     of: Name | list[Name] = Field(description="marker name, 'cog', 'com', or [marker, marker]")
-    to: Literal["target_bar", "target_point"] = "target_point"
-    axes: Literal["x", "y", "z", "xy", "yz", "xz", "xyz"] = "xyz"
-    reference: list[Finite] | None = Field(default=None, description="angle reference direction")
+    to: Literal["target_bar", "target_point"] = Field(
+        default="target_point", description="Q: the target bar's axis, or the point on it at "
+        "the x where the free hand started"
+    )
+    axes: Literal["x", "y", "z", "xy", "yz", "xz", "xyz"] = Field(
+        default="xyz", description="world axes counted: the components of a distance, the plane "
+        "of an angle, the one axis of a deviation"
+    )
+    reference: list[Finite] | None = Field(
+        default=None, description="angle reference direction, a 3-vector in world axes (any "
+        "length, dimensionless)"
+    )
     target: Finite = Field(description="desired value p* (m or rad)")
     tolerance: Finite = Field(gt=0, description="|p - p*| counted as achieved (m or rad)")
-    scale: Finite = Field(default=1.0, gt=0, description="unit divisor used in reports")
+    scale: Finite = Field(
+        default=1.0, gt=0, description="divisor of the index in reports (m or rad, as the index)"
+    )
 
     @model_validator(mode="after")
     def _shape(self) -> IndexSpec:
@@ -288,15 +308,22 @@ class IndexSpec(Strict):
 
 
 class LearningSpec(Strict):
-    learner: Literal["newton", "broyden", "affine", "damped", "cma", "fdls"] = "newton"
+    learner: Literal["newton", "broyden", "affine", "damped", "cma", "fdls"] = Field(
+        default="newton", description="the learning rule: newton is the paper's"
+    )
     coefficients: list[Name] = Field(min_length=1, description="coefficients learned, in order")
-    alpha: Finite = Field(default=0.05, gt=0, le=0.5, description="perturbation of each trial")
-    max_steps: Int = Field(default=5, ge=1, le=100)
+    alpha: Finite = Field(
+        default=0.05, gt=0, le=0.5, description="added to one coefficient in each probe trial "
+        "(dimensionless, like the coefficients)"
+    )
+    max_steps: Int = Field(default=5, ge=1, le=100, description="number of learning steps at most")
     max_change: Finite = Field(
-        default=0.5, gt=0, description="largest |dr| per coefficient per step (safety clamp)"
+        default=0.5, gt=0, description="largest |dr| per coefficient per step (safety clamp; "
+        "dimensionless)"
     )
     bounds: tuple[Finite, Finite] = Field(
-        default=(0.25, 2.5), description="every learned coefficient is kept inside [low, high]"
+        default=(0.25, 2.5), description="every learned coefficient is kept inside [low, high] "
+        "(dimensionless)"
     )
     success: Literal["catch", "catch_and_tolerance"] = Field(
         default="catch", description="what ends learning: a held catch, or also every index "
@@ -314,7 +341,8 @@ class LearningSpec(Strict):
 class ContinuousSpec(Strict):
     """Continuous locomotion along the ladder (`brachi replay`)."""
 
-    moves: int = Field(default=6, ge=1, le=48, description="moves a replay makes by default")
+    moves: int = Field(default=6, ge=1, le=48,
+                       description="number of moves a replay makes by default")
     secondary_from: Finite | None = Field(
         default=None, ge=0,
         description="s of tree time where the secondary swing starts: the latter part of the "
@@ -325,7 +353,8 @@ class ContinuousSpec(Strict):
         default=False, description="learn the periodic move's coefficients after the first")
     learn_moves: int = Field(
         default=3, ge=2, le=8,
-        description="moves in one trial of the periodic learning; the last one is judged")
+        description="number of moves in one trial of the periodic learning; the last one is "
+        "judged")
     periodic_coefficients: list[Name] = Field(
         default_factory=list,
         description="coefficients learned for the periodic move (default: learning's)")
@@ -334,20 +363,35 @@ class ContinuousSpec(Strict):
 class Scenario(Strict):
     """A scenario file: the behaviour file, robot, ladder and what to learn."""
 
-    schema_: str | None = Field(default=None, alias="$schema")
-    name: Name
-    description: str = ""
-    behaviour: str = Field(description="path of the behaviour file, relative to this file")
-    seed: Int = Field(default=0, ge=0)
-    coefficients: dict[Name, Finite] = Field(
-        default_factory=dict, description="initial values; every other coefficient starts at 1"
+    schema_: str | None = Field(
+        default=None, alias="$schema", description="URL or path of this file's JSON Schema "
+        "(for editors; brachi ignores it)"
     )
-    robot: RobotSpec = Field(default_factory=RobotSpec)
-    ladder: LadderSpec = Field(default_factory=LadderSpec)
-    grip: GripSpec = Field(default_factory=GripSpec)
-    trial: TrialSpec = Field(default_factory=TrialSpec)
-    tracker: TrackerSpec = Field(default_factory=TrackerSpec)
-    indices: dict[Name, IndexSpec] = Field(min_length=1)
-    learning: LearningSpec
-    continuous: ContinuousSpec = Field(default_factory=ContinuousSpec)
+    name: Name = Field(description="name of the scenario, used for run folders (text, no unit)")
+    description: str = Field(default="", description="free text for people (no unit)")
+    behaviour: str = Field(description="path of the behaviour file, relative to this file")
+    seed: Int = Field(default=0, ge=0, description="drives all randomness, e.g. tracker noise "
+                      "(a whole number, no unit)")
+    coefficients: dict[Name, Finite] = Field(
+        default_factory=dict, description="initial values (dimensionless); every other "
+        "coefficient starts at 1"
+    )
+    robot: RobotSpec = Field(default_factory=RobotSpec,
+                             description="the robot: mass scale and which hand lets go")
+    ladder: LadderSpec = Field(default_factory=LadderSpec,
+                               description="the horizontal ladder: bars along x, in m")
+    grip: GripSpec = Field(default_factory=GripSpec,
+                           description="when a gripper may close, slip and let go (m, m/s, rad, "
+                           "N, s)")
+    trial: TrialSpec = Field(default_factory=TrialSpec,
+                             description="one trial's physics step and hold time (s)")
+    tracker: TrackerSpec = Field(default_factory=TrackerSpec,
+                                 description="the marker tracker: rate (Hz), noise (m), markers")
+    indices: dict[Name, IndexSpec] = Field(
+        min_length=1, description="index name -> performance index (m or rad), in the order "
+        "of the performance vector p"
+    )
+    learning: LearningSpec = Field(description="what is learned and how")
+    continuous: ContinuousSpec = Field(default_factory=ContinuousSpec,
+                                       description="continuous locomotion (`brachi replay`)")
 

@@ -9,7 +9,9 @@ errors), takes the error measured there, e = p* - p_best, and uses the fitted sl
   ill-conditioned);
 - `damped` (Levenberg-Marquardt): dr minimises |S (W dr - e)|^2 + lambda |dr|^2 with
   S = diag(1 / tolerance). lambda starts at `mu` times the largest squared singular value of
-  S W, grows x4 when a step makes the error worse and shrinks /3 when it makes it better.
+  S W, grows x4 when a step makes the error worse and shrinks /3 when it makes it better. It
+  grows to at most 4^3 times its start: with a noisy tracker a lucky best trial would
+  otherwise make every later step look worse and shrink the steps to nothing.
 
 Noise averages out as trials accumulate: the fit uses all of them.
 """
@@ -28,12 +30,13 @@ class AffineLearner:
     """Least-squares affine model over all trials; `damped=True` for the LM variant."""
 
     def __init__(self, problem: Problem, damped: bool = False, mu: float = 1e-2,
-                 grow: float = 4.0, cut: float = 3.0) -> None:
+                 grow: float = 4.0, cut: float = 3.0, max_growth: float = 4.0**3) -> None:
         self.problem = problem
         self.damped = damped
         self.name = "damped" if damped else "affine"
-        self.mu, self.grow, self.cut = mu, grow, cut
+        self.mu, self.grow, self.cut, self.max_growth = mu, grow, cut, max_growth
         self.lam: float | None = None
+        self.lam0: float | None = None
         self.xs: list[np.ndarray] = []
         self.ps: list[np.ndarray] = []
         self.best = -1
@@ -71,7 +74,8 @@ class AffineLearner:
         self.best = int(np.argmin(costs))
         if self.damped and self.lam is not None and len(points) == 1:
             better = costs[self.best] < before
-            self.lam = self.lam / self.cut if better else self.lam * self.grow
+            lam = self.lam / self.cut if better else self.lam * self.grow
+            self.lam = min(lam, self.lam0 * self.max_growth)
 
     def model(self) -> tuple[np.ndarray, np.ndarray]:
         """W (indices x coefficients) and c of the least-squares fit p = W r + c."""
@@ -93,5 +97,5 @@ class AffineLearner:
         z = e / self.problem.tolerance
         JtJ = J.T @ J
         if self.lam is None:
-            self.lam = self.mu * float(np.linalg.norm(J, 2)) ** 2
+            self.lam = self.lam0 = self.mu * float(np.linalg.norm(J, 2)) ** 2
         return np.linalg.solve(JtJ + self.lam * np.eye(J.shape[1]), J.T @ z)

@@ -147,7 +147,7 @@ def _rate(flags: Iterable[bool]) -> float:
     return sum(flags) / len(flags) if flags else 0.0
 
 
-def _stat(fn, values: Iterable[float | None]) -> float | None:
+def _stat(fn: Callable[[list[float]], float], values: Iterable[float | None]) -> float | None:
     vals = [math.inf if v is None else float(v) for v in values]
     if not vals:
         return None

@@ -1,11 +1,14 @@
 """A secant learner: the paper's first step, then one trial a step (Broyden's method).
 
 The first batch is the paper's: r and n - 1 probes, W = P R^-1 (through the origin). From
-then on each step is one trial: from the best point so far (least squared scaled error),
-dr = W^-1 e, with the paper's safety rails; after it, Broyden's rank-1 update makes W agree
-with the step actually taken, W += (dp - W s) s^T / (s^T s). When two steps in a row fail to
-reduce the error, the secant is stale: the learner re-probes around the best point (n - 1
-probes; the best point's own trial is reused) and starts again from the new W.
+then on each step is one trial: from the best point so far (least squared scaled error of
+its mean measured performance, probes included), dr = W^-1 e, with the paper's safety rails;
+after it, Broyden's rank-1 update makes W agree with the step actually taken,
+W += (dp - W s) s^T / (s^T s). When two steps in a row fail to reduce the error, the secant
+is stale: the learner re-probes around the best point, as the paper's rule does (the best
+point again and n - 1 probes). Measuring the best point again matters with a noisy tracker: a
+point that looked best by luck is averaged back toward its true error instead of holding the
+learner in place.
 """
 
 from __future__ import annotations
@@ -28,9 +31,9 @@ class BroydenLearner:
     def __init__(self, problem: Problem, stale_after: int = 2) -> None:
         self.problem = problem
         self.stale_after = stale_after
+        self.seen: dict[bytes, tuple[np.ndarray, list[np.ndarray]]] = {}
         self.best_x = problem.start.astype(float).copy()
         self.best_p: np.ndarray | None = None
-        self.best_cost = float("inf")
         self.W: np.ndarray | None = None
         self.failures = 0
         self.shrink = 1.0  # halves after a non-finite trial, so the next try lands elsewhere
@@ -49,10 +52,8 @@ class BroydenLearner:
         self.steps += 1
         if self.probing:
             R = probe_points(self.best_x, self.problem.alpha)
-            probes = [Point(R[:, j], "probe", j - 1) for j in range(1, R.shape[1])]
-            if self.best_p is None:
-                return [Point(R[:, 0], "current"), *probes]
-            return probes
+            return [Point(R[:, 0], "current"), *(
+                Point(R[:, j], "probe", j - 1) for j in range(1, R.shape[1]))]
         dr = self._secant_step()
         self.from_x, self.from_p = self.best_x.copy(), self.best_p.copy()
         return [Point(step_within(self.best_x, self.shrink * dr, self.problem), "current")]
@@ -69,7 +70,8 @@ class BroydenLearner:
         s = x - self.from_x
         if s @ s > 0:
             self.W = self.W + np.outer(p - self.from_p - self.W @ s, s) / (s @ s)
-        if self._offer(x, p):
+        self._record(x, p)
+        if np.array_equal(self.best_x, x):
             self.failures = 0
         else:
             self.failures += 1
@@ -78,30 +80,28 @@ class BroydenLearner:
 
     def _tell_probes(self, points: Sequence[np.ndarray], performances: Sequence[np.ndarray]
                      ) -> None:
-        xs, ps = list(points), list(performances)
-        if self.best_p is None:
-            self._offer(np.asarray(xs[0], float), np.asarray(ps[0], float))
-        else:
-            xs, ps = [self.best_x, *xs], [self.best_p, *ps]
-        P = np.column_stack(ps)
+        P = np.column_stack(performances)
         if not np.all(np.isfinite(P)):
             self.stopped = f"step {self.steps}: a probe failed, no finite performance"
             return
-        R = np.column_stack(xs)
+        R = np.column_stack(points)
         cond = np.linalg.cond(R)
         if not np.isfinite(cond) or cond > MAX_CONDITION:
             self.stopped = f"step {self.steps}: probes are degenerate (cond {cond:.3g})"
             return
+        for x, p in zip(points, performances, strict=True):
+            self._record(np.asarray(x, float), np.asarray(p, float))
         self.W = P @ np.linalg.inv(R)
         self.probing = False
 
-    def _offer(self, x: np.ndarray, p: np.ndarray) -> bool:
-        """Keep (x, p) as the best point if its error is lower; say whether it was."""
-        cost = self.problem.cost(p)
-        if cost < self.best_cost:
-            self.best_x, self.best_p, self.best_cost = x.copy(), p.copy(), cost
-            return True
-        return False
+    def _record(self, x: np.ndarray, p: np.ndarray) -> None:
+        """Add a measurement; the best point is the one whose mean performance errs least."""
+        key = x.tobytes()
+        self.seen.setdefault(key, (x.copy(), []))[1].append(p.copy())
+        costs = {k: self.problem.cost(np.mean(ps, axis=0)) for k, (_, ps) in self.seen.items()}
+        best = min(costs, key=costs.get)
+        self.best_x = self.seen[best][0].copy()
+        self.best_p = np.mean(self.seen[best][1], axis=0)
 
     def _secant_step(self) -> np.ndarray:
         e = self.problem.target - self.best_p

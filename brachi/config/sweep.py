@@ -1,0 +1,137 @@
+"""Sweep files: a base scenario, axes of `--set` overrides, learners and seeds."""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Annotated
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+
+from brachi.config.errors import ConfigError, Problem
+from brachi.config.loader import load_scenario
+from brachi.config.yamldoc import load_yaml
+
+Scalar = float | int | str | bool
+
+
+class Range(BaseModel):
+    """`num` evenly spaced values from `start` to `stop`, both included."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+    start: Annotated[float, Field(allow_inf_nan=False, description="first value")]
+    stop: Annotated[float, Field(allow_inf_nan=False, description="last value")]
+    num: Annotated[int, Field(ge=1, le=100, description="number of values")]
+
+    def values(self) -> list[float]:
+        return [round(float(v), 12) for v in np.linspace(self.start, self.stop, self.num)]
+
+
+class SweepSpec(BaseModel):
+    """A sweep: every combination of axis values x learner x seed is one learn run (a cell)."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+    name: Annotated[str, Field(min_length=1, description="name of the sweep")]
+    description: str = ""
+    scenario: Annotated[str, Field(description="base scenario file, relative to this file")]
+    axes: Annotated[dict[str, list[Scalar] | Range], Field(
+        min_length=1, description="dotted scenario key -> values (a list, or start/stop/num)")]
+    learners: Annotated[list[str], Field(
+        default_factory=lambda: ["newton"], min_length=1, description="learner names")]
+    seeds: Annotated[int, Field(default=1, ge=1, le=1000, description="repeats of every cell")]
+    seed: Annotated[int, Field(default=0, ge=0, description="drives every cell's own seed")]
+
+    @model_validator(mode="after")
+    def _non_empty(self) -> SweepSpec:
+        for key, values in self.axes.items():
+            if isinstance(values, list) and not values:
+                raise ValueError(f"axes.{key}: an axis needs at least one value")
+        return self
+
+    def axis_values(self) -> dict[str, list[Scalar]]:
+        return {k: (v.values() if isinstance(v, Range) else list(v)) for k, v in self.axes.items()}
+
+
+@dataclass(frozen=True)
+class Cell:
+    """One learn run of a sweep. `id` is stable across runs of the same sweep file."""
+
+    index: int
+    overrides: tuple[tuple[str, Scalar], ...]
+    learner: str
+    repeat: int
+    seed: int
+
+    @property
+    def id(self) -> str:
+        parts = [f"{k}={v}" for k, v in self.overrides]
+        return ";".join([*parts, f"learner={self.learner}", f"repeat={self.repeat}"])
+
+    def set_values(self) -> list[str]:
+        return [f"{k}={_text(v)}" for k, v in self.overrides] + [f"seed={self.seed}"]
+
+
+def _text(value: Scalar) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    return repr(value) if isinstance(value, float) else str(value)
+
+
+def cell_seed(sweep_seed: int, index: int) -> int:
+    """Cell `index`'s own seed (the scenario seed of its learn run)."""
+    return int(np.random.SeedSequence([sweep_seed, index]).generate_state(1)[0] % 2**31)
+
+
+def cells(spec: SweepSpec) -> list[Cell]:
+    """Every cell, in a fixed order: axes (file order, first slowest), learner, repeat."""
+    axes = spec.axis_values()
+    out = []
+    combos = itertools.product(*axes.values(), spec.learners, range(spec.seeds))
+    for index, combo in enumerate(combos):
+        *values, learner, repeat = combo
+        out.append(Cell(index, tuple(zip(axes, values, strict=True)), learner, repeat,
+                        cell_seed(spec.seed, index)))
+    return out
+
+
+def load_sweep(path: str | Path) -> tuple[SweepSpec, Path]:
+    """The sweep file and its base scenario's path. Each axis key and value is checked
+    against the scenario now, so a bad axis is reported at its line in the sweep file."""
+    from brachi.learn import LEARNERS
+
+    doc = load_yaml(path)
+    try:
+        spec = SweepSpec.model_validate(doc.data)
+    except ValidationError as err:
+        raise ConfigError([doc.problem(".".join(str(p) for p in e["loc"]) or "", e["msg"])
+                           for e in err.errors()]) from None
+    base = (Path(path).parent / spec.scenario)
+    problems = []
+    for i, learner in enumerate(spec.learners):
+        if learner not in LEARNERS:
+            problems.append(doc.problem(f"learners.{i}", f"unknown learner {learner!r}; "
+                                        f"known: {', '.join(LEARNERS)}"))
+    if not base.is_file():
+        problems.append(doc.problem("scenario", f"no scenario file {str(base)!r}"))
+    else:
+        for key, values in spec.axis_values().items():
+            for j, value in enumerate(values):
+                try:
+                    load_scenario(base, [f"{key}={_text(value)}"])
+                except ConfigError as err:
+                    message = err.problems[0].message
+                    if err.problems[0].col <= len(key) + 1:  # the key, not the value
+                        problems.append(doc.problem(f"axes.{key}", message, key=True))
+                    elif isinstance(spec.axes[key], list):
+                        problems.append(doc.problem(f"axes.{key}.{j}", message))
+                    else:
+                        problems.append(doc.problem(f"axes.{key}", message))
+                    break
+    if problems:
+        raise ConfigError(problems)
+    return spec, base
+
+
+__all__ = ["Cell", "Problem", "Range", "SweepSpec", "cell_seed", "cells", "load_sweep"]
