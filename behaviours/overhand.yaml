@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schemas/behaviour.schema.json
 # Over-hand brachiation for Gorilla Robot II (Kajima et al. 2003), designed by hand.
 # Times in s (knot times from the coordinator's start), angles in rad. Joint sign
 # conventions: brachi/assets/gorilla_ii/README.md. The robot starts hanging from the first

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schemas/behaviour.schema.json
 # Side-hand brachiation: the over-hand tree with two local behaviours redesigned, as in the
 # paper. Times in s (from the coordinator's start), angles in rad.
 extends: overhand.yaml

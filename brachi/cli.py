@@ -45,7 +45,7 @@ app = typer.Typer(
     help="Learn brachiation for a simulated Gorilla Robot II from YAML (Kajima et al. 2003).",
     epilog="Example: `brachi learn scenarios/overhand.yaml --max-steps 3`",
     no_args_is_help=True,
-    add_completion=False,
+    add_completion=True,
     rich_markup_mode="markdown",
     pretty_exceptions_show_locals=False,
 )
@@ -503,6 +503,21 @@ _register()
 app.command(epilog="Example: `brachi report runs/overhand-20250101-120000`")(report)
 app.command(epilog="Example: `brachi compare scenarios/overhand.yaml --learners newton,broyden,cma "
             "--seeds 5`")(compare)
+
+
+def _register_workbench() -> None:
+    """The researcher's workbench: editor schemas, the viewer, behaviour diffs."""
+    from brachi.cli_diff import diff
+    from brachi.cli_schema import schema
+    from brachi.cli_view import view
+
+    app.command(epilog="Example: `brachi schema --out schemas`")(schema)
+    app.command(epilog="Example: `brachi view runs/overhand-20250101-120000 --speed 0.5`")(view)
+    app.command(epilog="Example: `brachi diff behaviours/overhand.yaml behaviours/sidehand.yaml`")(
+        diff)
+
+
+_register_workbench()
 
 
 def main() -> None:

@@ -42,8 +42,8 @@ def compare(
     """Run each learner for seeds 0..K-1 and tabulate trials to a held catch.
 
     A run's trials to success count to its first trial that caught and held (any trial, probes
-    included); the "at estimate" columns count to the first held catch at a point the learner
-    put forward as its answer, where `brachi learn` stops. Writes compare.json and
+    included); the "own" columns count to the first held catch at a point the learner put
+    forward as its answer, where `brachi learn` stops. Writes compare.json and
     compare.png (error against trial) into the output folder.
     """
     from brachi.cli import _config_errors, _run_folder, _stderr

@@ -1,4 +1,4 @@
-"""``brachi schema``: write (or check) the JSON Schemas of the behaviour and scenario files."""
+"""``brachi schema``: write (or check) the JSON Schemas of brachi's YAML files."""
 
 from __future__ import annotations
 
@@ -14,7 +14,7 @@ def schema(
     check: Annotated[bool, typer.Option(
         "--check", help="Write nothing; exit 1 if a schema in --out is missing or stale.")] = False,
 ) -> None:
-    """Write behaviour.schema.json and scenario.schema.json, made from brachi's models.
+    """Write behaviour, scenario and sweep .schema.json files, made from brachi's models.
 
     Editors that use the YAML language server (VS Code's YAML extension, among others) then
     complete keys, show each key's description and units, and flag mistakes as you type, in

@@ -1,4 +1,5 @@
-"""JSON Schemas of brachi's YAML files, for editors that complete and check keys as you type.
+"""JSON Schemas of brachi's YAML files (behaviour, scenario, sweep), for editors that complete
+and check keys as you type.
 
 The schemas come from the pydantic models (:mod:`brachi.config.models`), so they say what the
 models say: every key, its type, range, default and description with units. Two things the
@@ -34,6 +35,7 @@ __all__ = [
     "behaviour_schema",
     "modeline",
     "scenario_schema",
+    "sweep_schema",
     "schema_file",
     "schema_text",
     "schemas",
@@ -134,16 +136,44 @@ def scenario_schema() -> dict[str, Any]:
     return {"$schema": DRAFT, "title": "brachi scenario file", **schema}
 
 
-# kind -> schema builder. A new kind of file (e.g. sweeps) is one entry here, its committed
+# Units the sweep model's descriptions leave out (appended; text for a missing description).
+# They belong in brachi/config/sweep.py's Field descriptions, where they can move.
+_SWEEP_UNITS = {
+    ("properties", "description"): "free text for people (no unit)",
+    ("$defs", "Range", "properties", "start"): " (in the unit of the axis's scenario key)",
+    ("$defs", "Range", "properties", "stop"): " (in the unit of the axis's scenario key)",
+    ("properties", "axes"): " (each value in the unit of its scenario key)",
+    ("properties", "seeds"): " (a number of learn runs)",
+    ("properties", "seed"): " (a whole number, no unit)",
+}
+
+
+def sweep_schema() -> dict[str, Any]:
+    """The schema of a sweep file (``brachi sweep``)."""
+    from brachi.config.sweep import SweepSpec
+
+    schema = _model_schema(SweepSpec)
+    for path, text in _SWEEP_UNITS.items():
+        node = schema
+        for key in path:
+            node = node[key]
+        have = node.get("description", "")
+        if not have or not have.endswith(text):
+            node["description"] = have + text if have else text.strip()
+    return {"$schema": DRAFT, "title": "brachi sweep file", **schema}
+
+
+# kind -> schema builder. A new kind of file is one entry here, its committed
 # schemas/<kind>.schema.json (`brachi schema`) and the modeline in its shipped files.
 KINDS: dict[str, Callable[[], dict[str, Any]]] = {
     "behaviour": behaviour_schema,
     "scenario": scenario_schema,
+    "sweep": sweep_schema,
 }
 
 
 def schemas() -> dict[str, dict[str, Any]]:
-    """Kind (``behaviour``, ``scenario``) -> its JSON Schema."""
+    """Kind (``behaviour``, ``scenario``, ``sweep``) -> its JSON Schema."""
     return {kind: build() for kind, build in KINDS.items()}
 
 

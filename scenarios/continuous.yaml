@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schemas/scenario.schema.json
 # Continuous over-hand locomotion along a 9-bar ladder: learn the first move as
 # scenarios/overhand.yaml does, then `brachi replay RUN_DIR` carries on bar after bar. Lengths in m, angles in rad, times in s.
 name: continuous

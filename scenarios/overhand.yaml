@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schemas/scenario.schema.json
 # Over-hand brachiation: learn the locomotion coordinator's six coefficients (the paper's
 # experiment). Lengths in m, angles in rad, times in s.
 name: overhand

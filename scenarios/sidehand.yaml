@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schemas/scenario.schema.json
 # Side-hand brachiation: the same learning on the redesigned behaviour file (the paper's
 # second experiment). Lengths in m, angles in rad, times in s.
 name: sidehand

@@ -91,3 +91,16 @@ def test_the_periodic_move_is_learned_where_the_first_does_not_carry(tmp_path: P
     replay = runner.invoke(app, ["replay", str(out2), "--no-video"])
     assert replay.exit_code == 0, replay.output
     assert json.loads((out2 / "replay" / "replay.json").read_text())["moves_completed"] == 7
+
+
+@pytest.mark.slow
+def test_sidehand_continuous_locomotion_makes_at_least_two_moves(tmp_path: Path) -> None:
+    scenario = ROOT / "scenarios" / "sidehand_continuous.yaml"
+    runner = CliRunner()
+    out = tmp_path / "run"
+    learned = runner.invoke(app, ["learn", str(scenario), "--out", str(out), "--no-report"])
+    assert learned.exit_code == 0, learned.output
+    replay = runner.invoke(app, ["replay", str(out), "--bars", "4", "--no-video"])
+    assert replay.exit_code == 0, replay.output
+    doc = json.loads((out / "replay" / "replay.json").read_text())
+    assert doc["moves_completed"] == 3 and not doc["fell"]

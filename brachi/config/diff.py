@@ -22,6 +22,7 @@ __all__ = [
     "Change",
     "KnotChange",
     "TreeDiff",
+    "align_knots",
     "diff_knots",
     "diff_trees",
 ]
@@ -98,13 +99,21 @@ class TreeDiff:
         return not (self.settings or self.groups or self.coordinators or self.behaviours)
 
     def as_dict(self) -> dict[str, Any]:
-        """JSON-ready: every field, and each behaviour's and knot's status."""
+        """JSON-ready (pairs as lists): every field, and each knot's status."""
         doc = asdict(self)
         for beh, out in zip(self.behaviours, doc["behaviours"], strict=True):
-            out["status"] = beh.status
             for knot, kout in zip(beh.knots, out["knots"], strict=True):
                 kout["status"] = knot.status
-        return doc
+        return _plain(doc)
+
+
+def _plain(value: Any) -> Any:
+    """``value`` with tuples as lists, as JSON has them."""
+    if isinstance(value, dict):
+        return {k: _plain(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_plain(v) for v in value]
+    return value
 
 
 def _mapping_changes(prefix: str, a: dict[str, Any], b: dict[str, Any]) -> list[Change]:
@@ -127,19 +136,24 @@ def _knot_pair(a: int | None, b: int | None, ka: Any, kb: Any) -> KnotChange | N
                       {c: (angles_a.get(c), angles_b.get(c)) for c in changed})
 
 
-def diff_knots(a: list[Any], b: list[Any]) -> list[KnotChange]:
-    """The knots of two behaviours that differ, aligned by time."""
+def align_knots(a: list[Any], b: list[Any]) -> list[tuple[int | None, int | None]]:
+    """Rows of the knots of two behaviours, aligned by time: (index in A, index in B), None
+    where only the other side has the knot. Knots that replace others one for one pair up."""
     matcher = difflib.SequenceMatcher(a=[k.t for k in a], b=[k.t for k in b], autojunk=False)
-    out: list[KnotChange] = []
+    rows: list[tuple[int | None, int | None]] = []
     for _, i1, i2, j1, j2 in matcher.get_opcodes():
-        n = max(i2 - i1, j2 - j1)
-        for k in range(n):
-            i = i1 + k if i1 + k < i2 else None
-            j = j1 + k if j1 + k < j2 else None
-            pair = _knot_pair(i, j, a[i] if i is not None else None,
-                              b[j] if j is not None else None)
-            if pair is not None:
-                out.append(pair)
+        for k in range(max(i2 - i1, j2 - j1)):
+            rows.append((i1 + k if i1 + k < i2 else None, j1 + k if j1 + k < j2 else None))
+    return rows
+
+
+def diff_knots(a: list[Any], b: list[Any]) -> list[KnotChange]:
+    """The knots of two behaviours that differ, in the order of :func:`align_knots`."""
+    out = []
+    for i, j in align_knots(a, b):
+        pair = _knot_pair(i, j, a[i] if i is not None else None, b[j] if j is not None else None)
+        if pair is not None:
+            out.append(pair)
     return out
 
 

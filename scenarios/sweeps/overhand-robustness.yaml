@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../schemas/sweep.schema.json
 # Where does the over-hand behaviour file still learn? Bar spacing against robot mass, with
 # the paper's rule and the Broyden learner, tracker noise on (2 mm). 3 x 3 x 2 learners x 2
 # repeats = 36 learn runs, each with its own seed.

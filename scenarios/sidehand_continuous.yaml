@@ -1,0 +1,82 @@
+# yaml-language-server: $schema=../schemas/scenario.schema.json
+# Continuous side-hand locomotion (the paper's Figure 21): learn the first side-hand move,
+# then `brachi replay RUN_DIR` carries on along a 6-bar ladder.
+# Lengths in m, angles in rad, times in s.
+name: sidehand_continuous
+description: Gorilla Robot II learns the first side-hand move, then moves bar to bar.
+behaviour: ../behaviours/sidehand.yaml
+seed: 0
+
+robot:
+  mass_scale: 1.0           # multiplies every body mass
+  free_hand: left
+
+ladder:
+  spacing: 0.40             # m between bar axes
+  height: 2.0               # m, bar axes above the floor
+  count: 6                  # 5 moves for `brachi replay`
+  radius: 0.015             # m
+  start: 0
+  target: 1
+
+tracker:
+  rate: 60.0                # Hz
+  noise: 0.0                # m, std of marker noise
+
+# p(s) = (d_hand, x_hand, g_cog, theta_body, theta_shld, x_neck)
+indices:
+  d_hand:       # minimum distance in the yz plane between the free hand and the target bar
+    kind: min_distance
+    of: hand_l
+    to: target_bar
+    axes: yz
+    target: 0.0
+    tolerance: 0.05
+  x_hand:       # the free hand's x deviation from the target point at the grasping moment
+    kind: deviation
+    of: hand_l
+    to: target_point
+    axes: x
+    target: 0.45
+    tolerance: 0.1
+  g_cog:        # minimum distance between the centre of gravity and the target bar
+    kind: min_distance
+    of: cog
+    to: target_bar
+    axes: yz
+    target: 0.7
+    tolerance: 0.05
+  theta_body:   # tilt of the body (pelvis -> neck) from vertical at the grasping moment
+    kind: angle
+    of: [pelvis, neck]
+    reference: [0, 0, 1]
+    axes: yz
+    target: -0.06
+    tolerance: 0.15
+  theta_shld:   # rotation of the shoulder line from the bars' direction at the grasping moment
+                # (side-hand: the body turned about 70 degrees sideways)
+    kind: angle
+    of: [shoulder_l, shoulder_r]
+    reference: [1, 0, 0]
+    axes: xy
+    target: -1.26
+    tolerance: 0.2
+  x_neck:       # deviation of the neck along x from the target point at the grasping moment
+    kind: deviation
+    of: neck
+    to: target_point
+    axes: x
+    target: 0.36
+    tolerance: 0.05
+
+learning:
+  learner: newton
+  coefficients: [r3, r4, r5, r6, t3, t4]
+  alpha: 0.10              # side-hand's map is rougher than over-hand's: a wider probe
+  max_steps: 6
+
+# the secondary swing: the preliminary swing's last 1.38 s (from 3.5 s of tree time)
+continuous:
+  secondary_from: 3.5
+  blend: 0.3
+  learn_periodic: false     # the first move's coefficients carry the periodic move
