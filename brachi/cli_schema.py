@@ -10,7 +10,7 @@ import typer
 
 def schema(
     out: Annotated[Path, typer.Option(
-        "--out", "-o", help="Folder for <kind>.schema.json (made if needed).")] = Path("schemas"),
+        "--out", "-o", help="Folder for KIND.schema.json (made if needed).")] = Path("schemas"),
     check: Annotated[bool, typer.Option(
         "--check", help="Write nothing; exit 1 if a schema in --out is missing or stale.")] = False,
 ) -> None:

@@ -237,7 +237,10 @@ def view(
                     markup=False)
     with handle:
         _side_view(handle, scenario)
-        play(handle, runner.model, runner.data, rec, speed=speed, loop=loop, keys=keys)
+        try:
+            play(handle, runner.model, runner.data, rec, speed=speed, loop=loop, keys=keys)
+        except KeyboardInterrupt:  # Ctrl-C in the terminal closes the window, like its button
+            pass
 
 
 def _side_view(handle: Any, scenario: Any) -> None:

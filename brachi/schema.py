@@ -10,10 +10,11 @@ models cannot say are added here:
   the parent lacks says ``new: true`` (and a new coordinator is complete);
 - a knot's channel angles (any key besides ``t``) are numbers in rad.
 
-The schemas are committed under ``schemas/``; each shipped YAML names its schema in a first
-line ``# yaml-language-server: $schema=../schemas/<kind>.schema.json``, which the YAML
-language server (VS Code's YAML extension, and other editors using it) reads. Cross-file
-checks (joint names and ranges, markers, coefficients) stay with ``brachi check``.
+The schemas are JSON Schema draft-07, the newest draft the YAML language server (VS Code's
+YAML extension, and other editors using it) validates with. They are committed under
+``schemas/``; each shipped YAML names its schema in a first line
+``# yaml-language-server: $schema=../schemas/<kind>.schema.json``, which the server reads.
+Cross-file checks (joint names and ranges, markers, coefficients) stay with ``brachi check``.
 """
 
 from __future__ import annotations
@@ -43,25 +44,32 @@ __all__ = [
     "write_schemas",
 ]
 
-DRAFT = "https://json-schema.org/draft/2020-12/schema"
+DRAFT = "http://json-schema.org/draft-07/schema#"  # what the YAML language server reads
 MODELINE = "# yaml-language-server: $schema="
 
 
 def _model_schema(model: type[BaseModel]) -> dict[str, Any]:
-    """The model's schema by alias, tidied: names as ``propertyNames``, no property titles."""
-    return _tidy(model.model_json_schema(by_alias=True))
+    """The model's schema by alias in draft-07 form (the newest the YAML language server
+    validates with), tidied: names as ``propertyNames``, no property titles."""
+    schema = model.model_json_schema(by_alias=True, ref_template="#/definitions/{model}")
+    if "$defs" in schema:
+        schema["definitions"] = schema.pop("$defs")
+    return _tidy(schema)
 
 
 def _tidy(node: Any) -> Any:
     """A copy of ``node`` where each ``dict[Name, X]`` (pydantic: one ``patternProperties``
     entry) becomes ``propertyNames`` plus ``additionalProperties: X``, so a key that is not a
     valid name is an error (as in the models) and editors offer X under any key; and where
-    the titles pydantic makes of field names ("T", "Joint Groups") are dropped."""
+    the titles pydantic makes of field names ("T", "Joint Groups") are dropped; tuples take
+    draft-07's list of ``items``."""
     if isinstance(node, list):
         return [_tidy(v) for v in node]
     if not isinstance(node, dict):
         return node
     out = {key: _tidy(value) for key, value in node.items()}
+    if "prefixItems" in out:  # a tuple: draft-07 says it with a list of items
+        out["items"] = out.pop("prefixItems")
     for prop in (out.get("properties") or {}).values():
         prop.pop("title", None)
     patterns = out.get("patternProperties")
@@ -76,7 +84,7 @@ def _tidy(node: Any) -> Any:
 def behaviour_schema() -> dict[str, Any]:
     """The schema of a behaviour file: a complete tree, or one that ``extends`` another."""
     tree = _model_schema(BehaviourTree)
-    defs = tree.pop("$defs")
+    defs = tree.pop("definitions")
     defs["Knot"]["additionalProperties"] = {
         "type": "number",
         "description": "the angle of this channel of the behaviour's joint group, rad",
@@ -91,14 +99,14 @@ def behaviour_schema() -> dict[str, Any]:
     patch.pop("required")
     patch["properties"]["new"] = new
     patch["properties"]["behaviours"]["additionalProperties"] = {
-        "$ref": "#/$defs/ExtendingBehaviour"}
+        "$ref": "#/definitions/ExtendingBehaviour"}
     patch["description"] += (" In a file that extends another: only what changes (start, "
                              "release, behaviours by name); a new coordinator ('new: true') is "
                              "complete and its behaviours need no 'new'.")
     patch["if"] = {"properties": {"new": {"const": True}}, "required": ["new"]}
     patch["then"] = {
         "required": defs["Coordinator"]["required"],
-        "properties": {"behaviours": {"additionalProperties": {"$ref": "#/$defs/Behaviour"}}},
+        "properties": {"behaviours": {"additionalProperties": {"$ref": "#/definitions/Behaviour"}}},
     }
     extending = copy.deepcopy(tree)
     extending.pop("required")
@@ -113,7 +121,7 @@ def behaviour_schema() -> dict[str, Any]:
     }
     extending["properties"]["coordinators"].pop("minProperties", None)
     extending["properties"]["coordinators"]["additionalProperties"] = {
-        "$ref": "#/$defs/ExtendingCoordinator"}
+        "$ref": "#/definitions/ExtendingCoordinator"}
     extending["required"] = ["extends"]
     defs.update(ExtendingBehaviour=behaviour, ExtendingCoordinator=patch,
                 BehaviourTree=tree, ExtendingBehaviourTree=extending)
@@ -124,9 +132,9 @@ def behaviour_schema() -> dict[str, Any]:
         "parts of another. Times in s, angles in rad.",
         "type": "object",
         "if": {"required": ["extends"]},
-        "then": {"$ref": "#/$defs/ExtendingBehaviourTree"},
-        "else": {"$ref": "#/$defs/BehaviourTree"},
-        "$defs": dict(sorted(defs.items())),
+        "then": {"$ref": "#/definitions/ExtendingBehaviourTree"},
+        "else": {"$ref": "#/definitions/BehaviourTree"},
+        "definitions": dict(sorted(defs.items())),
     }
 
 
@@ -140,8 +148,8 @@ def scenario_schema() -> dict[str, Any]:
 # They belong in brachi/config/sweep.py's Field descriptions, where they can move.
 _SWEEP_UNITS = {
     ("properties", "description"): "free text for people (no unit)",
-    ("$defs", "Range", "properties", "start"): " (in the unit of the axis's scenario key)",
-    ("$defs", "Range", "properties", "stop"): " (in the unit of the axis's scenario key)",
+    ("definitions", "Range", "properties", "start"): " (in the unit of the axis's scenario key)",
+    ("definitions", "Range", "properties", "stop"): " (in the unit of the axis's scenario key)",
     ("properties", "axes"): " (each value in the unit of its scenario key)",
     ("properties", "seeds"): " (a number of learn runs)",
     ("properties", "seed"): " (a whole number, no unit)",

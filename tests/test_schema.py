@@ -36,8 +36,8 @@ def generated() -> dict[str, dict]:
     return schemas()
 
 
-def validator(schema: dict) -> jsonschema.Draft202012Validator:
-    return jsonschema.Draft202012Validator(schema)
+def validator(schema: dict) -> jsonschema.Draft7Validator:
+    return jsonschema.Draft7Validator(schema)
 
 
 def errors(schema: dict, data: object) -> list[str]:
@@ -58,7 +58,7 @@ def test_the_committed_schemas_are_current(generated: dict[str, dict]) -> None:
 
 def test_the_schemas_are_valid_json_schemas(generated: dict[str, dict]) -> None:
     for schema in generated.values():
-        jsonschema.Draft202012Validator.check_schema(schema)
+        jsonschema.Draft7Validator.check_schema(schema)
 
 
 @pytest.mark.parametrize(("path", "kind"), SHIPPED, ids=lambda v: getattr(v, "name", v))
@@ -101,9 +101,9 @@ def _properties(node: object, where: str = ""):
 def _numeric(prop: dict) -> bool:
     if prop.get("type") in ("number", "integer"):
         return True
-    inner = [*prop.get("anyOf", []), *prop.get("prefixItems", [])]
-    if isinstance(prop.get("items"), dict):
-        inner.append(prop["items"])
+    inner = [*prop.get("anyOf", [])]
+    items = prop.get("items")
+    inner += items if isinstance(items, list) else [items]
     if isinstance(prop.get("additionalProperties"), dict):
         inner.append(prop["additionalProperties"])
     return any(isinstance(p, dict) and _numeric(p) for p in inner)
@@ -124,13 +124,13 @@ def test_every_field_has_a_description_and_every_number_its_unit(
 
 
 def test_descriptions_reach_the_editor(generated: dict[str, dict]) -> None:
-    tree = generated["behaviour"]["$defs"]["BehaviourTree"]["properties"]
+    tree = generated["behaviour"]["definitions"]["BehaviourTree"]["properties"]
     assert "s" in tree["end"]["description"].split(":")[0]
-    knot = generated["behaviour"]["$defs"]["Knot"]
+    knot = generated["behaviour"]["definitions"]["Knot"]
     assert knot["additionalProperties"] == {
         "type": "number", "description": "the angle of this channel of the behaviour's joint "
         "group, rad"}
-    ladder = generated["scenario"]["$defs"]["LadderSpec"]["properties"]
+    ladder = generated["scenario"]["definitions"]["LadderSpec"]["properties"]
     assert ladder["spacing"]["default"] == 0.40 and "m" in ladder["spacing"]["description"]
 
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import sys
 from contextlib import contextmanager
 from pathlib import Path
 
@@ -113,9 +114,9 @@ def test_display_problem(env: dict, platform: str, problem: bool) -> None:
     assert (display_problem(env, platform) is not None) is problem
 
 
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="X11's DISPLAY is Linux's")
 def test_a_display_that_does_not_answer(monkeypatch: pytest.MonkeyPatch) -> None:
     pytest.importorskip("glfw")
-    monkeypatch.setattr(cli_view.sys, "platform", "linux")
     monkeypatch.setenv("DISPLAY", ":987")  # no X server there
     monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
     result = invoke(OVERHAND)
