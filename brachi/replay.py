@@ -19,8 +19,8 @@ import numpy as np
 from brachi import indices
 from brachi.config.models import BehaviourTree, IndexSpec, Scenario
 from brachi.control import desired_trajectories
+from brachi.sim.cog_model import cog_model
 from brachi.sim.grip import NO_BAR, SLIP_TIME_CONSTANT
-from brachi.sim.robot import HAND_OF, SIDES
 from brachi.sim.task import PREFIX, hang, update_grips
 from brachi.tracking import Record, sample
 from brachi.trial import TrialRunner
@@ -93,7 +93,9 @@ class ContinuousRunner(TrialRunner):
                                else 0.5 * self.locomotion_start)
         self.blend = spec.blend
         self._all_sites = {n: self.model.site(f"{PREFIX}{n}").id for n in
-                           {*self.markers, *(mirrored(m) for m in self.markers)}}
+                           sorted({*self.markers, *(mirrored(m) for m in self.markers)})}
+        other = {"left": "right", "right": "left"}[scenario.robot.free_hand]
+        self.cog_mirror = cog_model(self.model, other, prefix=PREFIX)
 
     def _move_desired(self, coeffs: dict[str, float], tau0: float, side: str) -> np.ndarray:
         """Set-points (steps x actuators) from tree time tau0 to the end, for free hand side."""
@@ -225,15 +227,6 @@ class ContinuousRunner(TrialRunner):
             move.performance = indices.evaluate(specs, track, window, grasp, bar,
                                                 (free_x, *bar))
 
-    @property
-    def cog_mirror(self):
-        from brachi.sim.cog_model import cog_model
-
-        other = {"left": "right", "right": "left"}[self.scenario.robot.free_hand]
-        if not hasattr(self, "_cog_mirror"):
-            self._cog_mirror = cog_model(self.model, other, prefix=PREFIX)
-        return self._cog_mirror
-
 
 def mirror_flips(spec: IndexSpec) -> bool:
     """Whether the left/right mirror image of a motion has this index's sign flipped."""
@@ -254,4 +247,5 @@ def mirror_spec(spec: IndexSpec) -> IndexSpec:
     return spec.model_copy(update=update)
 
 
-__all__ = ["ContinuousRunner", "Move", "ReplayResult", "mirrored", "HAND_OF", "SIDES"]
+__all__ = ["ContinuousRunner", "Move", "ReplayResult", "mirror_flips", "mirror_spec",
+           "mirrored"]
