@@ -109,7 +109,11 @@ def _main(
 
 @app.command(epilog="Example: `brachi learn scenarios/overhand.yaml --max-steps 3 --seed 1`")
 def learn(
-    scenario: ScenarioArg,
+    scenario: Annotated[
+        Path | None,
+        typer.Argument(metavar="SCENARIO", help="Scenario YAML file (none with --resume).",
+                       show_default=False),
+    ] = None,
     out: Annotated[
         Path | None,
         typer.Option(
@@ -138,6 +142,18 @@ def learn(
     no_report: Annotated[
         bool, typer.Option("--no-report", help="Do not write report.html and report.md.")
     ] = False,
+    workers: Annotated[
+        int | None,
+        typer.Option(min=1, max=256, help="Trials run at once (this process and worker "
+                     "processes); default: the cores. Results do not depend on it.",
+                     show_default=False),
+    ] = None,
+    resume: Annotated[
+        Path | None,
+        typer.Option("--resume", metavar="RUN_DIR", help="Continue a killed run in RUN_DIR "
+                     "(with its config.json and trials.jsonl); no SCENARIO or other settings.",
+                     show_default=False),
+    ] = None,
 ) -> None:
     """Learn the scenario's coefficients with its learner (default: the paper's rule, newton).
 
@@ -146,23 +162,39 @@ def learn(
     """
     from brachi.cli_report import learn_report, start_run
     from brachi.learn.run import learn as run_learning
-    from brachi.runconfig import save_run_config
+    from brachi.runconfig import resume_run, save_run_config
 
-    if learner is not None:
-        set_ = [*(set_ or ()), f"learning.learner={learner}"]
-    with _config_errors():
-        spec, tree = load_scenario(scenario, set_ or ())
-    if seed is not None:
-        spec = spec.model_copy(update={"seed": seed})
-    if max_steps is not None:
-        learning = spec.learning.model_copy(update={"max_steps": max_steps})
-        spec = spec.model_copy(update={"learning": learning})
-    run_dir = _run_folder(out, spec.name)
-    save_run_config(run_dir, scenario, [*(set_ or ()), *_cli_overrides(seed, max_steps)])
+    recorded: list[dict] = []
+    if resume is not None:
+        if scenario is not None or out is not None or set_ or learner is not None or any(
+                v is not None for v in (seed, max_steps, max_trials)):
+            _fail("--resume RUN_DIR runs on as RUN_DIR/config.json says: give no SCENARIO, "
+                  "--out, --set, --seed, --max-steps, --learner or --max-trials")
+        with _config_errors():
+            spec, tree, config, recorded = resume_run(resume)
+        run_dir, learner, max_trials = resume, config.learner, config.max_trials
+        _stderr().print(f"resuming {run_dir}: {len(recorded)} recorded trials fed to the "
+                        "learner without simulating", markup=False, soft_wrap=True)
+    else:
+        if scenario is None:
+            _fail("give a SCENARIO file, or --resume RUN_DIR")
+        if learner is not None:
+            set_ = [*(set_ or ()), f"learning.learner={learner}"]
+        with _config_errors():
+            spec, tree = load_scenario(scenario, set_ or ())
+        if seed is not None:
+            spec = spec.model_copy(update={"seed": seed})
+        if max_steps is not None:
+            learning = spec.learning.model_copy(update={"max_steps": max_steps})
+            spec = spec.model_copy(update={"learning": learning})
+        run_dir = _run_folder(out, spec.name)
+        save_run_config(run_dir, scenario, [*(set_ or ()), *_cli_overrides(seed, max_steps)],
+                        learner=spec.learning.learner, max_trials=max_trials)
     meta = start_run(run_dir, spec, tree)
-    with _TrialProgress(spec, max_trials) as on_trial:
+    with _TrialProgress(spec, max_trials) as on_trial, _config_errors():
         result = run_learning(spec, tree, run_dir, on_trial=on_trial, meta=meta,
-                              max_trials=max_trials)
+                              max_trials=max_trials, learner=learner,
+                              workers=workers or os.cpu_count() or 1, resume=recorded)
     console = _stdout()
     console.print(_learn_table(spec, result))
     console.print(_learn_line(result, run_dir), soft_wrap=True)

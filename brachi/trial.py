@@ -2,7 +2,9 @@
 
 The compiled model of the Composer task is built once per `TrialRunner` and stepped with
 `mujoco.mj_step` directly: desired trajectories are computed up front as one array, so a
-physics step costs a copy of 20 set-points, the step, and a cheap grip check.
+physics step costs a copy of 20 set-points, the step, and a cheap grip check. Markers are
+recorded only at the physics steps the 60 Hz tracker interpolates between (two per tracker
+sample), which gives the tracker exactly the samples a full record would.
 """
 
 from __future__ import annotations
@@ -20,10 +22,10 @@ from brachi import indices
 from brachi.config.models import BehaviourTree, Scenario
 from brachi.control import desired_trajectories
 from brachi.sim.cog_model import cog_model
-from brachi.sim.grip import NO_BAR, GripState
+from brachi.sim.grip import NO_BAR, SLIP_TIME_CONSTANT, Grips, GripState
 from brachi.sim.robot import HAND_OF, SIDES
-from brachi.sim.task import PREFIX, Brachiation, actuated_joints, hang, update_grips
-from brachi.tracking import Record, Track, sample
+from brachi.sim.task import PREFIX, Brachiation, actuated_joints, hang
+from brachi.tracking import Record, Track, sample, sample_times
 
 DIVERGED_SPEED = 50.0  # m/s or rad/s: no joint of this robot moves that fast unless unstable
 
@@ -70,6 +72,24 @@ class TrialResult:
             "failure": self.failure,
         }
 
+    @classmethod
+    def from_summary(cls, summary: dict) -> TrialResult:
+        """A trial as `summary()` recorded it (no histories, events or warnings): what a
+        resumed run feeds its learner for a trial that already ran."""
+        return cls(**{k: summary[k] for k in (
+            "coefficients", "caught", "held", "catch_time", "release_time", "bar_to_bar",
+            "performance", "within_tolerance", "peak_torque", "failure")},
+            errors=summary["error"])
+
+
+def trial_coefficients(scenario: Scenario, tree: BehaviourTree,
+                       values: dict[str, float] | None = None) -> dict[str, float]:
+    """Every coefficient of the tree: 1, then the scenario's initial values, then `values`."""
+    coeffs = dict.fromkeys(tree.coefficient_names(), 1.0)
+    coeffs.update(scenario.coefficients)
+    coeffs.update(values or {})
+    return coeffs
+
 
 class TrialRunner:
     """Runs trials of one scenario and behaviour tree on one compiled model."""
@@ -105,13 +125,13 @@ class TrialRunner:
                                       + scenario.trial.hold) / self.dt))
         self.times = np.arange(self.n_steps + 1) * self.dt
         self.limits = self.model.actuator_forcerange.copy()
+        self._tracked = tracked_steps(self.times, scenario.tracker.rate).tolist()
+        late = np.flatnonzero(self.times > self.window[1] + 0.1)
+        self._window_step = int(late[0]) if late.size else self.n_steps + 1
 
     def coefficients(self, values: dict[str, float] | None = None) -> dict[str, float]:
         """Every coefficient of the tree: scenario initial values, then `values`."""
-        coeffs = dict.fromkeys(self.tree.coefficient_names(), 1.0)
-        coeffs.update(self.scenario.coefficients)
-        coeffs.update(values or {})
-        return coeffs
+        return trial_coefficients(self.scenario, self.tree, values)
 
     def run(self, values: dict[str, float] | None = None, seed: int = 0,
             keep: bool = False) -> TrialResult:
@@ -135,56 +155,66 @@ class TrialRunner:
         posture = dict(zip(self.joints, desired[0], strict=True))
         state = hang(model, data, grips, self.scenario, posture)
         n = self.n_steps
-        sites = np.empty((n + 1, len(self._site_ids), 3))
+        tracked = self._tracked
+        ids, torso = self._site_ids, self._torso
+        sites = np.empty((n + 1, len(ids), 3))
         com = np.empty((n + 1, 3))
+        steps = np.empty(n + 1, dtype=int)  # the physics step of each recorded sample
         torque = np.empty((n + 1, model.nu))
         actual = np.empty((n + 1, model.nu)) if keep else None
         qadr = model.jnt_qposadr[model.actuator_trnid[:, 0]]
         release_step = int(round(self.locomotion_start / self.dt))
-        catch_step = rear_release_step = end_step = None
+        catch_step = rear_release_step = None
+        stop = n  # the last step recorded: n, catch + hold, or one after a miss
         failure = None
         hold_steps = int(round(self.scenario.trial.hold / self.dt))
         delay_steps = int(round(self.scenario.grip.release_delay / self.dt))
-        last = n
+        check = _GripCheck(model, data, grips, state)
+        ctrl, step, free, support = data.ctrl, mujoco.mj_step, self.free, self.support
+        xpos, subtree_com, force = data.site_xpos, data.subtree_com, data.actuator_force
+        k = 0  # recorded samples
+        i = 0
         for i in range(n + 1):
-            sites[i] = data.site_xpos[self._site_ids]
-            com[i] = data.subtree_com[self._torso]
-            torque[i] = data.actuator_force
+            if tracked[i] or i >= stop:
+                sites[k] = xpos[ids]
+                com[k] = subtree_com[torso]
+                steps[k] = i
+                k += 1
+            torque[i] = force
             if keep:
                 actual[i] = data.qpos[qadr]
-            if i == n or (end_step is not None and i >= end_step):
-                last = i
+            if i >= stop:
                 break
             if i == release_step:
-                grips.open(data, state, self.free, why="release")
-            if i == rear_release_step and state.holding[self.support] != NO_BAR:
-                grips.open(data, state, self.support, why="release")
-            data.ctrl[:] = desired[i if catch_step is None else catch_step]
-            mujoco.mj_step(model, data)
+                grips.open(data, state, free, why="release")
+                check.changed()
+            if i == rear_release_step and state.holding[support] != NO_BAR:
+                grips.open(data, state, support, why="release")
+                check.changed()
+            if catch_step is None:  # after the catch the set-points stay where they were
+                ctrl[:] = desired[i]
+            step(model, data)
             if warned:  # MuJoCo may have reset the state already: stop before using it
                 failure = f"simulation diverged at t={self.times[i]:.3f} s ({warned[0]})"
-                last = i
                 break
-            caught = update_grips(model, data, grips, state)
-            if caught == self.free and catch_step is None and i >= release_step:
+            caught = check()
+            if caught == free and catch_step is None and i >= release_step:
                 catch_step = i + 1
                 rear_release_step = catch_step + delay_steps
-                end_step = catch_step + hold_steps
+                stop = min(n, catch_step + hold_steps)
+                ctrl[:] = desired[catch_step]
             if i % 25 == 0 and _diverged(data):
                 failure = f"simulation diverged at t={data.time:.3f} s"
-                last = i  # the state after step i was not recorded
-                break
-            if catch_step is None and i > release_step and all(
-                    b == NO_BAR for b in state.holding.values()):
-                failure = None  # fell: a legitimate miss, indices still measured
-                end_step = i + 1
-            if catch_step is None and self.times[i] > self.window[1] + 0.1:
-                end_step = i + 1  # the window closed without a catch
-        return self._result(coeffs, desired, sites[:last + 1], com[:last + 1],
-                            torque[:last + 1], actual, state, catch_step, failure, seed, keep,
-                            last)
+                break  # the state after step i was not recorded
+            if catch_step is None and (i >= self._window_step or (
+                    check.none_held and i > release_step)):
+                stop = i + 1  # the window closed without a catch, or it fell: a legitimate
+                # miss whose indices are still measured
+        last = i  # a failure ends the loop early: its samples are then not used
+        return self._result(coeffs, desired, steps[:k], sites[:k], com[:k], torque[:last + 1],
+                            actual, state, catch_step, failure, seed, keep, last)
 
-    def _result(self, coeffs, desired, sites, com, torque, actual, state: GripState,
+    def _result(self, coeffs, desired, steps, sites, com, torque, actual, state: GripState,
                 catch_step, failure, seed, keep, last) -> TrialResult:
         time = self.times[:last + 1]
         target = self.scenario.ladder.target
@@ -197,8 +227,8 @@ class TrialRunner:
         release_time = float(self.locomotion_start)
         perf: dict[str, float]
         if failure is None and np.all(np.isfinite(sites)):
-            record = Record(time=time, sites=dict(zip(self.markers, sites.transpose(1, 0, 2),
-                                                      strict=True)), com=com)
+            record = Record(time=self.times[steps], sites=dict(
+                zip(self.markers, sites.transpose(1, 0, 2), strict=True)), com=com)
             rng = np.random.default_rng(seed)
             track = sample(record, self.markers, rate=self.scenario.tracker.rate,
                            noise=self.scenario.tracker.noise, rng=rng, cog_model=self.cog)
@@ -229,6 +259,65 @@ class TrialRunner:
             actual=actual[:last + 1] if keep else None,
             torque=torque if keep else None,
         )
+
+
+def tracked_steps(times: np.ndarray, rate: float) -> np.ndarray:
+    """Which physics steps (times, s) a tracker sampling at `rate` (Hz) interpolates between:
+    for every sample time, the steps just before (or at) and just after it.
+
+    Linear interpolation (`np.interp`) on these steps alone gives exactly the values it gives
+    on every step, for a record of any length starting at times[0], provided the record's
+    last step is kept too.
+    """
+    marks = np.zeros(times.size, dtype=bool)
+    at = np.searchsorted(times, sample_times(float(times[0]), float(times[-1]), rate),
+                         side="right") - 1
+    marks[at] = True
+    marks[np.minimum(at + 1, times.size - 1)] = True
+    return marks
+
+
+class _GripCheck:
+    """`brachi.sim.task.update_grips` (armed=None) as the trial loop runs it every step: the
+    same rule and arithmetic, with the wrist force sensors read through views made once a
+    trial (a held hand's check then costs a few arithmetic operations)."""
+
+    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, grips: Grips,
+                 state: GripState) -> None:
+        self.model, self.data, self.grips, self.state = model, data, grips, state
+        self.blend = min(1.0, model.opt.timestep / SLIP_TIME_CONSTANT)
+        self.limit = grips.spec.hold_force
+        self.sides = [(s, data.sensordata[grips.force_adr[s]:grips.force_adr[s] + 3])
+                      for s in SIDES]
+        self.none_held = False
+        self.changed()
+
+    def changed(self) -> None:
+        """Call after a grip opened or closed outside the check."""
+        self.none_held = all(b == NO_BAR for b in self.state.holding.values())
+
+    def __call__(self) -> str | None:
+        """Close open grippers that can close, open those that slip; 'l'/'r' on a catch."""
+        state = self.state
+        holding, load, blend = state.holding, state.load, self.blend
+        caught = None
+        moved = False
+        for side, force in self.sides:
+            if holding[side] == NO_BAR:
+                bar = self.grips.reachable_bar(self.model, self.data, state, side)
+                if bar != NO_BAR:
+                    self.grips.close(self.model, self.data, state, side, bar)
+                    caught, moved = side, True
+            else:
+                value = load[side]
+                value += blend * (math.sqrt(force.dot(force)) - value)
+                load[side] = value
+                if value > self.limit:
+                    self.grips.open(self.data, state, side, why="slip")
+                    moved = True
+        if moved:
+            self.changed()
+        return caught
 
 
 def _diverged(data: mujoco.MjData) -> bool:

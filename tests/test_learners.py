@@ -241,12 +241,17 @@ def test_the_loop_keeps_the_budget_and_notes_a_probe_that_succeeds() -> None:
     assert len(outcome.wall) == 9
 
 
-def test_newton_stops_on_a_failed_trial() -> None:
+def test_newton_runs_a_failed_probe_again_and_goes_on() -> None:
+    """Recovery from failed trials is tested in full in tests/test_recovery.py."""
     learner = make_learner("newton", problem_for(linear))
+    asked: list[Point] = []
 
     def evaluate(index: int, step: int, point: Point) -> tuple[np.ndarray, bool]:
+        asked.append(point)
         return np.full(N, np.nan) if index == 3 else linear(point.x), False
 
     outcome = drive(learner, evaluate, budget=50)
-    assert not outcome.success and outcome.n_trials == N
-    assert "no finite performance" in outcome.message
+    assert not outcome.success and outcome.n_trials == 50
+    assert asked[6].coefficient == asked[3].coefficient == 2  # run again, half the offset
+    assert asked[6].x[2] - asked[0].x[2] == pytest.approx(0.025)
+    assert any("running it again" in note for note in learner.notes)

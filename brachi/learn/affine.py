@@ -13,7 +13,10 @@ errors), takes the error measured there, e = p* - p_best, and uses the fitted sl
   grows to at most 4^3 times its start: with a noisy tracker a lucky best trial would
   otherwise make every later step look worse and shrink the steps to nothing.
 
-Noise averages out as trials accumulate: the fit uses all of them.
+Noise averages out as trials accumulate: the fit uses all of them. A failed trial (no
+finite performance) is left out of the fit; after a failed step the next one from the best
+trial is half as long (halving again while they fail, back to full length after a trial that
+ran).
 """
 
 from __future__ import annotations
@@ -40,6 +43,7 @@ class AffineLearner:
         self.xs: list[np.ndarray] = []
         self.ps: list[np.ndarray] = []
         self.best = -1
+        self.shrink = 1.0
         self.steps = 0
         self.notes: list[str] = []
         self.stopped: str | None = None
@@ -59,17 +63,29 @@ class AffineLearner:
         x = self.xs[self.best]
         e = self.problem.target - self.ps[self.best]
         dr = self._damped_step(W, e) if self.damped else self._newton_step(W, e)
-        return [Point(step_within(x, dr, self.problem), "current")]
+        return [Point(step_within(x, self.shrink * dr, self.problem), "current")]
 
     def tell(self, points: Sequence[np.ndarray], performances: Sequence[np.ndarray]) -> None:
         before = self.problem.cost(self.ps[self.best]) if self.best >= 0 else float("inf")
+        failed = 0
         for x, p in zip(points, performances, strict=True):
             if np.all(np.isfinite(p)):  # a failed trial teaches the fit nothing
                 self.xs.append(np.asarray(x, float).copy())
                 self.ps.append(np.asarray(p, float).copy())
+            else:
+                failed += 1
         if not self.xs:
             self.stopped = f"step {self.steps}: no trial with a finite performance"
             return
+        if failed and len(points) == 1:
+            self.shrink *= 0.5
+            self.notes.append(f"step {self.steps}: the trial failed; the next step from the "
+                              "best trial is half as long")
+            return
+        if failed:
+            self.notes.append(f"step {self.steps}: {failed} of {len(points)} trials failed; "
+                              "left out of the fit")
+        self.shrink = 1.0
         costs = [self.problem.cost(p) for p in self.ps]
         self.best = int(np.argmin(costs))
         if self.damped and self.lam is not None and len(points) == 1:

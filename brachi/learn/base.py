@@ -24,7 +24,8 @@ class Problem:
     start: initial coefficients (dimensionless); target: p*, one value per index (m or rad);
     tolerance: per index, the error scale (m or rad) that makes the indices comparable;
     alpha: probe perturbation; bounds: every coefficient stays in [low, high]; max_change:
-    largest change of a coefficient in one step; seed: for learners that draw random numbers.
+    largest change of a coefficient in one step; seed: for learners that draw random numbers;
+    names: the coefficients' names, for notes (optional).
     """
 
     start: np.ndarray
@@ -34,11 +35,16 @@ class Problem:
     bounds: tuple[float, float] = (0.25, 2.5)
     max_change: float = 0.5
     seed: int = 0
+    names: tuple[str, ...] = ()
 
     @property
     def n(self) -> int:
         """Number of coefficients."""
         return int(self.start.size)
+
+    def name(self, j: int) -> str:
+        """Coefficient j's name ("coefficient j+1" when the problem has no names)."""
+        return self.names[j] if j < len(self.names) else f"coefficient {j + 1}"
 
     def scaled_error(self, p: np.ndarray) -> np.ndarray:
         """(p - p*) / tolerance: the residual in units of each index's tolerance."""
@@ -75,7 +81,9 @@ class Learner(Protocol):
     `propose()` returns the next points to evaluate, an empty list when the learner has
     nothing more to try (`stopped` then says why). `tell(points, performances)` gives back
     the performance vector of every proposed point, in order (non-finite when a trial
-    failed). `estimate` is the learner's current answer. `notes` records safety rails used.
+    failed), except that when the first point is a current point whose trial failed the
+    loop runs no probe after it: `tell` then gets that point alone. `estimate` is the
+    learner's current answer. `notes` records safety rails used and recoveries made.
     """
 
     name: str

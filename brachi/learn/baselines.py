@@ -71,6 +71,10 @@ class CMALearner:
             if cost < self.best_cost:
                 self.best_x, self.best_cost = np.asarray(x, float).copy(), cost
             costs.append(cost)
+        failed = costs.count(FAILED_COST)
+        if failed:
+            self.notes.append(f"generation {self.es.countiter + 1}: {failed} of {len(costs)} "
+                              f"trials failed; scored {FAILED_COST:g}")
         self.es.tell([np.asarray(x, float) for x in points], costs)
 
 
@@ -119,6 +123,8 @@ class FDLSLearner:
             z = self.problem.scaled_error(p)
             if not np.all(np.isfinite(z)):
                 z = np.full_like(z, FAILED_RESIDUAL)
+                self.notes.append(f"a trial failed; its residual counted as "
+                                  f"{FAILED_RESIDUAL:g} in every index")
             self.measured[x.tobytes()] = z
             cost = float(z @ z)
             if cost < self.best_cost:

@@ -5,12 +5,22 @@ loop ends at the first *current* point that succeeds (the learner's own estimate
 "evaluate r(s+1)"), when the trial budget is spent, or when the learner stops. It also
 records the first trial of any role that succeeded: a probe can catch by chance, and
 `brachi compare` counts trials to that first success.
+
+A step starts with each batch that holds a current point; a batch of probes alone (failed
+probes run again, fdls's Jacobian) continues it. Trials are evaluated in order, one at a time,
+so an optional `prefetch(jobs)` told the whole batch first may run them ahead in parallel:
+what the loop keeps (and so what it records) is exactly what a serial run keeps.
+
+Failed trials (a performance that is not finite: the simulation diverged) are the learners'
+to recover from (see each learner), with two rails here: when the batch's first point is a
+current point and its trial failed, the probes after it are not run (nothing is learned
+around a point being left), and after MAX_FAILURES failed trials in a row the run stops.
 """
 
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -18,6 +28,9 @@ import numpy as np
 from brachi.learn.base import Learner, Point
 
 Evaluate = Callable[[int, int, Point], tuple[np.ndarray, bool]]
+Prefetch = Callable[[Sequence[tuple[int, Point]]], None]
+
+MAX_FAILURES = 3  # failed trials in a row that end a run
 
 
 @dataclass
@@ -34,32 +47,44 @@ class Outcome:
     wall: list[float] = field(default_factory=list)
 
 
-def drive(learner: Learner, evaluate: Evaluate, budget: int) -> Outcome:
+def drive(learner: Learner, evaluate: Evaluate, budget: int,
+          prefetch: Prefetch | None = None) -> Outcome:
     """Ask, evaluate and tell until success, budget (trials) or the learner stops.
 
-    A step is one `propose()` batch. The batch is told back only when every point of it ran,
-    so a run that ends inside a batch leaves the learner one batch behind (it is done then).
+    The batch is told back when its points ran (all of them, or up to a failed current point
+    whose probes are skipped), so a run that ends inside a batch leaves the learner one batch
+    behind (it is done then). `prefetch`, when given, is called with each batch's (index,
+    point) pairs within the budget before its first evaluation; some of them may then never
+    be evaluated.
     """
     if budget < 1:
         raise ValueError(f"budget must be at least 1 trial, got {budget}")
     t0 = time.perf_counter()
-    index, steps = 0, 0
+    index, steps, failures = 0, 0, 0
     first: int | None = None
     wall: list[float] = []
     spent = f"no held catch within {budget} trials"
+
+    def end(message: str) -> Outcome:
+        return Outcome(False, steps, index, message, learner.estimate, first, None, wall)
+
     while True:
         if index >= budget:
-            return Outcome(False, steps, index, spent, learner.estimate, first, None, wall)
+            return end(spent)
         points = learner.propose()
         if not points:
-            message = learner.stopped or f"{learner.name} proposed nothing more"
-            return Outcome(False, steps, index, message, learner.estimate, first, None, wall)
-        steps += 1
+            return end(learner.stopped or f"{learner.name} proposed nothing more")
+        if steps == 0 or any(p.role == "current" for p in points):
+            steps += 1
+        if prefetch is not None:
+            prefetch([(index + k, p) for k, p in enumerate(points[:budget - index])])
+        told: list[np.ndarray] = []
         perfs: list[np.ndarray] = []
-        for point in points:
+        for k, point in enumerate(points):
             if index >= budget:
-                return Outcome(False, steps, index, spent, learner.estimate, first, None, wall)
+                return end(spent)
             p, ok = evaluate(index, steps, point)
+            p = np.asarray(p, float)
             wall.append(time.perf_counter() - t0)
             if ok and first is None:
                 first = index
@@ -67,5 +92,17 @@ def drive(learner: Learner, evaluate: Evaluate, budget: int) -> Outcome:
             if ok and point.role == "current":
                 return Outcome(True, steps, index, f"caught and held at step {steps}",
                                point.x.copy(), first, index - 1, wall)
-            perfs.append(np.asarray(p, float))
-        learner.tell([pt.x for pt in points], perfs)
+            told.append(point.x)
+            perfs.append(p)
+            failed = not np.all(np.isfinite(p))
+            failures = failures + 1 if failed else 0
+            if failures >= MAX_FAILURES:
+                message = (f"stopped at step {steps}: {MAX_FAILURES} trials in a row failed "
+                           f"(trials {index - MAX_FAILURES} to {index - 1}; their `failure` "
+                           "says why)")
+                learner.notes.append(message)
+                return end(message)
+            if failed and k == 0 and point.role == "current" and any(
+                    q.role == "probe" for q in points[1:]):
+                break  # no probing around a point whose trial failed
+        learner.tell(told, perfs)

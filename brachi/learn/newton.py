@@ -80,12 +80,91 @@ def damped_step(R: np.ndarray, P: np.ndarray, target: np.ndarray,
     return np.linalg.solve(W.T @ W + lam * np.eye(W.shape[1]), W.T @ e)
 
 
+class ProbeBatch:
+    """The paper's trials around r: r itself, then r + alpha e_j for j < n - 1 (Eqs. 7, 14-18).
+
+    A probe whose trial failed is asked for again with half its offset (alpha / 2, then
+    alpha / 4); a probe that failed `retries` + 1 times is dropped. When the trial at r
+    failed, `current_failed` is set and the batch is over (the loop runs no probe after it).
+    """
+
+    def __init__(self, r: np.ndarray, problem: Problem, step: int, retries: int = 2) -> None:
+        self.r = np.asarray(r, float).copy()
+        self.problem, self.step, self.retries = problem, step, retries
+        self.offset = dict.fromkeys(range(r.size - 1), problem.alpha)
+        self.failed: dict[int, int] = {}  # probe -> failed trials so far
+        self.again: list[int] = []  # probes to run again
+        self.p0: np.ndarray | None = None
+        self.columns: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+        self.dropped: list[int] = []
+        self.current_failed = False
+        self.notes: list[str] = []
+        self._asked: list[int | None] = []  # None: r; j: probe j
+
+    def points(self) -> list[Point]:
+        """What to run next: r and every probe first, then the probes to run again."""
+        if not self._asked:
+            self._asked = [None, *self.offset]
+        else:
+            self._asked = list(self.again)
+            self.again = []
+        return [Point(self.r.copy(), "current") if j is None else
+                Point(self._probe(j), "probe", j) for j in self._asked]
+
+    def tell(self, performances: Sequence[np.ndarray]) -> None:
+        """Performances of the points last asked for, in order (a prefix when r failed)."""
+        for j, p in zip(self._asked, performances, strict=False):
+            p = np.asarray(p, float)
+            finite = bool(np.all(np.isfinite(p)))
+            if j is None:
+                if not finite:
+                    self.current_failed = True
+                    return
+                self.p0 = p
+            elif finite:
+                self.columns[j] = (self._probe(j), p)
+            else:
+                self.failed[j] = self.failed.get(j, 0) + 1
+                name = self.problem.name(j)
+                if self.failed[j] > self.retries:
+                    self.dropped.append(j)
+                    self.notes.append(f"step {self.step}: the probe of {name} failed "
+                                      f"{self.failed[j]} times; left out of W")
+                else:
+                    self.offset[j] /= 2
+                    self.again.append(j)
+                    self.notes.append(f"step {self.step}: the probe of {name} failed; "
+                                      f"running it again with half the offset "
+                                      f"({self.offset[j]:g})")
+
+    @property
+    def complete(self) -> bool:
+        """r and every probe measured (or dropped)."""
+        return self.p0 is not None and not self.again
+
+    def matrices(self) -> tuple[np.ndarray, np.ndarray]:
+        """R and P: r and the measured probes as columns, r first."""
+        order = sorted(self.columns)
+        R = np.column_stack([self.r, *(self.columns[j][0] for j in order)])
+        P = np.column_stack([self.p0, *(self.columns[j][1] for j in order)])
+        return R, P
+
+    def _probe(self, j: int) -> np.ndarray:
+        x = self.r.copy()
+        x[j] += self.offset[j]
+        return x
+
+
 class NewtonLearner:
     """The paper's rule: each step proposes r and its n - 1 probes, then moves r by W^-1 e.
 
     Safety rails: the step is scaled so no coefficient moves more than max_change, r stays
     inside the bounds, and a damped least-squares step replaces W^-1 e when R or W is
-    ill-conditioned (a note says so). A batch with a non-finite performance stops it.
+    ill-conditioned (a note says so). Failed trials: a failed probe is run again with half
+    its offset, twice at most, then left out (W from the other trials, a damped
+    least-squares step); when the trial at r fails, r goes back to the previous step's point
+    plus half the step taken from it (the start point has nothing to go back to: the
+    learner stops). Each recovery adds a note.
     """
 
     name = "newton"
@@ -93,6 +172,10 @@ class NewtonLearner:
     def __init__(self, problem: Problem) -> None:
         self.problem = problem
         self.r = problem.start.astype(float).copy()
+        self.previous: np.ndarray | None = None  # the last point whose batch completed
+        self.previous_step = 0  # ... and its step
+        self.fraction = 1.0  # of the step taken from it that r is now
+        self.batch: ProbeBatch | None = None
         self.step = 0
         self.notes: list[str] = []
         self.stopped: str | None = None
@@ -104,23 +187,43 @@ class NewtonLearner:
     def propose(self) -> list[Point]:
         if self.stopped:
             return []
-        self.step += 1
-        R = probe_points(self.r, self.problem.alpha)
-        return [Point(R[:, 0], "current")] + [
-            Point(R[:, j], "probe", j - 1) for j in range(1, R.shape[1])]
+        if self.batch is None:
+            self.step += 1
+            self.batch = ProbeBatch(self.r, self.problem, self.step)
+        return self.batch.points()
 
     def tell(self, points: Sequence[np.ndarray], performances: Sequence[np.ndarray]) -> None:
-        R = np.column_stack(points)
-        P = np.column_stack(performances)
-        if not np.all(np.isfinite(P)):
-            self.stopped = (f"step {self.step}: a trial failed, no finite performance to "
-                            "learn from")
+        batch = self.batch
+        batch.tell(performances)
+        self.notes.extend(batch.notes)
+        batch.notes.clear()
+        if batch.current_failed:
+            self.batch = None
+            if self.previous is None:
+                self.stopped = (f"step {self.step}: the trial at the start point failed; "
+                                "nothing to go back to")
+                return
+            self.r = self.previous + 0.5 * (self.r - self.previous)
+            self.fraction /= 2
+            self.notes.append(f"step {self.step}: the trial at the current point failed; "
+                              f"next: step {self.previous_step}'s point plus "
+                              f"{self.fraction:g} x the step taken from it")
             return
+        if not batch.complete:
+            return  # failed probes run again first
+        self.batch = None
+        R, P = batch.matrices()
         target = self.problem.target
-        try:
-            dr = newton_step(R, P, target).dr
-        except SingularStep as err:
+        if batch.dropped:
             dr = damped_step(R, P, target)
-            self.notes.append(f"step {self.step}: {err}; took a damped least-squares step "
-                              "instead")
+            self.notes.append(f"step {self.step}: W from {R.shape[1]} of {R.shape[0]} "
+                              "trials; took a damped least-squares step")
+        else:
+            try:
+                dr = newton_step(R, P, target).dr
+            except SingularStep as err:
+                dr = damped_step(R, P, target)
+                self.notes.append(f"step {self.step}: {err}; took a damped least-squares "
+                                  "step instead")
+        self.previous, self.previous_step, self.fraction = self.r.copy(), self.step, 1.0
         self.r = step_within(self.r, dr, self.problem)

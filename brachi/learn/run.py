@@ -1,22 +1,34 @@
-"""A learn run: a learner driving trials, with results written as they come."""
+"""A learn run: a learner driving trials, with results written as they come.
+
+trials.jsonl gets a line per trial, flushed as it ends; result.json and learned.yaml are
+written atomically at the end. The trials of a step can run in parallel (`workers`): the
+trial at index i always has the tracker seed `trial_seed(seed, i)`, and only the trials a
+serial run would make are recorded, so the records equal a serial run's. A killed run is
+continued with `resume`: its recorded trials are fed back to the learner, which proposes the
+same points again (checked), and the run goes on from there.
+"""
 
 from __future__ import annotations
 
 import json
 import os
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 import yaml
 
+from brachi.config.errors import ConfigError
+from brachi.config.errors import Problem as ConfigProblem
 from brachi.config.models import BehaviourTree, Scenario
 from brachi.learn import make_learner
 from brachi.learn.base import Point, Problem
 from brachi.learn.loop import drive
-from brachi.trial import TrialResult, TrialRunner
+from brachi.trial import TrialResult, TrialRunner, trial_coefficients
+
+TRIALS = "trials.jsonl"
 
 OnTrial = Callable[[int, int, TrialResult], None]
 
@@ -64,7 +76,8 @@ def succeeded(scenario: Scenario, trial: TrialResult) -> bool:
 def learn(scenario: Scenario, tree: BehaviourTree, out: Path | None = None,
           on_trial: OnTrial | None = None, runner: TrialRunner | None = None,
           learner: str | None = None, max_trials: int | None = None,
-          meta: dict | None = None) -> LearnResult:
+          meta: dict | None = None, workers: int = 1,
+          resume: Sequence[dict] | None = None) -> LearnResult:
     """Learn the scenario's coefficients with `learner` (default: learning.learner).
 
     The run ends at the first held catch of a point the learner puts forward as its estimate
@@ -72,43 +85,79 @@ def learn(scenario: Scenario, tree: BehaviourTree, out: Path | None = None,
     learning.max_steps steps, `default_budget`), or when the learner stops. Writes
     trials.jsonl (a line per trial, flushed), then result.json and learned.yaml into `out`
     when given; `meta` (run metadata) goes into result.json as is.
+
+    workers: trial runners at once, this process's included (see `brachi.learn.pool`); a
+    given `runner` runs every trial here. resume: the trials a killed run recorded
+    (`recorded_trials`): they are not run again but fed to the learner, each checked against
+    the point the learner proposes (ConfigError on a mismatch); trials.jsonl in `out` keeps
+    them and gets the new ones appended.
     """
-    runner = runner or TrialRunner(scenario, tree)
     spec = scenario.learning
     name = learner or spec.learner
     names = list(spec.coefficients)
-    start = runner.coefficients()
-    problem = problem_of(scenario, np.array([start[n] for n in names], float))
+    start = (runner.coefficients() if runner is not None
+             else trial_coefficients(scenario, tree))
+    problem = problem_of(scenario, np.array([start[n] for n in names], float), names)
     agent = make_learner(name, problem)
     budget = default_budget(scenario) if max_trials is None else max_trials
+    recorded = list(resume or ())
     trials: list[dict] = []
     last_current: list[TrialResult] = []
     t_start = time.perf_counter()
+    pool = None
+    if runner is None and workers > 1:
+        from brachi.learn.pool import TrialPool
+
+        pool = TrialPool(scenario, tree, workers)
+        runner = pool.runner
+    runner = runner or TrialRunner(scenario, tree)
     log = None
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)
-        log = open(out / "trials.jsonl", "w", encoding="utf-8")  # noqa: SIM115
+        if recorded:  # without a line a kill may have cut short
+            write_atomic(out / TRIALS, "".join(json.dumps(e) + "\n" for e in recorded))
+        log = open(out / TRIALS, "a" if recorded else "w", encoding="utf-8")  # noqa: SIM115
+
+    def values(point: Point) -> dict[str, float]:
+        return dict(zip(names, point.x.tolist(), strict=True))
+
+    def prefetch(jobs: Sequence[tuple[int, Point]]) -> None:
+        pool.start([(i, values(point), trial_seed(scenario.seed, i)) for i, point in jobs
+                    if i >= len(recorded)])
 
     def evaluate(index: int, step: int, point: Point) -> tuple[np.ndarray, bool]:
-        res = runner.run(dict(zip(names, point.x.tolist(), strict=True)),
-                         seed=trial_seed(scenario.seed, index))
         role = point.role if point.coefficient is None else f"probe {names[point.coefficient]}"
-        entry = {"index": index, "step": step, "role": role, **res.summary()}
+        if index < len(recorded):
+            entry = recorded[index]
+            _check_recorded(entry, index, step, role, trial_coefficients(
+                scenario, tree, values(point)), out)
+            res = TrialResult.from_summary(entry)
+        else:
+            res = (pool.result(index) if pool is not None else
+                   runner.run(values(point), seed=trial_seed(scenario.seed, index)))
+            entry = {"index": index, "step": step, "role": role, **res.summary()}
+            if log is not None:
+                log.write(json.dumps(entry) + "\n")
+                log.flush()
         trials.append(entry)
         if point.role == "current":
             last_current[:] = [res]
-        if log is not None:
-            log.write(json.dumps(entry) + "\n")
-            log.flush()
         if on_trial is not None:
             on_trial(step, index, res)
         return np.array(list(res.performance.values()), float), succeeded(scenario, res)
 
     try:
-        outcome = drive(agent, evaluate, budget)
+        outcome = drive(agent, evaluate, budget, prefetch if pool is not None else None)
     finally:
         if log is not None:
             log.close()
+        if pool is not None:
+            pool.close()
+    if len(recorded) > len(trials):
+        raise ConfigError([ConfigProblem(
+            str(out / TRIALS if out else TRIALS), len(trials) + 1, 1, "",
+            f"the run ends after {len(trials)} trials but {len(recorded)} are recorded: "
+            "was it made with other settings?")])
     result = LearnResult(
         success=outcome.success, steps=outcome.steps, n_trials=len(trials),
         coefficients=dict(zip(names, outcome.estimate.tolist(), strict=True)), trials=trials,
@@ -127,7 +176,7 @@ def default_budget(scenario: Scenario) -> int:
     return (scenario.learning.max_steps - 1) * len(scenario.learning.coefficients) + 1
 
 
-def problem_of(scenario: Scenario, start: np.ndarray) -> Problem:
+def problem_of(scenario: Scenario, start: np.ndarray, names: Sequence[str] = ()) -> Problem:
     """The learner's view of a scenario: p*, tolerances, alpha, bounds, max change, seed."""
     spec = scenario.learning
     return Problem(
@@ -135,7 +184,44 @@ def problem_of(scenario: Scenario, start: np.ndarray) -> Problem:
         target=np.array([s.target for s in scenario.indices.values()], float),
         tolerance=np.array([s.tolerance for s in scenario.indices.values()], float),
         alpha=spec.alpha, bounds=(float(spec.bounds[0]), float(spec.bounds[1])),
-        max_change=spec.max_change, seed=scenario.seed)
+        max_change=spec.max_change, seed=scenario.seed, names=tuple(names))
+
+
+def recorded_trials(run_dir: Path) -> list[dict]:
+    """The trials RUN_DIR/trials.jsonl holds, in order; a last line a kill cut short (no
+    newline at its end) is left out. ConfigError when a line is not a trial of index 0, 1,
+    ... in turn. No file: no trials."""
+    path = Path(run_dir) / TRIALS
+    if not path.is_file():
+        return []
+    text = path.read_text(encoding="utf-8")
+    lines = text.split("\n")[:-1]  # the last piece has no newline: empty, or cut short
+    trials = []
+    for number, line in enumerate(lines, start=1):
+        try:
+            entry = json.loads(line)
+        except json.JSONDecodeError as err:
+            raise ConfigError([ConfigProblem(str(path), number, err.colno, "",
+                                             f"not a JSON trial record: {err.msg}")]) from None
+        if not isinstance(entry, dict) or entry.get("index") != number - 1:
+            raise ConfigError([ConfigProblem(str(path), number, 1, "index",
+                                             f"expected the record of trial {number - 1}")])
+        trials.append(entry)
+    return trials
+
+
+def _check_recorded(entry: dict, index: int, step: int, role: str,
+                    coefficients: dict[str, float], out: Path | None) -> None:
+    """A recorded trial must be the one the learner asks for now, to the last bit."""
+    mine = {"step": step, "role": role, "coefficients": coefficients}
+    for key, value in mine.items():
+        if entry.get(key) != value:
+            where = str(out / TRIALS if out else TRIALS)
+            raise ConfigError([ConfigProblem(
+                where, index + 1, 1, key,
+                f"trial {index} was recorded with {key} {entry.get(key)!r}, but resuming "
+                f"the run asks for {value!r}: the scenario, the learner or brachi changed "
+                "since the run started")])
 
 
 def write_results(out: Path, scenario: Scenario, result: LearnResult,

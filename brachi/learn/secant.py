@@ -9,6 +9,10 @@ is stale: the learner re-probes around the best point, as the paper's rule does 
 point again and n - 1 probes). Measuring the best point again matters with a noisy tracker: a
 point that looked best by luck is averaged back toward its true error instead of holding the
 learner in place.
+
+Failed trials: a failed probe is run again with half its offset, twice at most, then left
+out (W = P R^+ from the others); a failed step is taken again from the best point at half
+the length (halving again while it fails, back to full length after a trial that ran).
 """
 
 from __future__ import annotations
@@ -18,7 +22,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from brachi.learn.base import Point, Problem, step_within
-from brachi.learn.newton import SingularStep, probe_points
+from brachi.learn.newton import ProbeBatch, SingularStep
 
 MAX_CONDITION = 1e8
 
@@ -40,6 +44,7 @@ class BroydenLearner:
         self.from_x: np.ndarray | None = None
         self.from_p: np.ndarray | None = None
         self.probing = True
+        self.batch: ProbeBatch | None = None
         self.steps = 0
         self.notes: list[str] = []
         self.stopped: str | None = None
@@ -49,11 +54,14 @@ class BroydenLearner:
         return self.best_x.copy()
 
     def propose(self) -> list[Point]:
-        self.steps += 1
+        if self.stopped:
+            return []
         if self.probing:
-            R = probe_points(self.best_x, self.problem.alpha)
-            return [Point(R[:, 0], "current"), *(
-                Point(R[:, j], "probe", j - 1) for j in range(1, R.shape[1]))]
+            if self.batch is None:
+                self.steps += 1
+                self.batch = ProbeBatch(self.best_x, self.problem, self.steps)
+            return self.batch.points()
+        self.steps += 1
         dr = self._secant_step()
         self.from_x, self.from_p = self.best_x.copy(), self.best_p.copy()
         return [Point(step_within(self.best_x, self.shrink * dr, self.problem), "current")]
@@ -65,8 +73,10 @@ class BroydenLearner:
         x, p = np.asarray(points[0], float), np.asarray(performances[0], float)
         if not np.all(np.isfinite(p)):
             self.shrink *= 0.5
-            self.notes.append(f"step {self.steps}: the trial failed; step halved")
+            self.notes.append(f"step {self.steps}: the trial failed; the step from the best "
+                              "point halved")
             return
+        self.shrink = 1.0
         s = x - self.from_x
         if s @ s > 0:
             self.W = self.W + np.outer(p - self.from_p - self.W @ s, s) / (s @ s)
@@ -80,18 +90,24 @@ class BroydenLearner:
 
     def _tell_probes(self, points: Sequence[np.ndarray], performances: Sequence[np.ndarray]
                      ) -> None:
-        P = np.column_stack(performances)
-        if not np.all(np.isfinite(P)):
-            self.stopped = f"step {self.steps}: a probe failed, no finite performance"
+        batch = self.batch
+        batch.tell(performances)
+        self.notes.extend(batch.notes)
+        batch.notes.clear()
+        if batch.current_failed:  # the best point ran before, so only the start can fail
+            self.stopped = f"step {self.steps}: the trial at the start point failed"
             return
-        R = np.column_stack(points)
+        if not batch.complete:
+            return  # failed probes run again first
+        self.batch = None
+        R, P = batch.matrices()
         cond = np.linalg.cond(R)
         if not np.isfinite(cond) or cond > MAX_CONDITION:
             self.stopped = f"step {self.steps}: probes are degenerate (cond {cond:.3g})"
             return
-        for x, p in zip(points, performances, strict=True):
-            self._record(np.asarray(x, float), np.asarray(p, float))
-        self.W = P @ np.linalg.inv(R)
+        for x, p in zip(R.T, P.T, strict=True):
+            self._record(x.copy(), p.copy())
+        self.W = P @ (np.linalg.inv(R) if R.shape[0] == R.shape[1] else np.linalg.pinv(R))
         self.probing = False
 
     def _record(self, x: np.ndarray, p: np.ndarray) -> None:

@@ -1,0 +1,172 @@
+"""How fast brachi runs, from one run of this script: `python benchmarks/bench.py`.
+
+1. The trial engine against MuJoCo's own stepping on the same compiled model: a bare loop
+   `data.ctrl[:] = u[i]; mj_step(model, data)` replays a trial's control sequence and grip
+   events (the same physics: the final states are compared bit for bit), against
+   `TrialRunner.run` (set-points, grip checks, markers, tracker and indices included).
+2. The trials of a learning step (step 1 of over-hand: the current point and its 5 probes)
+   on one trial runner against `--workers` runners (this process and worker processes,
+   started and warm before timing).
+3. `brachi learn scenarios/overhand.yaml --no-report` as a subprocess, wall time.
+4. Peak memory (max resident set size) of this process and of its largest child.
+
+Timings are medians over `--rounds` repetitions, taken in turn so that a change of machine
+load hits both sides alike. Measure on a quiet machine: the load average is printed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import resource
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from brachi.config import load_scenario
+from brachi.learn import make_learner
+from brachi.learn.pool import TrialPool
+from brachi.learn.run import problem_of, trial_seed
+from brachi.sim.task import hang
+from brachi.trial import TrialResult, TrialRunner
+
+ROOT = Path(__file__).resolve().parents[1]
+OVERHAND = ROOT / "scenarios" / "overhand.yaml"
+
+
+def raw_replay(runner: TrialRunner, trial: TrialResult) -> tuple[float, int, np.ndarray]:
+    """Replay `trial` (run with keep=True) with a bare mj_step loop; (seconds, steps, qpos)."""
+    model, data, grips = runner.model, runner.data, runner.grips
+    steps = len(trial.actual) - 1  # the engine stops before stepping its last record
+    u = trial.desired[:steps].copy()
+    if trial.catch_time is not None:  # the controller holds its set-points from the catch
+        k = int(round(trial.catch_time / runner.dt))
+        u[k:] = trial.desired[k]
+    events: dict[int, list] = {}
+    for t, kind, side, bar in trial.events:  # a grip changes just before the step at t
+        events.setdefault(int(round(t / runner.dt)), []).append((kind, side, bar))
+    state = hang(model, data, grips, runner.scenario,
+                 dict(zip(runner.joints, trial.desired[0], strict=True)))
+    ctrl, step = data.ctrl, mujoco.mj_step
+    start = 0
+    t0 = time.perf_counter()
+    for stop in [*sorted(k for k in events if k < steps), steps]:
+        for i in range(start, stop):
+            ctrl[:] = u[i]
+            step(model, data)
+        for kind, side, bar in events.get(stop, []) if stop < steps else []:
+            if kind == "close":
+                grips.close(model, data, state, side, bar)
+            else:
+                grips.open(data, state, side, why=kind)
+        start = stop
+    return time.perf_counter() - t0, steps, data.qpos.copy()
+
+
+def engine_vs_raw(runner: TrialRunner, values: dict[str, float] | None, rounds: int) -> dict:
+    trial = runner.run(values, seed=0, keep=True)
+    raw, eng, same = [], [], True
+    for _ in range(rounds):
+        seconds, steps, qpos = raw_replay(runner, trial)
+        raw.append(steps / seconds)
+        t0 = time.perf_counter()
+        runner.run(values, seed=0)
+        eng.append(steps / (time.perf_counter() - t0))
+        same = same and bool(np.array_equal(qpos, runner.data.qpos))
+    return {"steps": steps, "caught": trial.caught, "raw": statistics.median(raw),
+            "engine": statistics.median(eng),
+            "ratio": statistics.median(e / r for e, r in zip(eng, raw, strict=True)),
+            "same_state": same}
+
+
+def step_trials(scenario, tree, workers: int, rounds: int) -> dict:
+    """Step 1 of the paper's rule: its trials on one runner, then on `workers`."""
+    names = list(scenario.learning.coefficients)
+    problem = problem_of(scenario, np.ones(len(names)), names)
+    points = make_learner("newton", problem).propose()
+    jobs = [(i, dict(zip(names, p.x.tolist(), strict=True)), trial_seed(scenario.seed, i))
+            for i, p in enumerate(points)]
+    t0 = time.perf_counter()
+    pool = TrialPool(scenario, tree, workers)
+    ready = pool.wait_ready()
+    start_s = time.perf_counter() - t0
+    try:
+        serial, parallel = [], []
+        same = True
+        for _ in range(rounds):
+            t0 = time.perf_counter()
+            one = [pool.runner.run(values, seed=seed) for _, values, seed in jobs]
+            serial.append(time.perf_counter() - t0)
+            t0 = time.perf_counter()
+            pool.start(jobs)
+            many = [pool.result(i) for i, _, _ in jobs]
+            parallel.append(time.perf_counter() - t0)
+            same = same and [r.summary() for r in one] == [r.summary() for r in many]
+    finally:
+        pool.close()
+    return {"trials": len(jobs), "workers": workers, "ready": ready, "start_s": start_s,
+            "one_s": statistics.median(serial), "many_s": statistics.median(parallel),
+            "speedup": statistics.median(s / p for s, p in zip(serial, parallel, strict=True)),
+            "same": same}
+
+
+def learn_wall(workers: int | None) -> dict:
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp) / "run"
+        cmd = [sys.executable, "-m", "brachi", "learn", str(OVERHAND), "--no-report",
+               "--out", str(out), *(["--workers", str(workers)] if workers else [])]
+        t0 = time.perf_counter()
+        proc = subprocess.run(cmd, capture_output=True, text=True, cwd=tmp, check=False)
+        wall = time.perf_counter() - t0
+        doc = json.loads((out / "result.json").read_text()) if proc.returncode in (0, 1) \
+            else {}
+    return {"exit": proc.returncode, "wall_s": wall, "learn_s": doc.get("wall_time"),
+            "trials": doc.get("n_trials"), "success": doc.get("success"),
+            "coefficients": doc.get("coefficients")}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--workers", type=int, default=os.cpu_count() or 1,
+                        help="trial runners for the parallel step (default: the cores)")
+    parser.add_argument("--rounds", type=int, default=7, help="repetitions per timing")
+    args = parser.parse_args()
+    print(f"machine: {os.cpu_count()} cores, load average {os.getloadavg()[0]:.2f} "
+          f"{os.getloadavg()[1]:.2f} {os.getloadavg()[2]:.2f}; mujoco {mujoco.__version__}")
+
+    learned = learn_wall(None)
+    serial_learn = learn_wall(1)
+    scenario, tree = load_scenario(OVERHAND)
+    runner = TrialRunner(scenario, tree)
+    print("\ntrial engine against a bare mj_step loop (same model, controls, grip events):")
+    for label, values in (("untuned trial (misses)", None),
+                          ("learned trial (catches)", learned["coefficients"])):
+        r = engine_vs_raw(runner, values, args.rounds)
+        print(f"  {label:<24} {r['steps']} steps: raw {r['raw']:8.0f} steps/s, engine "
+              f"{r['engine']:8.0f} steps/s, ratio {r['ratio']:.2f}"
+              f"{'' if r['same_state'] else '  (final states differ!)'}")
+    s = step_trials(scenario, tree, args.workers, args.rounds)
+    print(f"\nthe {s['trials']} trials of over-hand step 1: 1 worker {s['one_s']:.3f} s, "
+          f"{s['workers']} workers {s['many_s']:.3f} s, speedup {s['speedup']:.2f} x"
+          f"{'' if s['same'] else '  (results differ!)'}"
+          f"{'' if s['ready'] else '  (workers not ready!)'}; workers ready after "
+          f"{s['start_s']:.2f} s")
+    print("\nbrachi learn scenarios/overhand.yaml --no-report (subprocess):")
+    for label, r in (("default workers", learned), ("--workers 1", serial_learn)):
+        print(f"  {label:<16} exit {r['exit']}, {r['wall_s']:.2f} s wall (learning "
+              f"{r['learn_s']:.2f} s, {r['trials']} trials, success {r['success']})")
+    me = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    kids = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
+    print(f"\npeak memory: this process {me:.0f} MB, largest child {kids:.0f} MB")
+    print(f"load average after: {os.getloadavg()[0]:.2f}")
+
+
+if __name__ == "__main__":
+    main()

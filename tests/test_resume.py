@@ -1,0 +1,148 @@
+"""A killed learn run loses nothing: `brachi learn --resume RUN_DIR` feeds the recorded trials
+back to the learner (checked against what it proposes, not simulated again) and goes on, to
+the same end as a run never interrupted."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from brachi.cli import app
+from brachi.config import ConfigError, load_scenario
+from brachi.learn.run import learn, recorded_trials
+from brachi.runconfig import load_run_config, resume_run, save_run_config
+
+ROOT = Path(__file__).resolve().parents[1]
+OVERHAND = ROOT / "scenarios" / "overhand.yaml"
+
+
+def brachi(*args: str, cwd: Path) -> subprocess.Popen:
+    env = {**os.environ, "MUJOCO_GL": "disable"}
+    return subprocess.Popen([sys.executable, "-m", "brachi", *args], cwd=cwd, env=env,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+def lines(path: Path) -> list[str]:
+    return path.read_text().splitlines() if path.exists() else []
+
+
+@pytest.mark.slow
+def test_a_killed_run_resumes_to_the_same_end(tmp_path: Path) -> None:
+    reference = tmp_path / "reference"
+    scenario, tree = load_scenario(OVERHAND)
+    whole = learn(scenario, tree, reference)
+    assert whole.success and whole.n_trials == 13
+
+    run = tmp_path / "run"
+    proc = brachi("learn", str(OVERHAND), "--out", str(run), "--no-report", "--workers", "1",
+                  cwd=tmp_path)
+    deadline = time.monotonic() + 120
+    while len(lines(run / "trials.jsonl")) < 3 and proc.poll() is None:
+        assert time.monotonic() < deadline, "the run wrote no trials"
+        time.sleep(0.005)
+    proc.send_signal(signal.SIGKILL)
+    proc.communicate()
+    assert proc.returncode == -signal.SIGKILL
+    done = len(lines(run / "trials.jsonl"))
+    assert 3 <= done < 13 and not (run / "result.json").exists()
+    with open(run / "trials.jsonl", "a") as log:  # a kill in the middle of a line, too
+        log.write(f'{{"index": {done}, "step": 1, "role": "pro')
+
+    resumed = brachi("learn", "--resume", str(run), "--no-report", cwd=tmp_path)
+    out, err = resumed.communicate(timeout=300)
+    assert resumed.returncode == 0, err
+    assert f"resuming {run}: {done} recorded trials" in err
+
+    doc = json.loads((run / "result.json").read_text())
+    assert doc["success"] and doc["coefficients"] == whole.coefficients
+    records = [json.loads(line) for line in lines(run / "trials.jsonl")]
+    assert [r["index"] for r in records] == list(range(13))  # none lost, none twice
+    assert lines(run / "trials.jsonl") == lines(reference / "trials.jsonl")
+    assert doc["trials"] == records
+    assert (run / "learned.yaml").read_text() == (reference / "learned.yaml").read_text()
+
+
+@pytest.fixture(scope="module")
+def short_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A finished run of two trials, with the config.json `brachi learn` writes."""
+    run = tmp_path_factory.mktemp("short") / "run"
+    assert CliRunner().invoke(app, ["learn", str(OVERHAND), "--out", str(run), "--max-trials",
+                                    "2", "--no-report", "--workers", "1"]).exit_code == 1
+    return run
+
+
+def test_config_json_records_the_learner_and_the_budget(short_run: Path) -> None:
+    config = load_run_config(short_run)
+    assert config.scenario_file == str(OVERHAND) and config.overrides == []
+    assert config.learner == "newton" and config.max_trials == 2
+
+
+def test_resuming_a_finished_run_simulates_nothing(short_run: Path,
+                                                   monkeypatch: pytest.MonkeyPatch) -> None:
+    before = (short_run / "trials.jsonl").read_text()
+    scenario, tree, config, recorded = resume_run(short_run)
+    assert [r["index"] for r in recorded] == [0, 1]
+
+    def no_trial(*args: object, **kwargs: object) -> None:
+        raise AssertionError("a recorded trial was simulated again")
+
+    monkeypatch.setattr("brachi.trial.TrialRunner.run", no_trial)
+    result = learn(scenario, tree, short_run, max_trials=config.max_trials, resume=recorded)
+    assert result.trials == recorded and not result.success
+    assert (short_run / "trials.jsonl").read_text() == before
+
+
+def test_a_recorded_trial_the_learner_does_not_ask_for_is_an_error(short_run: Path,
+                                                                   tmp_path: Path) -> None:
+    scenario, tree, config, recorded = resume_run(short_run)
+    recorded[1]["coefficients"]["r3"] += 1e-12
+    with pytest.raises(ConfigError) as err:
+        learn(scenario, tree, tmp_path, max_trials=2, resume=recorded)
+    assert str(err.value).startswith(f"{tmp_path / 'trials.jsonl'}:2:1: coefficients: trial 1 "
+                                     "was recorded with coefficients")
+    assert "the scenario, the learner or brachi changed since the run started" in str(err.value)
+
+
+def test_a_changed_scenario_is_refused(short_run: Path, tmp_path: Path) -> None:
+    run = tmp_path / "run"
+    run.mkdir()
+    for name in ("trials.jsonl", "resolved_config.json"):
+        (run / name).write_text((short_run / name).read_text())
+    save_run_config(run, OVERHAND, ["ladder.spacing=0.44"], learner="newton", max_trials=2)
+    with pytest.raises(ConfigError, match="the scenario changed since the run started"):
+        resume_run(run)
+
+
+def test_recorded_trials_leave_out_a_line_cut_short(tmp_path: Path) -> None:
+    (tmp_path / "trials.jsonl").write_text('{"index": 0}\n{"index": 1}\n{"index": 2, "st')
+    assert recorded_trials(tmp_path) == [{"index": 0}, {"index": 1}]
+    (tmp_path / "trials.jsonl").write_text('{"index": 0}\n{"index": 1\n{"index": 2}\n')
+    with pytest.raises(ConfigError, match=r"trials.jsonl:2:\d+: not a JSON trial record"):
+        recorded_trials(tmp_path)
+    (tmp_path / "trials.jsonl").write_text('{"index": 0}\n{"index": 2}\n')
+    with pytest.raises(ConfigError, match=r"trials.jsonl:2:1: index: expected the record of "
+                                          r"trial 1"):
+        recorded_trials(tmp_path)
+    assert recorded_trials(tmp_path / "nowhere") == []
+
+
+def test_resume_takes_no_other_settings(short_run: Path, tmp_path: Path) -> None:
+    runner = CliRunner()
+    both = runner.invoke(app, ["learn", str(OVERHAND), "--resume", str(short_run)])
+    assert both.exit_code == 2 and "give no SCENARIO" in both.stderr
+    seed = runner.invoke(app, ["learn", "--resume", str(short_run), "--seed", "3"])
+    assert seed.exit_code == 2 and "--resume RUN_DIR runs on as" in seed.stderr
+    empty = runner.invoke(app, ["learn", "--resume", str(tmp_path)])
+    assert empty.exit_code == 2
+    assert empty.stderr.strip() == (f"{tmp_path / 'config.json'}:1:1: not found: give a run "
+                                    "folder written by `brachi learn`")
+    neither = runner.invoke(app, ["learn"])
+    assert neither.exit_code == 2 and "give a SCENARIO file, or --resume RUN_DIR" in neither.stderr

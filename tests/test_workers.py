@@ -1,0 +1,178 @@
+"""Speed without changing a number: the trial engine's shortcuts give the plain loop's results,
+and the trials of a step run in parallel give the serial run's records."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+import mujoco
+import numpy as np
+import pytest
+
+from brachi.config import load_scenario
+from brachi.control import desired_trajectories
+from brachi.learn import make_learner
+from brachi.learn.loop import drive
+from brachi.learn.pool import TrialPool
+from brachi.learn.run import learn, trial_seed
+from brachi.sim.grip import NO_BAR
+from brachi.sim.task import hang, update_grips
+from brachi.tracking import Record, sample
+from brachi.trial import TrialRunner, tracked_steps
+
+ROOT = Path(__file__).resolve().parents[1]
+OVERHAND = ROOT / "scenarios" / "overhand.yaml"
+TIMINGS = {"wall_time", "trial_wall", "meta"}  # meta: creation time, git state
+
+
+@pytest.fixture(scope="module")
+def runner() -> TrialRunner:
+    return TrialRunner(*load_scenario(OVERHAND, ["tracker.noise=0.002"]))
+
+
+def plain_trial(r: TrialRunner, values: dict[str, float], seed: int) -> tuple[bool, dict]:
+    """The trial loop without shortcuts: every step recorded, `update_grips` every step, the
+    set-points written every step. Returns (caught, performance)."""
+    model, data, grips = r.model, r.data, r.grips
+    desired = desired_trajectories(r.tree, r.joints, r.coefficients(values), r.times)
+    state = hang(model, data, grips, r.scenario, dict(zip(r.joints, desired[0], strict=True)))
+    n = r.n_steps
+    sites = np.empty((n + 1, len(r._site_ids), 3))
+    com = np.empty((n + 1, 3))
+    release = int(round(r.locomotion_start / r.dt))
+    hold = int(round(r.scenario.trial.hold / r.dt))
+    delay = int(round(r.scenario.grip.release_delay / r.dt))
+    catch = rear = end = None
+    last = n
+    for i in range(n + 1):
+        sites[i], com[i] = data.site_xpos[r._site_ids], data.subtree_com[r._torso]
+        if i == n or (end is not None and i >= end):
+            last = i
+            break
+        if i == release:
+            grips.open(data, state, r.free, why="release")
+        if i == rear and state.holding[r.support] != NO_BAR:
+            grips.open(data, state, r.support, why="release")
+        data.ctrl[:] = desired[i if catch is None else catch]
+        mujoco.mj_step(model, data)
+        if update_grips(model, data, grips, state) == r.free and catch is None and i >= release:
+            catch = i + 1
+            rear, end = catch + delay, catch + hold
+        if catch is None and i > release and all(b == NO_BAR for b in state.holding.values()):
+            end = i + 1
+        if catch is None and r.times[i] > r.window[1] + 0.1:
+            end = i + 1
+    time = r.times[:last + 1]
+    record = Record(time=time, sites=dict(zip(r.markers, sites[:last + 1].transpose(1, 0, 2),
+                                              strict=True)), com=com[:last + 1])
+    track = sample(record, r.markers, rate=r.scenario.tracker.rate,
+                   noise=r.scenario.tracker.noise, rng=np.random.default_rng(seed),
+                   cog_model=r.cog)
+    return catch is not None, {"track": track, "events": list(state.events), "last": last}
+
+
+@pytest.mark.parametrize("r6", [1.0, 1.05])  # the untuned trial misses; r6 + 0.05 catches
+def test_the_engine_equals_the_plain_loop(runner: TrialRunner, r6: float) -> None:
+    values = {"r6": r6}
+    fast = runner.run(values, seed=3, keep=True)
+    caught, plain = plain_trial(runner, values, seed=3)
+    assert fast.caught == caught and (r6 == 1.05) == caught
+    assert fast.events == plain["events"]
+    assert len(fast.actual) == plain["last"] + 1
+    assert fast.track.time.tolist() == plain["track"].time.tolist()
+    for name, points in plain["track"].points.items():
+        assert np.array_equal(fast.track.points[name], points), name
+
+
+def test_tracked_steps_bracket_every_sample() -> None:
+    times = np.arange(1001) * 0.002
+    marks = tracked_steps(times, 60.0)
+    t = np.arange(0, 121) / 60.0
+    before = np.searchsorted(times, t, side="right") - 1
+    assert marks[before].all() and marks[np.minimum(before + 1, 1000)].all()
+    assert marks.sum() < 0.3 * times.size  # two of about eight steps a sample
+    values = np.sin(7 * times)
+    kept = np.flatnonzero(marks[:701])
+    kept = np.append(kept[kept < 700], 700)  # a record that ends at step 700 keeps it
+    short = t[t <= times[700]]
+    assert np.array_equal(np.interp(short, times[kept], values[kept]),
+                          np.interp(short, times[:701], values[:701]))
+
+
+def test_a_pool_gives_the_serial_results_and_forgets_a_left_batch(runner: TrialRunner
+                                                                  ) -> None:
+    jobs = [(i, {"r6": 1.0 + 0.01 * i}, trial_seed(0, i)) for i in range(4)]
+    serial = [runner.run(values, seed=seed).summary() for _, values, seed in jobs]
+    with TrialPool(runner.scenario, runner.tree, 2) as pool:
+        assert pool.wait_ready() and pool.workers == 2
+        pool.start(jobs)
+        assert pool.result(0).summary() == serial[0]
+        pool.start(jobs[1:])  # a new batch while the worker may still run the old one's
+        got = [pool.result(i).summary() for i, _, _ in jobs[1:]]
+    assert got == serial[1:]
+
+
+def test_prefetched_trials_past_a_success_are_not_kept() -> None:
+    """The loop is told each batch first; a success at its current point ends the run there,
+    whatever was computed ahead."""
+    problem = _problem(3)
+    told: list[list[int]] = []
+    evaluated: list[int] = []
+
+    def prefetch(jobs: list) -> None:
+        told.append([i for i, _ in jobs])
+
+    def evaluate(index: int, step: int, point: Any) -> tuple[np.ndarray, bool]:
+        evaluated.append(index)
+        return point.x * 2.0, step == 2 and point.role == "current"
+
+    outcome = drive(make_learner("newton", problem), evaluate, 50, prefetch)
+    assert told == [[0, 1, 2], [3, 4, 5]]
+    assert evaluated == [0, 1, 2, 3] and outcome.success and outcome.n_trials == 4
+
+
+def _problem(n: int):
+    from brachi.learn.base import Problem
+
+    return Problem(start=np.ones(n), target=np.full(n, 3.0), tolerance=np.ones(n))
+
+
+def without_timings(value: Any) -> Any:
+    if isinstance(value, dict):
+        return {k: without_timings(v) for k, v in value.items() if k not in TIMINGS}
+    if isinstance(value, list):
+        return [without_timings(v) for v in value]
+    if isinstance(value, float) and math.isnan(value):
+        return "nan"
+    return value
+
+
+class WarmPool(TrialPool):
+    """A pool whose workers are ready before the first batch, so that they run trials."""
+
+    made: list[TrialPool] = []
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        assert self.wait_ready()
+        WarmPool.made.append(self)
+
+
+@pytest.mark.slow
+def test_one_and_two_workers_give_the_same_run(tmp_path: Path,
+                                               monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr("brachi.learn.pool.TrialPool", WarmPool)
+    scenario, tree = load_scenario(OVERHAND, ["tracker.noise=0.002"])
+    docs, logs = [], []
+    for workers in (1, 2):
+        out = tmp_path / f"w{workers}"
+        result = learn(scenario, tree, out, workers=workers, meta={"workers": workers})
+        assert result.success and result.n_trials > len(scenario.learning.coefficients)
+        docs.append(json.loads((out / "result.json").read_text()))
+        logs.append((out / "trials.jsonl").read_text())
+    assert without_timings(docs[0]) == without_timings(docs[1])
+    assert logs[0] == logs[1]
+    assert len(WarmPool.made) == 1 and WarmPool.made[0].by_workers >= 4  # of 13 trials
