@@ -21,7 +21,7 @@ from brachi.config.models import BehaviourTree, IndexSpec, Scenario
 from brachi.control import desired_trajectories
 from brachi.sim.cog_model import cog_model
 from brachi.sim.grip import NO_BAR, SLIP_TIME_CONSTANT
-from brachi.sim.task import PREFIX, hang, update_grips
+from brachi.sim.task import PREFIX, GripCheck, hang
 from brachi.tracking import Record, sample
 from brachi.trial import TrialRunner
 
@@ -120,6 +120,7 @@ class ContinuousRunner(TrialRunner):
         desired = self._move_desired(first_c, tau0, side)
         state = hang(model, data, grips, self.scenario,
                      dict(zip(self.joints, desired[0], strict=True)))
+        check = GripCheck(model, data, grips, state, armed={})
         threshold = grips.catch_threshold(model)
         sensor_blend = min(1.0, self.dt / SLIP_TIME_CONSTANT)
         delay_steps = int(round(self.scenario.grip.release_delay / self.dt))
@@ -160,8 +161,8 @@ class ContinuousRunner(TrialRunner):
                 data.ctrl[:] = (1 - w) * blend_from + w * desired[min(k, len(desired) - 1)]
             mujoco.mj_step(model, data)
             t = (i + 1) * self.dt
-            armed = {side: move.to_bar} if locomotion and held is None else {}
-            update_grips(model, data, grips, state, armed=armed)
+            check.armed = {side: move.to_bar} if locomotion and held is None else {}
+            check()
             if held is None and state.holding[side] == move.to_bar:
                 load += sensor_blend * (grips.load(data, side) - load)
                 if load > threshold:  # the catching arm's sensor says it carries the body

@@ -22,9 +22,9 @@ from brachi import indices
 from brachi.config.models import BehaviourTree, Scenario
 from brachi.control import desired_trajectories
 from brachi.sim.cog_model import cog_model
-from brachi.sim.grip import NO_BAR, SLIP_TIME_CONSTANT, Grips, GripState
+from brachi.sim.grip import NO_BAR, GripState
 from brachi.sim.robot import HAND_OF, SIDES
-from brachi.sim.task import PREFIX, Brachiation, actuated_joints, hang
+from brachi.sim.task import PREFIX, Brachiation, GripCheck, actuated_joints, hang
 from brachi.tracking import Record, Track, sample, sample_times
 
 DIVERGED_SPEED = 50.0  # m/s or rad/s: no joint of this robot moves that fast unless unstable
@@ -169,7 +169,7 @@ class TrialRunner:
         failure = None
         hold_steps = int(round(self.scenario.trial.hold / self.dt))
         delay_steps = int(round(self.scenario.grip.release_delay / self.dt))
-        check = _GripCheck(model, data, grips, state)
+        check = GripCheck(model, data, grips, state)
         ctrl, step, free, support = data.ctrl, mujoco.mj_step, self.free, self.support
         xpos, subtree_com, force = data.site_xpos, data.subtree_com, data.actuator_force
         k = 0  # recorded samples
@@ -275,49 +275,6 @@ def tracked_steps(times: np.ndarray, rate: float) -> np.ndarray:
     marks[at] = True
     marks[np.minimum(at + 1, times.size - 1)] = True
     return marks
-
-
-class _GripCheck:
-    """`brachi.sim.task.update_grips` (armed=None) as the trial loop runs it every step: the
-    same rule and arithmetic, with the wrist force sensors read through views made once a
-    trial (a held hand's check then costs a few arithmetic operations)."""
-
-    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, grips: Grips,
-                 state: GripState) -> None:
-        self.model, self.data, self.grips, self.state = model, data, grips, state
-        self.blend = min(1.0, model.opt.timestep / SLIP_TIME_CONSTANT)
-        self.limit = grips.spec.hold_force
-        self.sides = [(s, data.sensordata[grips.force_adr[s]:grips.force_adr[s] + 3])
-                      for s in SIDES]
-        self.none_held = False
-        self.changed()
-
-    def changed(self) -> None:
-        """Call after a grip opened or closed outside the check."""
-        self.none_held = all(b == NO_BAR for b in self.state.holding.values())
-
-    def __call__(self) -> str | None:
-        """Close open grippers that can close, open those that slip; 'l'/'r' on a catch."""
-        state = self.state
-        holding, load, blend = state.holding, state.load, self.blend
-        caught = None
-        moved = False
-        for side, force in self.sides:
-            if holding[side] == NO_BAR:
-                bar = self.grips.reachable_bar(self.model, self.data, state, side)
-                if bar != NO_BAR:
-                    self.grips.close(self.model, self.data, state, side, bar)
-                    caught, moved = side, True
-            else:
-                value = load[side]
-                value += blend * (math.sqrt(force.dot(force)) - value)
-                load[side] = value
-                if value > self.limit:
-                    self.grips.open(self.data, state, side, why="slip")
-                    moved = True
-        if moved:
-            self.changed()
-        return caught
 
 
 def _diverged(data: mujoco.MjData) -> bool:

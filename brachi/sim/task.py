@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import mujoco
 import numpy as np
 from dm_control import composer
@@ -56,12 +58,14 @@ class Brachiation(composer.Task):
     def initialize_episode(self, physics, random_state) -> None:
         self.grip_state = hang(physics.model.ptr, physics.data.ptr, self.grips(physics),
                                self._scenario, self._posture)
+        self._check = GripCheck(physics.model.ptr, physics.data.ptr, self.grips(physics),
+                                self.grip_state)
 
     def before_step(self, physics, action, random_state) -> None:
         physics.set_control(action)
 
     def after_step(self, physics, random_state) -> None:
-        update_grips(physics.model.ptr, physics.data.ptr, self.grips(physics), self.grip_state)
+        self._check()
 
     def get_reward(self, physics) -> float:
         return 0.0
@@ -72,6 +76,7 @@ class Brachiation(composer.Task):
     def release(self, physics, side: str) -> None:
         """Open the gripper of `side` ('left'/'right' or 'l'/'r')."""
         self.grips(physics).open(physics.data.ptr, self.grip_state, HAND_OF.get(side, side))
+        self._check.changed()
 
 
 def actuated_joints(model: mujoco.MjModel) -> list[str]:
@@ -103,25 +108,56 @@ def hang(model: mujoco.MjModel, data: mujoco.MjData, grips: Grips, scenario: Sce
     return state
 
 
+class GripCheck:
+    """Close open grippers that can close, open those that slip: run after every physics step.
+
+    armed: side -> the one bar its controller lets it close on (a side not in it stays open);
+    None lets either open gripper close on any bar but the one it let go of. The wrist force
+    sensors are read through views made once, so a held hand's check costs a few arithmetic
+    operations. Call `changed()` after opening or closing a grip outside the check.
+    """
+
+    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, grips: Grips,
+                 state: GripState, armed: dict[str, int] | None = None) -> None:
+        self.model, self.data, self.grips, self.state = model, data, grips, state
+        self.armed = armed
+        self.blend = min(1.0, model.opt.timestep / SLIP_TIME_CONSTANT)
+        self.limit = grips.spec.hold_force
+        self.sides = [(s, data.sensordata[grips.force_adr[s]:grips.force_adr[s] + 3])
+                      for s in SIDES]
+        self.none_held = False
+        self.changed()
+
+    def changed(self) -> None:
+        self.none_held = all(b == NO_BAR for b in self.state.holding.values())
+
+    def __call__(self) -> str | None:
+        """One check; 'l'/'r' when that hand's gripper closed (a catch)."""
+        state, armed = self.state, self.armed
+        holding, load, blend = state.holding, state.load, self.blend
+        caught = None
+        moved = False
+        for side, force in self.sides:
+            if holding[side] == NO_BAR:
+                if armed is not None and side not in armed:
+                    continue
+                bar = self.grips.reachable_bar(self.model, self.data, state, side)
+                if bar != NO_BAR and (armed is None or armed[side] == bar):
+                    self.grips.close(self.model, self.data, state, side, bar)
+                    caught, moved = side, True
+            else:
+                value = load[side]
+                value += blend * (math.sqrt(force.dot(force)) - value)
+                load[side] = value
+                if value > self.limit:
+                    self.grips.open(self.data, state, side, why="slip")
+                    moved = True
+        if moved:
+            self.changed()
+        return caught
+
+
 def update_grips(model: mujoco.MjModel, data: mujoco.MjData, grips: Grips,
                  state: GripState, armed: dict[str, int] | None = None) -> str | None:
-    """Close open grippers that can close, open those that slip. Returns 'l'/'r' on a catch.
-
-    armed: side -> the one bar its controller lets it close on (a side not in it stays
-    open); None lets either open gripper close on any bar but the one it let go of.
-    """
-    caught = None
-    blend = min(1.0, model.opt.timestep / SLIP_TIME_CONSTANT)
-    for side in SIDES:
-        if state.holding[side] == NO_BAR:
-            if armed is not None and side not in armed:
-                continue
-            bar = grips.reachable_bar(model, data, state, side)
-            if bar != NO_BAR and (armed is None or armed[side] == bar):
-                grips.close(model, data, state, side, bar)
-                caught = side
-        else:
-            state.load[side] += blend * (grips.load(data, side) - state.load[side])
-            if state.load[side] > grips.spec.hold_force:
-                grips.open(data, state, side, why="slip")
-    return caught
+    """One `GripCheck` on its own (for callers that do not keep one across steps)."""
+    return GripCheck(model, data, grips, state, armed)()
