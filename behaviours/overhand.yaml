@@ -23,6 +23,7 @@ joint_groups:
     yaw: [shoulder_yaw_r]
   supporting arm:           # shoulder and elbow of the supporting arm
     shoulder_pitch: [shoulder_pitch_r]
+    shoulder_roll: [shoulder_roll_r]
     elbow: [elbow_r]
   free arm:                 # shoulder and elbow of the free (left) arm
     shoulder_pitch: [shoulder_pitch_l]
@@ -78,42 +79,44 @@ coordinators:
     start: 4.88             # end of a backswing: the legs are about to swing forward
     release: free hand
     behaviours:
-      leg stretch:          # k = 3: swing both legs up and forward, then stretch them
-        group: legs
+      leg stretch:          # k = 3: kick both legs up and forward as the body swings under the
+        group: legs         #   bar, hold them up through the catch, let them down after it
         amplitude: [r3]
         timing: t3
-        onset: 0.64
+        onset: 0.98         # the kick's top: t3 moves it
         knots:
-          - {t: 0.0, hip_pitch: 0.278, knee: 0.0}
-          - {t: 0.64, hip_pitch: 1.813, knee: 0.0}
-          - {t: 1.28, hip_pitch: 0.151, knee: 0.0}
-          - {t: 2.0, hip_pitch: 0.278, knee: 0.0}
+          - {t: 0.00, hip_pitch: 0.278, knee: 0.000}
+          - {t: 0.63, hip_pitch: 0.462, knee: 0.301}
+          - {t: 0.98, hip_pitch: 1.636, knee: 0.332}
+          - {t: 1.16, hip_pitch: 1.624, knee: 0.000}
+          - {t: 1.51, hip_pitch: 1.416, knee: 0.000}
+          - {t: 2.00, hip_pitch: 0.278, knee: 0.000}
       body rotation 2:      # k = 4: a short turn about the supporting arm
         group: supporting yaw
         amplitude: [r4]
         timing: t4
         onset: 0.64
         knots:
-          - {t: 0.0, yaw: 0.0}
-          - {t: 0.64, yaw: 0.229}
-          - {t: 1.28, yaw: 0.279}
-          - {t: 2.0, yaw: 0.0}
-      body lift:            # k = 5: pull up on the supporting arm
+          - {t: 0.00, yaw: 0.000}
+          - {t: 0.64, yaw: 0.221}
+          - {t: 1.28, yaw: 0.327}
+          - {t: 2.00, yaw: 0.000}
+      body lift:            # k = 5: pull up and in on the supporting arm
         group: supporting arm
         amplitude: [r5]
         timing: t5
         knots:
-          - {t: 0.0, shoulder_pitch: 0.0, elbow: 0.0}
-          - {t: 0.64, shoulder_pitch: -0.052, elbow: 0.223}
-          - {t: 1.28, shoulder_pitch: -0.482, elbow: 1.039}
-          - {t: 2.0, shoulder_pitch: 0.0, elbow: 0.0}
+          - {t: 0.00, shoulder_pitch: 0.000, shoulder_roll: 0.000, elbow: 0.000}
+          - {t: 0.64, shoulder_pitch: -0.193, shoulder_roll: -0.213, elbow: 0.149}
+          - {t: 1.28, shoulder_pitch: -0.435, shoulder_roll: 0.016, elbow: 0.439}
+          - {t: 2.00, shoulder_pitch: 0.000, shoulder_roll: 0.000, elbow: 0.000}
       arm reaching:         # k = 6: swing the free arm forward to the next bar
         group: free arm
         amplitude: [r6]
         timing: t6
         knots:
-          - {t: 0.0, shoulder_pitch: 0.0, shoulder_roll: 0.0, shoulder_yaw: 0.0, elbow: 0.0}
-          - {t: 0.64, shoulder_pitch: 0.093, shoulder_roll: 0.0, shoulder_yaw: 0.0, elbow: 0.479}
-          - {t: 1.28, shoulder_pitch: 0.474, shoulder_roll: 0.0, shoulder_yaw: 0.0, elbow: 0.072}
-          - {t: 2.0, shoulder_pitch: 0.0, shoulder_roll: 0.0, shoulder_yaw: 0.0, elbow: 0.0}
+          - {t: 0.00, shoulder_pitch: 0.000, shoulder_roll: 0.000, shoulder_yaw: 0.000, elbow: 0.000}
+          - {t: 0.64, shoulder_pitch: 0.066, shoulder_roll: 0.122, shoulder_yaw: 0.000, elbow: 0.216}
+          - {t: 1.28, shoulder_pitch: 0.105, shoulder_roll: -0.024, shoulder_yaw: 0.000, elbow: 0.090}
+          - {t: 2.00, shoulder_pitch: 0.000, shoulder_roll: 0.000, shoulder_yaw: 0.000, elbow: 0.000}
 end: 6.88

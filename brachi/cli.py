@@ -271,13 +271,20 @@ class _TrialProgress:
     def __call__(self, step: int, index: int, trial: TrialResult) -> None:
         role = "current" if step != self.step else "probe"
         self.step = step
-        caught = "[green]caught[/]" if trial.caught else "[red]missed[/]"
         value = trial.performance.get(self.first_index, math.nan)
         self.progress.console.print(
-            f"step {step} trial {index:>3} {role:<7} {caught}  {self.first_index} {_num(value)}"
+            f"step {step} trial {index:>3} {role:<7} {_catch_word(trial)}  cost "
+            f"{trial.cost:.3f}  {self.first_index} {_num(value)}"
             + (f"  [yellow]{trial.failure}[/]" if trial.failure else "")
         )
         self.progress.update(self.task, advance=1, description=f"step {step}")
+
+
+def _catch_word(trial: TrialResult) -> str:
+    """held (caught and hung from the target bar alone), caught (but not held) or missed."""
+    if trial.caught and trial.held:
+        return "[green]held  [/]"
+    return "[yellow]caught[/]" if trial.caught else "[red]missed[/]"
 
 
 def _learn_table(scenario: Scenario, result: LearnResult) -> Table:
@@ -285,6 +292,7 @@ def _learn_table(scenario: Scenario, result: LearnResult) -> Table:
     table = Table(title="learning steps: p (top) and e = p* - p (bottom) of each index")
     table.add_column("step", justify="right")
     table.add_column("caught")
+    table.add_column("cost", justify="right")
     for name in scenario.indices:
         table.add_column(name, justify="right")
     for trial in result.trials:
@@ -297,7 +305,7 @@ def _learn_table(scenario: Scenario, result: LearnResult) -> Table:
             cells.append(f"[{style}]{_num(trial['performance'][name])}\n"
                          f"{_num(trial['error'][name])}[/]")
         caught = ("held" if trial["held"] else "caught") if trial["caught"] else "no"
-        table.add_row(str(trial["step"]), caught, *cells)
+        table.add_row(str(trial["step"]), caught, f"{trial['cost']:.3f}", *cells)
     return table
 
 
@@ -305,9 +313,12 @@ def _learn_line(result: LearnResult, run_dir: Path) -> str:
     last = result.trials[-1] if result.trials else {}
     b2b = last.get("bar_to_bar")
     word = "[green]success[/]" if result.success else "[red]no success[/]"
+    rails = len(result.notes)
     return (f"{word}: steps {result.steps}, trials {result.n_trials}, "
             f"wall time {result.wall_time:.1f} s, bar to bar "
-            f"{'-' if b2b is None else f'{b2b:.3f} s'}, run folder {escape(str(run_dir))}")
+            f"{'-' if b2b is None else f'{b2b:.3f} s'}, safety rails acted "
+            f"{'[yellow]' if rails else ''}{rails}{'[/]' if rails else ''} times, run folder "
+            f"{escape(str(run_dir))}")
 
 
 # --------------------------------------------------------------------------- trial
@@ -378,7 +389,13 @@ def _trial_table(scenario: Scenario, result: TrialResult) -> Table:
 def _trial_line(result: TrialResult) -> str:
     catch = f"yes at {result.catch_time:.3f} s" if result.catch_time is not None else "no"
     b2b = "-" if result.bar_to_bar is None else f"{result.bar_to_bar:.3f} s"
-    line = f"caught: {catch}, held: {'yes' if result.held else 'no'}, bar to bar: {b2b}"
+    line = (f"caught: {catch}, held: {'yes' if result.held else 'no'}, bar to bar: {b2b}, "
+            f"cost {result.cost:.3f}")
+    if result.closest_approach is not None:
+        line += f", closest approach {result.closest_approach:.4f} m"
+    if result.catch_work is not None:
+        line += (f", catch work {result.catch_work:+.2f} J, peak wrist force "
+                 f"{result.catch_peak_force:.0f} N")
     return line + (f", failure: {result.failure}" if result.failure else "")
 
 

@@ -2,11 +2,15 @@
 
 Each index is an `IndexSpec` from a small vocabulary:
 
-- ``min_distance``: min over the track samples with window[0] <= t <= window[1] of |P - Q|,
-  using only the components named by `axes`;
-- ``angle``: at the track sample nearest the grasp moment, the signed angle in the plane
-  `axes` from `reference` to the axis from point of[0] to point of[1];
-- ``deviation``: at the track sample nearest the grasp moment, (P - Q) along the one axis.
+- ``min_distance``: min of |P - Q|, using only the components named by `axes`, over the track
+  samples with window[0] <= t <= window[1] and the track at window[1] itself (interpolated
+  between the samples around it: a catch ends the window between two samples);
+- ``angle``: at the grasp moment (the track interpolated between the samples around it), the
+  signed angle in the plane `axes` from `reference` to the axis from point of[0] to of[1];
+- ``deviation``: at the grasp moment, (P - Q) along the one axis.
+
+Reading the track between samples keeps every index a continuous function of the motion: a
+trial whose catch moves by a few ms does not jump by a sample.
 
 P is the track point named by `of` (a marker, ``cog`` or ``com``). Q is `to`:
 
@@ -34,7 +38,7 @@ import numpy as np
 from brachi.config.models import IndexSpec
 from brachi.tracking import Track
 
-__all__ = ["errors", "evaluate", "grasp_moment", "signed_angle", "within_tolerance"]
+__all__ = ["cost", "errors", "evaluate", "grasp_moment", "signed_angle", "within_tolerance"]
 
 _AXIS = {"x": 0, "y": 1, "z": 2}
 
@@ -98,16 +102,15 @@ def _index(
     if spec.kind == "min_distance":
         mask = _window_mask(track, window)
         q = _target(spec.to, target_bar, target_point)
-        diff = track.point(spec.of)[mask][:, comps] - q[comps]
-        return float(np.min(np.linalg.norm(diff, axis=1)))
-    k = track.nearest(grasp_time)
+        path = np.vstack([track.point(spec.of)[mask], track.at(spec.of, window[1])])
+        return float(np.min(np.linalg.norm(path[:, comps] - q[comps], axis=1)))
     if spec.kind == "angle":
         a, b = spec.of
-        axis = track.point(b)[k] - track.point(a)[k]
+        axis = track.at(b, grasp_time) - track.at(a, grasp_time)
         return signed_angle(np.asarray(spec.reference), axis, spec.axes)
     if spec.kind == "deviation":
         q = _target(spec.to, target_bar, target_point)
-        return float(track.point(spec.of)[k][comps[0]] - q[comps[0]])
+        return float(track.at(spec.of, grasp_time)[comps[0]] - q[comps[0]])
     raise ValueError(f"kind: unknown index kind {spec.kind!r}")
 
 
@@ -145,12 +148,39 @@ def within_tolerance(specs: Mapping[str, IndexSpec], perf: Mapping[str, float]) 
     }
 
 
+def cost(specs: Mapping[str, IndexSpec], perf: Mapping[str, float]) -> float:
+    """sqrt(mean over indices of ((p* - p) / tolerance)^2): 1 when every index is one
+    tolerance off, at most 1 when all are within; inf when an index is not finite."""
+    z = [(spec.target - perf[name]) / spec.tolerance for name, spec in specs.items()]
+    if not all(math.isfinite(v) for v in z):
+        return float("inf")
+    return math.sqrt(sum(v * v for v in z) / len(z))
+
+
+GRASP_FIT = 4
+"""Samples either side of the nearest one that the grasp moment's parabola is fitted to."""
+
+
 def grasp_moment(
     track: Track, hand: str, window: tuple[float, float], target_bar: tuple[float, float]
 ) -> float:
-    """Time (s) of the track sample in `window` (inclusive) where marker `hand` is nearest,
-    in the yz plane, to the target bar's axis at (y, z) = target_bar (m); the earliest such
-    sample on a tie. Stands in for the catch moment when the hand caught nothing."""
+    """Time (s) in `window` where marker `hand` comes nearest, in the yz plane, to the target
+    bar's axis at (y, z) = target_bar (m). Stands in for the catch moment when the hand caught
+    nothing: the vertex of the least-squares parabola of the squared distance over the nearest
+    sample and up to GRASP_FIT samples either side (in the window), so that tracker noise
+    moves it little; the nearest sample itself (the earliest on a tie) when that parabola has
+    no minimum inside those samples."""
     mask = _window_mask(track, window)
+    times = track.time[mask]
     yz = track.point(hand)[mask][:, 1:] - np.asarray(target_bar, dtype=float)
-    return float(track.time[mask][int(np.argmin(np.linalg.norm(yz, axis=1)))])
+    gap = np.einsum("ij,ij->i", yz, yz)
+    k = int(np.argmin(gap))
+    lo, hi = max(0, k - GRASP_FIT), min(times.size, k + GRASP_FIT + 1)
+    if hi - lo >= 3:
+        t = times[lo:hi] - times[k]
+        a, b, _ = np.polyfit(t, gap[lo:hi], 2)
+        if a > 0:
+            vertex = -b / (2 * a)
+            if t[0] <= vertex <= t[-1]:
+                return float(times[k] + vertex)
+    return float(times[k])

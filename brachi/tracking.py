@@ -117,6 +117,12 @@ class Track:
             raise ValueError(f"time must be finite, got {t!r}")
         return int(np.argmin(np.abs(self.time - t)))
 
+    def at(self, name: str, t: float) -> np.ndarray:
+        """The 3-vector (m) of point `name` at time t (s), linear between the two samples
+        around t (the end sample outside the track's span)."""
+        values = self.point(name)
+        return np.array([np.interp(t, self.time, values[:, j]) for j in range(3)])
+
     def point(self, name: str) -> np.ndarray:
         """The (K, 3) positions (m) of a point, with a clear error if it was not tracked."""
         try:

@@ -22,17 +22,28 @@ from brachi import indices
 from brachi.config.models import BehaviourTree, Scenario
 from brachi.control import desired_trajectories
 from brachi.sim.cog_model import cog_model
-from brachi.sim.grip import NO_BAR, GripState
+from brachi.sim.grip import NO_BAR, CatchMeter, GripState
 from brachi.sim.robot import HAND_OF, SIDES
 from brachi.sim.task import PREFIX, Brachiation, GripCheck, actuated_joints, hang
 from brachi.tracking import Record, Track, sample, sample_times
 
 DIVERGED_SPEED = 50.0  # m/s or rad/s: no joint of this robot moves that fast unless unstable
+CATCH_LATE = 0.1  # s after the last coordinator's window a catch still counts
 
 
 @dataclass
 class TrialResult:
-    """What one trial did. Times in s, torques in N m, indices in m or rad."""
+    """What one trial did. Times in s, torques in N m, indices in m or rad.
+
+    closest_approach: the simulator's (not the tracker's) least distance, m, between the free
+    hand's grip site and the target bar's axis before any catch; approach_speed: the grip
+    site's speed there, m/s (at a catch, the speed the jaw closed at);
+    approach_misalignment: the angle there between the grip axis and the bar, rad; catch_work:
+    the work (J) of the catching grip's constraint forces on the robot over the catch window
+    (None without a catch); catch_peak_force: the largest raw wrist force (N) in that window;
+    peak_joint_speed: the largest |joint velocity| over the trial, by joint, rad/s; cost:
+    sqrt of the mean over indices of (error / tolerance)^2.
+    """
 
     coefficients: dict[str, float]
     caught: bool
@@ -45,6 +56,13 @@ class TrialResult:
     within_tolerance: dict[str, bool]
     peak_torque: dict[str, float]
     failure: str | None = None
+    cost: float = float("nan")
+    closest_approach: float | None = None
+    approach_speed: float | None = None
+    approach_misalignment: float | None = None
+    catch_work: float | None = None
+    catch_peak_force: float | None = None
+    peak_joint_speed: dict[str, float] = field(default_factory=dict)
     events: list = field(default_factory=list)
     warnings: list[str] = field(default_factory=list)  # MuJoCo's, in the order it gave them
     track: Track | None = None
@@ -63,11 +81,18 @@ class TrialResult:
             "performance": self.performance,
             "error": self.errors,
             "within_tolerance": self.within_tolerance,
+            "cost": self.cost,
             "caught": self.caught,
             "held": self.held,
             "catch_time": self.catch_time,
             "release_time": self.release_time,
             "bar_to_bar": self.bar_to_bar,
+            "closest_approach": self.closest_approach,
+            "approach_speed": self.approach_speed,
+            "approach_misalignment": self.approach_misalignment,
+            "catch_work": self.catch_work,
+            "catch_peak_force": self.catch_peak_force,
+            "peak_joint_speed": self.peak_joint_speed,
             "peak_torque": self.peak_torque,
             "failure": self.failure,
         }
@@ -78,7 +103,10 @@ class TrialResult:
         resumed run feeds its learner for a trial that already ran."""
         return cls(**{k: summary[k] for k in (
             "coefficients", "caught", "held", "catch_time", "release_time", "bar_to_bar",
-            "performance", "within_tolerance", "peak_torque", "failure")},
+            "performance", "within_tolerance", "peak_torque", "failure", "cost",
+            "closest_approach", "approach_speed", "approach_misalignment", "catch_work",
+            "catch_peak_force",
+            "peak_joint_speed")},
             errors=summary["error"])
 
 
@@ -119,14 +147,16 @@ class TrialRunner:
         )
         self.window = (self.locomotion_start, windows[list(windows)[-1]][1])
         ladder = scenario.ladder
-        self.target_bar = (ladder.target * ladder.spacing, ladder.height)
+        self.target_bar = tuple(float(v) for v in self.grips.bars[ladder.target])
         self.dt = self.model.opt.timestep
-        self.n_steps = int(math.ceil((tree.end + scenario.grip.release_delay
+        self.n_steps = int(math.ceil((self.window[1] + CATCH_LATE + scenario.grip.release_delay
                                       + scenario.trial.hold) / self.dt))
         self.times = np.arange(self.n_steps + 1) * self.dt
         self.limits = self.model.actuator_forcerange.copy()
+        self.speed_limits = self.model.actuator_user[:, 0].copy()
+        self._dof = self.model.jnt_dofadr[self.model.actuator_trnid[:, 0]]
         self._tracked = tracked_steps(self.times, scenario.tracker.rate).tolist()
-        late = np.flatnonzero(self.times > self.window[1] + 0.1)
+        late = np.flatnonzero(self.times > self.window[1] + CATCH_LATE)
         self._window_step = int(late[0]) if late.size else self.n_steps + 1
 
     def coefficients(self, values: dict[str, float] | None = None) -> dict[str, float]:
@@ -163,15 +193,22 @@ class TrialRunner:
         torque = np.empty((n + 1, model.nu))
         actual = np.empty((n + 1, model.nu)) if keep else None
         qadr = model.jnt_qposadr[model.actuator_trnid[:, 0]]
+        dof = self._dof
+        speed = np.zeros(model.nu)
         release_step = int(round(self.locomotion_start / self.dt))
         catch_step = rear_release_step = None
-        stop = n  # the last step recorded: n, catch + hold, or one after a miss
+        stop = n  # the last step recorded: n, rear release + hold, or one after a miss
         failure = None
         hold_steps = int(round(self.scenario.trial.hold / self.dt))
         delay_steps = int(round(self.scenario.grip.release_delay / self.dt))
         check = GripCheck(model, data, grips, state)
+        meter: CatchMeter | None = None
+        approach_speed = misaligned = None
         ctrl, step, free, support = data.ctrl, mujoco.mj_step, self.free, self.support
         xpos, subtree_com, force = data.site_xpos, data.subtree_com, data.actuator_force
+        grip_site = xpos[grips.site[free]]
+        bar_y, bar_z = self.target_bar
+        nearest = math.inf  # squared distance, m^2, of the free grip site to the target axis
         k = 0  # recorded samples
         i = 0
         for i in range(n + 1):
@@ -197,12 +234,21 @@ class TrialRunner:
             if warned:  # MuJoCo may have reset the state already: stop before using it
                 failure = f"simulation diverged at t={self.times[i]:.3f} s ({warned[0]})"
                 break
+            np.maximum(speed, np.abs(data.qvel[dof]), out=speed)
+            if meter is not None and not meter.done:
+                meter.step(data)
             caught = check()
+            if catch_step is None and i >= release_step:
+                gap = (grip_site[1] - bar_y) ** 2 + (grip_site[2] - bar_z) ** 2
+                if gap < nearest:
+                    nearest, approach_speed = gap, grips.speed(model, data, free)
+                    misaligned = grips.misalignment(data, free)
             if caught == free and catch_step is None and i >= release_step:
                 catch_step = i + 1
                 rear_release_step = catch_step + delay_steps
-                stop = min(n, catch_step + hold_steps)
+                stop = min(n, rear_release_step + hold_steps)
                 ctrl[:] = desired[catch_step]
+                meter = CatchMeter(model, grips, free)
             if i % 25 == 0 and _diverged(data):
                 failure = f"simulation diverged at t={data.time:.3f} s"
                 break  # the state after step i was not recorded
@@ -211,8 +257,15 @@ class TrialRunner:
                 stop = i + 1  # the window closed without a catch, or it fell: a legitimate
                 # miss whose indices are still measured
         last = i  # a failure ends the loop early: its samples are then not used
-        return self._result(coeffs, desired, steps[:k], sites[:k], com[:k], torque[:last + 1],
-                            actual, state, catch_step, failure, seed, keep, last)
+        result = self._result(coeffs, desired, steps[:k], sites[:k], com[:k],
+                              torque[:last + 1], actual, state, catch_step, failure, seed,
+                              keep, last)
+        result.closest_approach = math.sqrt(nearest) if math.isfinite(nearest) else None
+        result.approach_speed, result.approach_misalignment = approach_speed, misaligned
+        if meter is not None:
+            result.catch_work, result.catch_peak_force = meter.work, meter.peak_force
+        result.peak_joint_speed = {j: float(v) for j, v in zip(self.joints, speed, strict=True)}
+        return result
 
     def _result(self, coeffs, desired, steps, sites, com, torque, actual, state: GripState,
                 catch_step, failure, seed, keep, last) -> TrialResult:
@@ -220,9 +273,10 @@ class TrialRunner:
         target = self.scenario.ladder.target
         caught = catch_step is not None and any(
             e[1] == "close" and e[2] == self.free and e[3] == target for e in state.events)
+        rear_open = [e[0] for e in state.events if e[1] != "close" and e[2] == self.support]
         held = bool(caught and state.holding[self.free] == target
-                    and state.holding[self.support] == NO_BAR and failure is None
-                    and time[-1] >= time[catch_step] + self.scenario.trial.hold - 1e-9)
+                    and state.holding[self.support] == NO_BAR and failure is None and rear_open
+                    and time[-1] >= rear_open[-1] + self.scenario.trial.hold - 1e-9)
         catch_time = float(time[catch_step]) if catch_step is not None else None
         release_time = float(self.locomotion_start)
         perf: dict[str, float]
@@ -232,10 +286,12 @@ class TrialRunner:
             rng = np.random.default_rng(seed)
             track = sample(record, self.markers, rate=self.scenario.tracker.rate,
                            noise=self.scenario.tracker.noise, rng=rng, cog_model=self.cog)
-            end = catch_time if catch_time is not None else self.window[1]
-            window = (self.window[0], min(end, float(time[-1])))
+            # the approach ends at the grasping moment: the catch, or without one the
+            # moment the free hand came nearest the target bar (where a catch would be)
             grasp = catch_time if catch_time is not None else indices.grasp_moment(
-                track, f"hand_{self.free}", window, self.target_bar)
+                track, f"hand_{self.free}", (self.window[0], min(self.window[1], float(
+                    time[-1]))), self.target_bar)
+            window = (self.window[0], grasp)
             free_x = float(sites[0, self.markers.index(f"hand_{self.free}"), 0])
             target_point = (free_x, *self.target_bar)
             perf = indices.evaluate(self.scenario.indices, track, window, grasp,
@@ -252,6 +308,7 @@ class TrialRunner:
             bar_to_bar=(catch_time - release_time) if catch_time is not None else None,
             performance=perf, errors=errs,
             within_tolerance=indices.within_tolerance(self.scenario.indices, perf),
+            cost=indices.cost(self.scenario.indices, perf),
             peak_torque={j: float(v) for j, v in zip(self.joints, peak, strict=True)},
             failure=failure, events=list(state.events),
             track=track if keep else None,

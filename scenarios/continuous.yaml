@@ -22,56 +22,58 @@ tracker:
   rate: 60.0                # Hz
   noise: 0.0                # m, std of marker noise
 
-# p(s) = (d_hand, x_hand, g_cog, theta_body, theta_shld, x_neck)
+# p(s) = (d_hand, x_hand, g_cog, theta_body, theta_shld, x_neck). Targets p*: the indices of
+# the designed target motion (docs/design.md); tolerances: how close counts as achieved.
 indices:
-  d_hand:       # minimum distance in the yz plane between the free hand and the target bar
-    kind: min_distance
-    of: hand_l
+  d_hand:       # minimum distance in the yz plane between the free hand (its grip point) and
+    kind: min_distance  # the target bar's axis, up to the grasping moment: at a catch, how far
+    of: hand_l          # from the jaw's centre the bar stopped (the jaw's radius is 0.025 m)
     to: target_bar
     axes: yz
-    target: 0.0
-    tolerance: 0.05
+    target: 0.019
+    tolerance: 0.01
   x_hand:       # the free hand's x deviation from the target point at the grasping moment
     kind: deviation
     of: hand_l
     to: target_point
     axes: x
-    target: 0.14
-    tolerance: 0.05
+    target: 0.147
+    tolerance: 0.03
   g_cog:        # minimum distance between the centre of gravity and the target bar
     kind: min_distance
     of: cog
     to: target_bar
     axes: yz
-    target: 0.62
-    tolerance: 0.05
-  theta_body:   # tilt of the body (pelvis -> neck) from vertical at the grasping moment
+    target: 0.648
+    tolerance: 0.03
+  theta_body:   # tilt of the body (ankles -> neck) from vertical at the grasping moment
     kind: angle
-    of: [pelvis, neck]
+    of: [ankle_l, neck]
     reference: [0, 0, 1]
     axes: yz
-    target: 0.15
-    tolerance: 0.15
+    target: 0.541
+    tolerance: 0.1
   theta_shld:   # rotation of the shoulder line from the bars' direction at the grasping moment
     kind: angle
     of: [shoulder_l, shoulder_r]
     reference: [1, 0, 0]
     axes: xy
-    target: -0.23
-    tolerance: 0.15
+    target: -0.311
+    tolerance: 0.1
   x_neck:       # deviation of the neck along x from the target point at the grasping moment
     kind: deviation
     of: neck
     to: target_point
     axes: x
-    target: 0.22
-    tolerance: 0.05
+    target: 0.221
+    tolerance: 0.03
 
 learning:
   learner: newton
   coefficients: [r3, r4, r5, r6, t3, t4]
   alpha: 0.05
   max_steps: 5
+  success: catch_and_tolerance  # a held catch with every index within its tolerance
 
 # after each catch the rear hand lets go; the tree from secondary_from (s) to locomotion is
 # the secondary swing (the latter part of the preliminary swing: its last 1.18 s, about

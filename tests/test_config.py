@@ -371,7 +371,7 @@ def test_override_value_follows_the_yaml_rules(files: tuple[Path, Path]) -> None
 
 def test_override_creates_a_defaulted_section(files: tuple[Path, Path]) -> None:
     assert set_problems(files, "grip.reach=0.2") == [
-        "--set:1:12: grip.reach: must be less than or equal to 0.05, got 0.2"
+        "--set:1:12: grip.reach: must be less than or equal to 0.025, got 0.2"
     ]
 
 

@@ -65,8 +65,8 @@ def test_the_default_handler_would_write_the_log(
 
 
 @pytest.mark.parametrize(("factor", "reason"), [
-    (300.0, "Nan, Inf or huge value in QACC"),  # MuJoCo's instability warning
-    (100.0, "simulation diverged at t="),  # no warning, but joints faster than any servo
+    (1000.0, "Nan, Inf or huge value in QACC"),  # MuJoCo's instability warning
+    (300.0, "simulation diverged at t="),  # no warning, but joints faster than any servo
 ])
 def test_diverging_trial_fails_with_its_reason(
     runner: TrialRunner, tmp_path: Path, monkeypatch: pytest.MonkeyPatch,

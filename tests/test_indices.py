@@ -147,11 +147,23 @@ def test_angle_ignores_the_component_off_the_plane():
     assert run({"tilt": spec(**BODY)}, track(**pts))["tilt"] == pytest.approx(-0.3)
 
 
-def test_angle_is_taken_at_the_sample_nearest_the_grasp():
+def test_angle_is_read_between_the_samples_at_the_grasp():
     neck = np.column_stack([np.zeros_like(T), -np.sin(0.5 * T), np.cos(0.5 * T)])
     tr = track(pelvis=constant([0, 0, 0]), neck=neck)  # angle = 0.5 t
     got = run({"tilt": spec(**BODY)}, tr, grasp=0.51)["tilt"]
-    assert got == pytest.approx(0.5 * 31 / 60)  # 31/60 s is nearer 0.51 s than 30/60 s
+    # the markers are interpolated at 0.51 s, between the samples at 30/60 and 31/60 s
+    assert got == pytest.approx(0.5 * 0.51, abs=1e-4)
+    before = run({"tilt": spec(**BODY)}, tr, grasp=0.51 - 1e-4)["tilt"]
+    assert got - before == pytest.approx(0.5e-4, rel=0.05)  # no jump between samples
+
+
+def test_min_distance_counts_the_track_at_the_window_end():
+    """A catch ends the window between two samples: the distance there counts."""
+    hand = np.column_stack([np.zeros_like(T), T - 0.6, np.zeros_like(T)])  # at the bar at 1 s
+    tr = track(hand_l=hand)
+    got = run({"d": spec(kind="min_distance", of="hand_l", to="target_bar", axes="yz")}, tr,
+              window=(0.0, 0.995))["d"]
+    assert got == pytest.approx(0.005, abs=1e-9)  # the samples alone: 1/60 m at 59/60 s
 
 
 @pytest.mark.parametrize(

@@ -3,7 +3,9 @@
 import numpy as np
 import pytest
 
-from brachi.learn.newton import SingularStep, clamp_step, newton_step, probe_points
+from brachi.learn.base import Problem, step_within
+from brachi.learn.loop import drive
+from brachi.learn.newton import NewtonLearner, SingularStep, newton_step, probe_points
 
 
 def test_probe_points_perturb_one_coefficient_each() -> None:
@@ -55,6 +57,51 @@ def test_singular_w_is_reported() -> None:
         newton_step(R, P, np.array([1.0, 1.0]))
 
 
-def test_clamp_keeps_direction() -> None:
-    np.testing.assert_allclose(clamp_step(np.array([1.0, -0.25]), 0.5), [0.5, -0.125])
-    np.testing.assert_allclose(clamp_step(np.array([0.1, -0.2]), 0.5), [0.1, -0.2])
+def test_clamp_keeps_direction_and_says_so() -> None:
+    problem = Problem(start=np.zeros(2), target=np.zeros(2), tolerance=np.ones(2),
+                      max_change=0.5, names=("r3", "r4"))
+    x, acted = step_within(np.ones(2), np.array([1.0, -0.25]), problem)
+    np.testing.assert_allclose(x, [1.5, 0.875])
+    assert acted == ["the step was scaled to 0.5 of its length so no coefficient moves more "
+                     "than max_change 0.5"]
+    x, acted = step_within(np.ones(2), np.array([0.1, -0.2]), problem)
+    np.testing.assert_allclose(x, [1.1, 0.8])
+    assert acted == []
+    x, acted = step_within(np.array([2.4, 1.0]), np.array([0.3, 0.0]), problem)
+    assert x[0] == problem.bounds[1] and acted == ["r3 2.7 kept at the bound 2.5"]
+
+
+def _linear_run(max_change: float) -> tuple[NewtonLearner, object]:
+    W = np.array([[2.0, 0.3, 0.0], [0.1, 1.5, 0.2], [0.0, 0.4, 1.0]])
+    r_star = np.array([1.3, 0.8, 1.1])
+    problem = Problem(start=np.ones(3), target=W @ r_star, tolerance=np.full(3, 1e-6),
+                      max_change=max_change, names=("r3", "r4", "r5"))
+    learner = NewtonLearner(problem)
+
+    def evaluate(index, step, point):
+        p = W @ point.x
+        return p, bool(np.all(np.abs(p - problem.target) <= problem.tolerance))
+
+    return learner, drive(learner, evaluate, budget=40)
+
+
+def test_the_pure_rule_needs_no_rail_on_a_linear_map() -> None:
+    learner, outcome = _linear_run(max_change=0.5)
+    assert outcome.success and outcome.steps == 2  # one step lands on the root
+    assert learner.notes == []
+
+
+def test_a_rail_that_acts_is_a_note() -> None:
+    learner, outcome = _linear_run(max_change=0.1)  # the first step needs 0.3: clamped
+    assert outcome.success and outcome.steps > 2
+    assert learner.notes[0] == ("step 1: the step was scaled to 0.333 of its length so no "
+                                "coefficient moves more than max_change 0.1")
+    assert all("max_change" in note for note in learner.notes)
+
+
+def test_cost_is_the_root_mean_square_of_errors_in_tolerances() -> None:
+    problem = Problem(start=np.ones(2), target=np.array([0.0, 1.0]),
+                      tolerance=np.array([0.5, 0.1]))
+    # errors of 1 and 3 tolerances: sqrt((1 + 9) / 2)
+    assert problem.cost(np.array([0.5, 1.3])) == pytest.approx(np.sqrt(5.0))
+    assert problem.cost(np.array([np.nan, 1.0])) == float("inf")

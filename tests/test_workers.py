@@ -60,7 +60,8 @@ def plain_trial(r: TrialRunner, values: dict[str, float], seed: int) -> tuple[bo
         mujoco.mj_step(model, data)
         if update_grips(model, data, grips, state) == r.free and catch is None and i >= release:
             catch = i + 1
-            rear, end = catch + delay, catch + hold
+            rear = catch + delay
+            end = rear + hold
         if catch is None and i > release and all(b == NO_BAR for b in state.holding.values()):
             end = i + 1
         if catch is None and r.times[i] > r.window[1] + 0.1:
@@ -74,12 +75,13 @@ def plain_trial(r: TrialRunner, values: dict[str, float], seed: int) -> tuple[bo
     return catch is not None, {"track": track, "events": list(state.events), "last": last}
 
 
-@pytest.mark.parametrize("r6", [1.0, 1.05])  # the untuned trial misses; r6 + 0.05 catches
-def test_the_engine_equals_the_plain_loop(runner: TrialRunner, r6: float) -> None:
-    values = {"r6": r6}
+@pytest.mark.parametrize("learned", [False, True])  # the untuned trial misses, the learned
+def test_the_engine_equals_the_plain_loop(runner: TrialRunner, learned_overhand,  # catches
+                                          learned: bool) -> None:
+    values = learned_overhand.coefficients if learned else {}
     fast = runner.run(values, seed=3, keep=True)
     caught, plain = plain_trial(runner, values, seed=3)
-    assert fast.caught == caught and (r6 == 1.05) == caught
+    assert fast.caught == caught == learned
     assert fast.events == plain["events"]
     assert len(fast.actual) == plain["last"] + 1
     assert fast.track.time.tolist() == plain["track"].time.tolist()

@@ -217,11 +217,16 @@ class LadderSpec(Strict):
 
 
 class GripSpec(Strict):
+    """When a gripper may close, slip and let go (see brachi.sim.grip)."""
+
     reach: Finite = Field(
-        default=0.05, gt=0, le=0.05, description="m: the gripper closes when its axis is this close"
+        default=0.025, gt=0, le=0.025, description="m: the bar is in the jaw when its axis is "
+        "this close to the grip site (the jaw's radius; a real hand's is no larger)"
     )
     max_speed: Finite = Field(
-        default=1.5, gt=0, description="m/s: fastest hand speed at which the gripper can close"
+        default=0.5, gt=0, le=3.0, description="m/s: fastest hand speed, relative to the bar, "
+        "at which the gripper can close (a jaw 0.025 m wide closing in about 50 ms keeps a bar "
+        "moving at 0.5 m/s inside it)"
     )
     max_misalignment: Finite = Field(
         default=0.6, gt=0, le=1.6, description="rad: largest angle between hand and bar axes"

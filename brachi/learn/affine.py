@@ -63,7 +63,9 @@ class AffineLearner:
         x = self.xs[self.best]
         e = self.problem.target - self.ps[self.best]
         dr = self._damped_step(W, e) if self.damped else self._newton_step(W, e)
-        return [Point(step_within(x, self.shrink * dr, self.problem), "current")]
+        x, acted = step_within(x, self.shrink * dr, self.problem)
+        self.notes.extend(f"step {self.steps}: {line}" for line in acted)
+        return [Point(x, "current")]
 
     def tell(self, points: Sequence[np.ndarray], performances: Sequence[np.ndarray]) -> None:
         before = self.problem.cost(self.ps[self.best]) if self.best >= 0 else float("inf")

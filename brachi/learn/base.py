@@ -51,9 +51,10 @@ class Problem:
         return (np.asarray(p, float) - self.target) / self.tolerance
 
     def cost(self, p: np.ndarray) -> float:
-        """Sum of squared scaled errors; inf when p is not finite."""
+        """sqrt(mean of squared scaled errors): at most 1 when every index is within its
+        tolerance; inf when p is not finite."""
         z = self.scaled_error(p)
-        return float(z @ z) if np.all(np.isfinite(z)) else float("inf")
+        return float(np.sqrt(z @ z / z.size)) if np.all(np.isfinite(z)) else float("inf")
 
     def clip(self, r: np.ndarray) -> np.ndarray:
         """r inside the bounds."""
@@ -83,7 +84,8 @@ class Learner(Protocol):
     the performance vector of every proposed point, in order (non-finite when a trial
     failed), except that when the first point is a current point whose trial failed the
     loop runs no probe after it: `tell` then gets that point alone. `estimate` is the
-    learner's current answer. `notes` records safety rails used and recoveries made.
+    learner's current answer. `notes` has one line for every safety rail that acted and
+    every recovery made: each is a rail event (a run's `rail_events` counts them).
     """
 
     name: str
@@ -98,10 +100,19 @@ class Learner(Protocol):
     def estimate(self) -> np.ndarray: ...
 
 
-def step_within(r: np.ndarray, dr: np.ndarray, problem: Problem) -> np.ndarray:
-    """r + dr with the two safety rails: dr scaled down so no coefficient moves more than
-    max_change (direction kept), then the result clipped to the bounds."""
+def step_within(r: np.ndarray, dr: np.ndarray, problem: Problem) -> tuple[np.ndarray, list[str]]:
+    """r + dr with the two safety rails, and a line for each rail that acted: dr scaled down
+    so no coefficient moves more than max_change (direction kept), then the result clipped
+    to the bounds."""
+    acted = []
     peak = float(np.max(np.abs(dr))) if dr.size else 0.0
     if peak > problem.max_change:
-        dr = dr * (problem.max_change / peak)
-    return problem.clip(r + dr)
+        scale = problem.max_change / peak
+        dr = dr * scale
+        acted.append(f"the step was scaled to {scale:.3g} of its length so no coefficient "
+                     f"moves more than max_change {problem.max_change:g}")
+    x = r + dr
+    clipped = problem.clip(x)
+    for j in np.flatnonzero(clipped != x):
+        acted.append(f"{problem.name(int(j))} {x[j]:.3g} kept at the bound {clipped[j]:g}")
+    return clipped, acted

@@ -64,12 +64,6 @@ def newton_step(R: np.ndarray, P: np.ndarray, target: np.ndarray,
     return NewtonStep(R=R, P=P, W=W, dr=dr, condition=float(cond_w))
 
 
-def clamp_step(dr: np.ndarray, max_change: float) -> np.ndarray:
-    """Scale dr down (keeping its direction) so no component exceeds max_change."""
-    peak = float(np.max(np.abs(dr))) if dr.size else 0.0
-    return dr if peak <= max_change else dr * (max_change / peak)
-
-
 def damped_step(R: np.ndarray, P: np.ndarray, target: np.ndarray,
                 damping: float = 1e-3) -> np.ndarray:
     """A Levenberg-style step for when W is ill-conditioned: the least-squares solution of
@@ -226,4 +220,5 @@ class NewtonLearner:
                 self.notes.append(f"step {self.step}: {err}; took a damped least-squares "
                                   "step instead")
         self.previous, self.previous_step, self.fraction = self.r.copy(), self.step, 1.0
-        self.r = step_within(self.r, dr, self.problem)
+        self.r, acted = step_within(self.r, dr, self.problem)
+        self.notes.extend(f"step {self.step}: {line}" for line in acted)

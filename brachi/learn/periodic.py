@@ -51,7 +51,8 @@ class PeriodicTrials:
             release_time=second.locomotion_time if second else None,
             bar_to_bar=second.bar_to_bar if second else None,
             performance=perf, errors=indices.errors(self.specs, perf),
-            within_tolerance=indices.within_tolerance(self.specs, perf), peak_torque={},
+            within_tolerance=indices.within_tolerance(self.specs, perf),
+            cost=indices.cost(self.specs, perf), peak_torque={},
             failure=result.stop_reason if result.fell else None)
 
 

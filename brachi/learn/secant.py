@@ -64,7 +64,9 @@ class BroydenLearner:
         self.steps += 1
         dr = self._secant_step()
         self.from_x, self.from_p = self.best_x.copy(), self.best_p.copy()
-        return [Point(step_within(self.best_x, self.shrink * dr, self.problem), "current")]
+        x, acted = step_within(self.best_x, self.shrink * dr, self.problem)
+        self.notes.extend(f"step {self.steps}: {line}" for line in acted)
+        return [Point(x, "current")]
 
     def tell(self, points: Sequence[np.ndarray], performances: Sequence[np.ndarray]) -> None:
         if self.probing:

@@ -1,27 +1,43 @@
-"""Passive pin grips: two connect constraints per hand along the bar axis.
+"""Passive pin grips that close only where a real gripper could.
 
-A real gripper closes round the bar and then cannot put torque on it about the bar axis: two
-point constraints 2 x GRIP_HALF_WIDTH apart along the bar leave exactly that one rotation
-free. A grip closes only where a real gripper could: the grip site within `reach` of a bar's
-axis (and on the bar), the hand moving slower than `max_speed`, its grip axis within
-`max_misalignment` of the bar's. It slips (opens) when the wrist force sensor, low-passed
-over the gripper's response time `SLIP_TIME_CONSTANT`, reads more than `hold_force`: friction
-grips ride out millisecond impact spikes but not a sustained overload.
+Each hand's gripper is a jaw in front of its palm. The bar is *in the jaw* when its axis is
+within `grip.reach` (at most 0.025 m) of the hand's grip site, in front of the palm (along
+the hand's +z, the palm's outward normal), the hand's grip axis (its x) within
+`grip.max_misalignment` of the bar's, and the hand moving slower than `grip.max_speed`
+relative to the bar. The jaw's trigger closes it at the deepest point the bar reaches in the
+jaw: the first physics step where the bar is in the jaw and no longer approaching the grip
+site (a palm proximity switch: it fires when the bar stops going deeper, or seats).
+
+The fingers close round the bar where it lies in the jaw: two connect constraints, anchored
+in the hand at the two points of the bar's axis 2 x GRIP_HALF_WIDTH apart about the point
+nearest the grip site, and in the world at the same points of the bar, make the closed grip a
+passive pin whose axis is the bar's. Nothing is pulled into place: at the trigger the
+constraints hold exactly, and they only stop the hand's remaining velocity relative to the
+bar. A grip slips (opens) when its wrist force, low-passed over SLIP_TIME_CONSTANT, exceeds
+`grip.hold_force`. `CatchMeter` reports what a catch does to the robot.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import mujoco
 import numpy as np
 
 from brachi.config.models import GripSpec, LadderSpec
-from brachi.sim.robot import GRIP_HALF_WIDTH, SIDES
+from brachi.sim.robot import GRIP_HALF_WIDTH, PALM_DEPTH, SIDES
 
 NO_BAR = -1
 SLIP_TIME_CONSTANT = 0.02  # s
 CATCH_LOAD_FRACTION = 1 / 3
+CATCH_WINDOW = 0.1  # s from the jaw's trigger while the hand settles: catch work is counted
+
+
+def bar_axes(ladder: LadderSpec) -> np.ndarray:
+    """(count, 2): each bar axis's (y, z), m, in bar order."""
+    return np.column_stack([np.arange(ladder.count) * ladder.spacing,
+                            np.full(ladder.count, ladder.height)])
 
 
 @dataclass
@@ -35,7 +51,7 @@ class GripState:
 
 
 class Grips:
-    """Index bookkeeping for the grip constraints of one compiled model."""
+    """The grip constraints and jaw checks of one compiled model."""
 
     def __init__(self, model: mujoco.MjModel, prefix: str, ladder: LadderSpec,
                  spec: GripSpec) -> None:
@@ -47,19 +63,28 @@ class Grips:
         self.force_adr = {
             s: model.sensor_adr[model.sensor(f"{prefix}wrist_force_{s}").id] for s in SIDES
         }
-        self.bar_y = np.arange(ladder.count) * ladder.spacing
+        self.bars = bar_axes(ladder)
+        self.bar_y = self.bars[:, 0]
+        self.min_alignment = math.cos(spec.max_misalignment)
+        self.palm_clearance = ladder.radius - PALM_DEPTH  # least offset along the palm normal
         self._vel = np.zeros(6)
 
     # -- state changes -------------------------------------------------------------------
     def close(self, model: mujoco.MjModel, data: mujoco.MjData, state: GripState, side: str,
               bar: int) -> None:
-        """Close `side`'s gripper on `bar`: anchors on the bar axis at the hand's x."""
-        centre = data.site_xpos[self.site[side]]
-        x = float(np.clip(centre[0], -self.ladder.length / 2 + GRIP_HALF_WIDTH,
+        """Close `side`'s gripper round `bar` where the bar lies in its jaw."""
+        sid = self.site[side]
+        site, frame = data.site_xpos[sid], data.site_xmat[sid].reshape(3, 3)
+        x = float(np.clip(site[0], -self.ladder.length / 2 + GRIP_HALF_WIDTH,
                           self.ladder.length / 2 - GRIP_HALF_WIDTH))
+        centre = np.array([x, *self.bars[bar]])
+        sense = math.copysign(1.0, frame[0, 0])  # the bar's direction nearest the grip axis
+        body = self.hand_body[side]
+        hand_pos, hand_rot = data.xpos[body], data.xmat[body].reshape(3, 3)
         for k, eq_id in enumerate(self.eq[side]):
-            offset = (-GRIP_HALF_WIDTH, GRIP_HALF_WIDTH)[k]
-            model.eq_data[eq_id, 3:6] = (x + offset, self.bar_y[bar], self.ladder.height)
+            point = centre + (sense * (-GRIP_HALF_WIDTH, GRIP_HALF_WIDTH)[k], 0.0, 0.0)
+            model.eq_data[eq_id, 0:3] = hand_rot.T @ (point - hand_pos)  # in the hand
+            model.eq_data[eq_id, 3:6] = point  # in the world
             data.eq_active[eq_id] = 1
         state.holding[side] = bar
         state.released[side] = NO_BAR
@@ -74,25 +99,47 @@ class Grips:
         state.holding[side] = NO_BAR
 
     # -- checks, cheap enough for every physics step ----------------------------------------
-    def reachable_bar(self, model: mujoco.MjModel, data: mujoco.MjData, state: GripState,
-                      side: str) -> int:
-        """The bar `side`'s open gripper could close on now, or NO_BAR."""
-        p = data.site_xpos[self.site[side]]
-        dz = p[2] - self.ladder.height
-        if abs(dz) > self.spec.reach or abs(p[0]) > self.ladder.length / 2:
+    def nearest_bar(self, point: np.ndarray) -> tuple[int, float]:
+        """The bar whose axis is nearest `point` (world, m) and that distance (m)."""
+        dist = np.hypot(self.bars[:, 0] - point[1], self.bars[:, 1] - point[2])
+        bar = int(np.argmin(dist))
+        return bar, float(dist[bar])
+
+    def in_jaw(self, model: mujoco.MjModel, data: mujoco.MjData, state: GripState,
+               side: str) -> int:
+        """The bar `side`'s open jaw would close on now, or NO_BAR: the bar in the jaw (within
+        reach, in front of the palm, square enough), the hand slow enough and no longer
+        approaching it."""
+        sid = self.site[side]
+        p = data.site_xpos[sid]
+        if abs(p[0]) > self.ladder.length / 2:
             return NO_BAR
-        bar = int(np.argmin(np.abs(self.bar_y - p[1])))
-        if bar == state.released[side] or (p[1] - self.bar_y[bar]) ** 2 + dz**2 > \
-                self.spec.reach**2:
+        bar, dist = self.nearest_bar(p)
+        if dist > self.spec.reach or bar == state.released[side]:
             return NO_BAR
-        mujoco.mj_objectVelocity(model, data, mujoco.mjtObj.mjOBJ_SITE, self.site[side],
-                                 self._vel, 0)
-        if np.linalg.norm(self._vel[3:]) > self.spec.max_speed:
+        frame = data.site_xmat[sid].reshape(3, 3)
+        offset = np.array([0.0, self.bars[bar, 0] - p[1], self.bars[bar, 1] - p[2]])
+        if offset @ frame[:, 2] < self.palm_clearance:  # behind the palm
             return NO_BAR
-        grip_axis = data.site_xmat[self.site[side]].reshape(3, 3)[:, 0]
-        if np.arccos(min(1.0, abs(grip_axis[0]))) > self.spec.max_misalignment:
+        if abs(frame[0, 0]) < self.min_alignment:
+            return NO_BAR
+        mujoco.mj_objectVelocity(model, data, mujoco.mjtObj.mjOBJ_SITE, sid, self._vel, 0)
+        velocity = self._vel[3:]
+        if velocity @ velocity > self.spec.max_speed ** 2:
+            return NO_BAR
+        if offset @ velocity > 0:  # still going deeper into the jaw
             return NO_BAR
         return bar
+
+    def speed(self, model: mujoco.MjModel, data: mujoco.MjData, side: str) -> float:
+        """m/s: how fast `side`'s grip site moves (relative to the bars, which stand still)."""
+        mujoco.mj_objectVelocity(model, data, mujoco.mjtObj.mjOBJ_SITE, self.site[side],
+                                 self._vel, 0)
+        return float(np.linalg.norm(self._vel[3:]))
+
+    def misalignment(self, data: mujoco.MjData, side: str) -> float:
+        """rad: the angle between `side`'s grip axis and the bars' axis (either sense)."""
+        return math.acos(min(1.0, abs(float(data.site_xmat[self.site[side]][0]))))
 
     def catch_threshold(self, model: mujoco.MjModel) -> float:
         """N: a wrist load above this means the hand carries the body (a third of its weight);
@@ -106,8 +153,37 @@ class Grips:
         return float(np.linalg.norm(data.sensordata[adr:adr + 3]))
 
 
+class CatchMeter:
+    """What a catch does to the robot, from the jaw's trigger over CATCH_WINDOW: the work of
+    the catching grip's constraint forces on the robot (J) and the largest raw wrist force
+    (N). Call `step()` after each physics step inside the window."""
+
+    def __init__(self, model: mujoco.MjModel, grips: Grips, side: str) -> None:
+        self.eq_ids = np.array(grips.eq[side])
+        self.adr = grips.force_adr[side]
+        self.dt = model.opt.timestep
+        self.steps_left = max(1, int(round(CATCH_WINDOW / self.dt)))
+        self.work = 0.0
+        self.peak_force = 0.0
+
+    def step(self, data: mujoco.MjData) -> None:
+        n = data.nefc
+        rows = (data.efc_type[:n] == mujoco.mjtConstraint.mjCNSTR_EQUALITY) & np.isin(
+            data.efc_id[:n], self.eq_ids)
+        # efc_vel = J qvel and qfrc = J' efc_force: power on the robot is their product
+        self.work += float(data.efc_force[:n][rows] @ data.efc_vel[:n][rows]) * self.dt
+        force = data.sensordata[self.adr:self.adr + 3]
+        self.peak_force = max(self.peak_force, float(math.sqrt(force @ force)))
+        self.steps_left -= 1
+
+    @property
+    def done(self) -> bool:
+        return self.steps_left <= 0
+
+
 def add_grip_constraints(arena_root, robot) -> None:
-    """Add the (inactive) pin constraints of both hands to the arena's MJCF."""
+    """Add the (inactive) pin constraints of both hands to the arena's MJCF: each a connect
+    between the hand and the world whose anchors `Grips.close` sets."""
     for side in SIDES:
         site = robot.grip_site(side)
         for k, offset in (("a", -GRIP_HALF_WIDTH), ("b", GRIP_HALF_WIDTH)):

@@ -8,7 +8,8 @@ from brachi.assets import ROBOT_XML
 
 SIDES = ("l", "r")
 HAND_OF = {"left": "l", "right": "r"}
-GRIP_HALF_WIDTH = 0.025  # m: the two pin anchors sit this far either side of the grip site
+GRIP_HALF_WIDTH = 0.025  # m: the two pin points sit this far either side of the grip site
+PALM_DEPTH = 0.025  # m from the grip site back to the palm's surface, along the palm normal
 
 
 class GorillaII(composer.Entity):

@@ -109,7 +109,7 @@ def hang(model: mujoco.MjModel, data: mujoco.MjData, grips: Grips, scenario: Sce
 
 
 class GripCheck:
-    """Close open grippers that can close, open those that slip: run after every physics step.
+    """Close open jaws on a bar in them, open grips that slip: run after every physics step.
 
     armed: side -> the one bar its controller lets it close on (a side not in it stays open);
     None lets either open gripper close on any bar but the one it let go of. The wrist force
@@ -132,7 +132,7 @@ class GripCheck:
         self.none_held = all(b == NO_BAR for b in self.state.holding.values())
 
     def __call__(self) -> str | None:
-        """One check; 'l'/'r' when that hand's gripper closed (a catch)."""
+        """One check; 'l'/'r' when that hand's jaw triggered (a catch)."""
         state, armed = self.state, self.armed
         holding, load, blend = state.holding, state.load, self.blend
         caught = None
@@ -141,7 +141,7 @@ class GripCheck:
             if holding[side] == NO_BAR:
                 if armed is not None and side not in armed:
                     continue
-                bar = self.grips.reachable_bar(self.model, self.data, state, side)
+                bar = self.grips.in_jaw(self.model, self.data, state, side)
                 if bar != NO_BAR and (armed is None or armed[side] == bar):
                     self.grips.close(self.model, self.data, state, side, bar)
                     caught, moved = side, True

@@ -13,6 +13,8 @@
 -->
 <mujoco model="gorilla_ii">
   <compiler angle="radian" autolimits="true"/>
+  <!-- actuator user[0]: the servo's no-load speed, rad/s (see README.md, Servos) -->
+  <size nuser_actuator="1"/>
 
   <default>
     <default class="gorilla">
@@ -21,19 +23,29 @@
       <site group="4" rgba="1 0.4 0 1" size="0.012"/>
       <position dampratio="1.0" forcelimited="true"/>
       <default class="arm_servo">
-        <position kp="400" forcerange="-90 90"/>
+        <!-- stall 90 N m, no-load 6 rad/s: back-EMF 15 N m s/rad + 0.5 friction -->
+        <joint damping="15.5"/>
+        <position kp="400" forcerange="-90 90" user="6"/>
       </default>
       <default class="yaw_servo">
-        <position kp="200" forcerange="-40 40"/>
+        <!-- stall 40 N m, no-load 8 rad/s: back-EMF 5 N m s/rad + 0.5 friction -->
+        <joint damping="5.5"/>
+        <position kp="200" forcerange="-40 40" user="8"/>
       </default>
       <default class="hip_servo">
-        <position kp="300" forcerange="-70 70"/>
+        <!-- stall 70 N m, no-load 7 rad/s: back-EMF 10 N m s/rad + 0.5 friction -->
+        <joint damping="10.5"/>
+        <position kp="300" forcerange="-70 70" user="7"/>
       </default>
       <default class="hip_minor_servo">
-        <position kp="200" forcerange="-40 40"/>
+        <!-- stall 40 N m, no-load 8 rad/s: back-EMF 5 N m s/rad + 0.5 friction -->
+        <joint damping="5.5"/>
+        <position kp="200" forcerange="-40 40" user="8"/>
       </default>
       <default class="ankle_servo">
-        <position kp="100" forcerange="-20 20"/>
+        <!-- stall 20 N m, no-load 10 rad/s: back-EMF 2 N m s/rad + 0.5 friction -->
+        <joint damping="2.5"/>
+        <position kp="100" forcerange="-20 20" user="10"/>
       </default>
       <default class="marker">
         <site type="sphere" size="0.015" group="3" rgba="1 0.9 0.1 1"/>
@@ -52,13 +64,13 @@
 
       <!-- right arm (+x) -->
       <body name="upper_arm_r" pos="0.19 0 0.17">
-        <joint name="shoulder_pitch_r" axis="-1 0 0" range="-1.2 3.3"/>
-        <joint name="shoulder_roll_r" axis="0 1 0" range="-0.6 1.6"/>
-        <joint name="shoulder_yaw_r" axis="0 0 1" range="-1.7 1.7"/>
+        <joint name="shoulder_pitch_r" class="arm_servo" axis="-1 0 0" range="-1.2 3.3"/>
+        <joint name="shoulder_roll_r" class="arm_servo" axis="0 1 0" range="-0.6 1.6"/>
+        <joint name="shoulder_yaw_r" class="yaw_servo" axis="0 0 1" range="-1.7 1.7"/>
         <geom name="upper_arm_r" type="capsule" fromto="0 0 0 0 0 0.24" size="0.04" mass="1.3"/>
         <site name="shoulder_r" class="marker" pos="0 0 0"/>
         <body name="forearm_r" pos="0 0 0.24">
-          <joint name="elbow_r" axis="-1 0 0" range="-0.05 2.5"/>
+          <joint name="elbow_r" class="arm_servo" axis="-1 0 0" range="-0.05 2.5"/>
           <geom name="forearm_r" type="capsule" fromto="0 0 0 0 0 0.17" size="0.035" mass="0.9"/>
           <site name="elbow_r" class="marker" pos="0 0 0"/>
           <body name="hand_r" pos="0 0 0.22">
@@ -74,13 +86,13 @@
 
       <!-- left arm (-x), mirror of the right -->
       <body name="upper_arm_l" pos="-0.19 0 0.17">
-        <joint name="shoulder_pitch_l" axis="-1 0 0" range="-1.2 3.3"/>
-        <joint name="shoulder_roll_l" axis="0 -1 0" range="-0.6 1.6"/>
-        <joint name="shoulder_yaw_l" axis="0 0 -1" range="-1.7 1.7"/>
+        <joint name="shoulder_pitch_l" class="arm_servo" axis="-1 0 0" range="-1.2 3.3"/>
+        <joint name="shoulder_roll_l" class="arm_servo" axis="0 -1 0" range="-0.6 1.6"/>
+        <joint name="shoulder_yaw_l" class="yaw_servo" axis="0 0 -1" range="-1.7 1.7"/>
         <geom name="upper_arm_l" type="capsule" fromto="0 0 0 0 0 0.24" size="0.04" mass="1.3"/>
         <site name="shoulder_l" class="marker" pos="0 0 0"/>
         <body name="forearm_l" pos="0 0 0.24">
-          <joint name="elbow_l" axis="-1 0 0" range="-0.05 2.5"/>
+          <joint name="elbow_l" class="arm_servo" axis="-1 0 0" range="-0.05 2.5"/>
           <geom name="forearm_l" type="capsule" fromto="0 0 0 0 0 0.17" size="0.035" mass="0.9"/>
           <site name="elbow_l" class="marker" pos="0 0 0"/>
           <body name="hand_l" pos="0 0 0.22">
@@ -95,17 +107,17 @@
 
       <!-- right leg -->
       <body name="thigh_r" pos="0.085 0 -0.23">
-        <joint name="hip_yaw_r" axis="0 0 -1" range="-0.8 0.8"/>
-        <joint name="hip_roll_r" axis="0 -1 0" range="-0.4 0.8"/>
-        <joint name="hip_pitch_r" axis="1 0 0" range="-1.0 2.2"/>
+        <joint name="hip_yaw_r" class="hip_minor_servo" axis="0 0 -1" range="-0.8 0.8"/>
+        <joint name="hip_roll_r" class="hip_minor_servo" axis="0 -1 0" range="-0.4 0.8"/>
+        <joint name="hip_pitch_r" class="hip_servo" axis="1 0 0" range="-1.0 2.2"/>
         <geom name="thigh_r" type="capsule" fromto="0 0 0 0 0 -0.2" size="0.045" mass="1.6"/>
         <body name="shank_r" pos="0 0 -0.2">
-          <joint name="knee_r" axis="-1 0 0" range="-0.05 2.3"/>
+          <joint name="knee_r" class="hip_servo" axis="-1 0 0" range="-0.05 2.3"/>
           <geom name="shank_r" type="capsule" fromto="0 0 0 0 0 -0.2" size="0.04" mass="1.1"/>
           <site name="knee_r" class="marker" pos="0 0 0"/>
           <body name="foot_r" pos="0 0 -0.2">
-            <joint name="ankle_pitch_r" axis="1 0 0" range="-0.8 0.8"/>
-            <joint name="ankle_roll_r" axis="0 -1 0" range="-0.4 0.4"/>
+            <joint name="ankle_pitch_r" class="ankle_servo" axis="1 0 0" range="-0.8 0.8"/>
+            <joint name="ankle_roll_r" class="ankle_servo" axis="0 -1 0" range="-0.4 0.4"/>
             <geom name="foot_r" type="box" pos="0 0.03 -0.02" size="0.05 0.09 0.02" mass="0.5"/>
             <site name="ankle_r" class="marker" pos="0 0 0"/>
           </body>
@@ -114,17 +126,17 @@
 
       <!-- left leg, mirror of the right -->
       <body name="thigh_l" pos="-0.085 0 -0.23">
-        <joint name="hip_yaw_l" axis="0 0 1" range="-0.8 0.8"/>
-        <joint name="hip_roll_l" axis="0 1 0" range="-0.4 0.8"/>
-        <joint name="hip_pitch_l" axis="1 0 0" range="-1.0 2.2"/>
+        <joint name="hip_yaw_l" class="hip_minor_servo" axis="0 0 1" range="-0.8 0.8"/>
+        <joint name="hip_roll_l" class="hip_minor_servo" axis="0 1 0" range="-0.4 0.8"/>
+        <joint name="hip_pitch_l" class="hip_servo" axis="1 0 0" range="-1.0 2.2"/>
         <geom name="thigh_l" type="capsule" fromto="0 0 0 0 0 -0.2" size="0.045" mass="1.6"/>
         <body name="shank_l" pos="0 0 -0.2">
-          <joint name="knee_l" axis="-1 0 0" range="-0.05 2.3"/>
+          <joint name="knee_l" class="hip_servo" axis="-1 0 0" range="-0.05 2.3"/>
           <geom name="shank_l" type="capsule" fromto="0 0 0 0 0 -0.2" size="0.04" mass="1.1"/>
           <site name="knee_l" class="marker" pos="0 0 0"/>
           <body name="foot_l" pos="0 0 -0.2">
-            <joint name="ankle_pitch_l" axis="1 0 0" range="-0.8 0.8"/>
-            <joint name="ankle_roll_l" axis="0 1 0" range="-0.4 0.4"/>
+            <joint name="ankle_pitch_l" class="ankle_servo" axis="1 0 0" range="-0.8 0.8"/>
+            <joint name="ankle_roll_l" class="ankle_servo" axis="0 1 0" range="-0.4 0.4"/>
             <geom name="foot_l" type="box" pos="0 0.03 -0.02" size="0.05 0.09 0.02" mass="0.5"/>
             <site name="ankle_l" class="marker" pos="0 0 0"/>
           </body>
