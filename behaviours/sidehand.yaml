@@ -4,9 +4,9 @@
 extends: overhand.yaml
 name: sidehand
 description: >
-  Over-hand's swing, leg stretch and body lift, with body rotation 2 turning the body about
-  70 degrees sideways to the direction of travel about the supporting arm, and arm reaching
-  raising the free arm beside the body, turning the hand back square to the bar.
+  Over-hand's swing, leg stretch and body lift, with body rotation 2 turning the body sideways
+  about the supporting arm, free shoulder leading, and arm reaching raising the free arm beside
+  the body, turning the hand back square to the bar.
 
 coordinators:
   locomotion:
@@ -15,18 +15,20 @@ coordinators:
         group: supporting yaw
         amplitude: [r4]
         timing: t4
-        onset: 0.64
+        onset: 1.00
         knots:
-          - {t: 0.0, yaw: 0.0}
-          - {t: 0.64, yaw: 0.566}
-          - {t: 1.28, yaw: 0.467}
-          - {t: 2.0, yaw: 0.0}
+          - {t: 0.00, yaw: 0.000}
+          - {t: 0.251, yaw: 0.182}
+          - {t: 0.60, yaw: 0.121}
+          - {t: 1.156, yaw: 0.708}
+          - {t: 2.00, yaw: 0.000}
       arm reaching:         # k = 6: raise the free arm beside the body, hand square to the bar
         group: free arm
         amplitude: [r6]
         timing: t6
         knots:
-          - {t: 0.0, shoulder_pitch: 0.0, shoulder_roll: 0.0, shoulder_yaw: 0.0, elbow: 0.0}
-          - {t: 0.64, shoulder_pitch: -0.153, shoulder_roll: -0.018, shoulder_yaw: -0.03, elbow: 0.39}
-          - {t: 1.28, shoulder_pitch: 0.338, shoulder_roll: 0.133, shoulder_yaw: -0.931, elbow: -0.011}
-          - {t: 2.0, shoulder_pitch: 0.0, shoulder_roll: 0.0, shoulder_yaw: 0.0, elbow: 0.0}
+          - {t: 0.00, shoulder_pitch: 0.000, shoulder_roll: 0.000, shoulder_yaw: 0.000, elbow: 0.000}
+          - {t: 0.417, shoulder_pitch: 0.253, shoulder_roll: 0.058, shoulder_yaw: 0.164, elbow: 0.034}
+          - {t: 0.939, shoulder_pitch: -0.257, shoulder_roll: 0.055, shoulder_yaw: -0.811, elbow: 0.309}
+          - {t: 1.423, shoulder_pitch: -0.140, shoulder_roll: 0.051, shoulder_yaw: -0.283, elbow: 0.034}
+          - {t: 2.00, shoulder_pitch: 0.000, shoulder_roll: 0.000, shoulder_yaw: 0.000, elbow: 0.000}

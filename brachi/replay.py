@@ -216,13 +216,16 @@ class ContinuousRunner(TrialRunner):
             track = sample(record, markers, rate=self.scenario.tracker.rate,
                            noise=self.scenario.tracker.noise, rng=rng, cog_model=cog)
             bar = (move.to_bar * ladder.spacing, ladder.height)
-            end = move.catch_time if move.catch_time is not None else float(time[-1])
-            window = (move.locomotion_time, min(end, float(time[-1])))
-            if window[1] <= window[0]:
+            # a trial's rule: the approach ends at the catch, or without one at the moment
+            # the free hand came nearest the bar within the locomotion coordinators' span
+            span = (move.locomotion_time,
+                    min(move.locomotion_time + self.window[1] - self.window[0], float(time[-1])))
+            if span[1] <= span[0]:
                 continue
             hand = f"hand_{move.free_hand}"
             grasp = move.catch_time if move.catch_time is not None else \
-                indices.grasp_moment(track, hand, window, bar)
+                indices.grasp_moment(track, hand, span, bar)
+            window = (move.locomotion_time, grasp)
             k0 = int(round(move.release_time / self.dt))
             free_x = float(sites[min(k0, len(sites) - 1), names.index(hand), 0])
             move.performance = indices.evaluate(specs, track, window, grasp, bar,

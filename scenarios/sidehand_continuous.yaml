@@ -23,59 +23,59 @@ tracker:
   rate: 60.0                # Hz
   noise: 0.0                # m, std of marker noise
 
-# p(s) = (d_hand, x_hand, g_cog, theta_body, theta_shld, x_neck)
+# p(s) = (d_hand, x_hand, g_cog, theta_body, theta_shld, x_neck). Targets p*: the indices of
+# the designed side-hand target motion (see behaviours/sidehand.yaml); tolerances as over-hand's.
 indices:
-  d_hand:       # minimum distance in the yz plane between the free hand and the target bar
-    kind: min_distance
+  d_hand:       # minimum distance in the yz plane between the free hand (its grip point) and
+    kind: min_distance  # the target bar's axis, up to the grasping moment
     of: hand_l
     to: target_bar
     axes: yz
-    target: 0.0
-    tolerance: 0.05
+    target: 0.015
+    tolerance: 0.01
   x_hand:       # the free hand's x deviation from the target point at the grasping moment
-    kind: deviation
+    kind: deviation     # (side-hand: the hand catches beside the turned body, inward along the bar)
     of: hand_l
     to: target_point
     axes: x
-    target: 0.45
-    tolerance: 0.1
+    target: 0.223
+    tolerance: 0.03
   g_cog:        # minimum distance between the centre of gravity and the target bar
     kind: min_distance
     of: cog
     to: target_bar
     axes: yz
-    target: 0.7
-    tolerance: 0.05
+    target: 0.665
+    tolerance: 0.03
   theta_body:   # tilt of the body (pelvis -> neck) from vertical at the grasping moment
     kind: angle
     of: [pelvis, neck]
     reference: [0, 0, 1]
     axes: yz
-    target: -0.06
-    tolerance: 0.15
+    target: -0.144
+    tolerance: 0.1
   theta_shld:   # rotation of the shoulder line from the bars' direction at the grasping moment
-                # (side-hand: the body turned about 70 degrees sideways)
-    kind: angle
+    kind: angle         # (side-hand: the body turned sideways, free shoulder leading)
     of: [shoulder_l, shoulder_r]
     reference: [1, 0, 0]
     axes: xy
-    target: -1.26
-    tolerance: 0.2
+    target: -1.088
+    tolerance: 0.1
   x_neck:       # deviation of the neck along x from the target point at the grasping moment
     kind: deviation
     of: neck
     to: target_point
     axes: x
-    target: 0.36
-    tolerance: 0.05
+    target: 0.349
+    tolerance: 0.03
 
 learning:
   learner: newton
   coefficients: [r3, r4, r5, r6, t3, t4]
-  alpha: 0.10              # side-hand's map is rougher than over-hand's: a wider probe
-  max_steps: 6
+  alpha: 0.05
+  max_steps: 5
+  success: catch_and_tolerance  # a held catch with every index within its tolerance
 
-# the secondary swing: the preliminary swing's last 1.38 s (from 3.5 s of tree time)
 continuous:
   secondary_from: 3.5
   blend: 0.3

@@ -99,19 +99,19 @@ def test_scenario_naming_a_child(parent: Path, tmp_path: Path) -> None:
 def test_overrides_of_timing_posture_groups_and_new_parts(parent: Path, tmp_path: Path) -> None:
     child = write(tmp_path / "behaviours" / "kid.yaml", """\
 extends: overhand.yaml
-description: later locomotion, a bent knee, a new wrist wiggle
+description: later locomotion, a bent knee, a new hip wiggle
 end: 7.0
 posture: {knee_l: 0.1, knee_r: 0.1}
 joint_groups:
   supporting yaw: {yaw: [shoulder_yaw_r, hip_yaw_r]}
-  free wrist: {roll: [shoulder_roll_r]}
+  hip roll: {roll: [hip_roll_r]}
 coordinators:
   locomotion:
     start: 5.0
     behaviours:
       wiggle:
         new: true
-        group: free wrist
+        group: hip roll
         knots: [{t: 0, roll: 0}, {t: 1, roll: 0.1}]
   settle:
     new: true
@@ -238,8 +238,8 @@ def test_origins_say_what_is_inherited_and_what_redefined(parent: Path, tmp_path
     mine, theirs = str(child), str(parent)
     assert origins[f"{BEHAVIOURS}.arm reaching"] == Origin(mine, 6, 7, theirs)
     assert origins["name"] == Origin(mine, 2, 1, theirs)
-    line = OVERHAND.splitlines().index("      body lift:            # k = 5: pull up on the "
-                                       "supporting arm") + 1
+    line = next(n for n, text in enumerate(OVERHAND.splitlines(), 1)
+                if text.startswith("      body lift:"))
     assert origins[f"{BEHAVIOURS}.body lift"] == Origin(theirs, line, 7, None)
     inherited = {p for p, o in origins.items() if o.file == theirs}
     assert {p for p in origins if p not in inherited} == {"name", f"{BEHAVIOURS}.arm reaching"}

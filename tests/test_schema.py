@@ -139,8 +139,8 @@ def test_descriptions_reach_the_editor(generated: dict[str, dict]) -> None:
 
 GOOD_CHILD = {"extends": str(OVERHAND), "name": "kid"}
 KNOTS = [{"t": 0.0, "yaw": 0.0}, {"t": 1.0, "yaw": 0.1}]
-ARM = [{"t": 0.0, "shoulder_pitch": 0.0, "elbow": 0.0}, {"t": 1.0, "shoulder_pitch": 0.1,
-                                                          "elbow": 0.2}]
+ARM = [{"t": 0.0, "shoulder_pitch": 0.0, "shoulder_roll": 0.0, "elbow": 0.0},
+       {"t": 1.0, "shoulder_pitch": 0.1, "shoulder_roll": 0.0, "elbow": 0.2}]
 CASES = [
     ("only a name", GOOD_CHILD, True),
     ("a redefined start", {**GOOD_CHILD, "coordinators": {"locomotion": {"start": 4.9}}}, True),
@@ -230,7 +230,9 @@ def _commands() -> list[str]:
     return sorted(typer.main.get_command(app).commands)  # type: ignore[attr-defined]
 
 
-def test_completion_can_be_installed() -> None:
+def test_completion_can_be_installed(monkeypatch: pytest.MonkeyPatch) -> None:
+    # typer takes the shell from the process tree when it can; CI's has none, so name it
+    monkeypatch.setenv("_TYPER_COMPLETE_TEST_DISABLE_SHELL_DETECTION", "1")
     result = runner.invoke(app, ["--help"])
     assert result.exit_code == 0
     assert "--install-completion" in result.output and "--show-completion" in result.output

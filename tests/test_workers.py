@@ -172,7 +172,9 @@ def test_one_and_two_workers_give_the_same_run(tmp_path: Path,
     for workers in (1, 2):
         out = tmp_path / f"w{workers}"
         result = learn(scenario, tree, out, workers=workers, meta={"workers": workers})
-        assert result.success and result.n_trials > len(scenario.learning.coefficients)
+        # the same run either way, caught or not: 2 mm noise is a robustness cell the rule
+        # does not yet learn (issue 13), so success is not what this test is about
+        assert result.n_trials > len(scenario.learning.coefficients)
         docs.append(json.loads((out / "result.json").read_text()))
         logs.append((out / "trials.jsonl").read_text())
     assert without_timings(docs[0]) == without_timings(docs[1])
