@@ -31,9 +31,9 @@ import mujoco
 import numpy as np
 
 from brachi.config import load_scenario
-from brachi.learn import make_learner
-from brachi.learn.pool import TrialPool
-from brachi.learn.run import problem_of, trial_seed
+from brachi.learning import make_learner
+from brachi.learning.pool import TrialPool
+from brachi.learning.session import problem_of, trial_seed
 from brachi.sim.task import hang
 from brachi.trial import TrialResult, TrialRunner
 

@@ -18,14 +18,14 @@ import mujoco
 import numpy as np
 from dm_control import mjcf
 
-from brachi import indices
 from brachi.config.models import BehaviourTree, Scenario
 from brachi.control import desired_trajectories
+from brachi.measure import indices
+from brachi.measure.tracking import Record, Track, sample, sample_times
 from brachi.sim.cog_model import cog_model
 from brachi.sim.grip import NO_BAR, CatchMeter, GripState
 from brachi.sim.robot import HAND_OF, SIDES
 from brachi.sim.task import PREFIX, Brachiation, GripCheck, actuated_joints, hang
-from brachi.tracking import Record, Track, sample, sample_times
 
 DIVERGED_SPEED = 50.0  # m/s or rad/s: no joint of this robot moves that fast unless unstable
 CATCH_LATE = 0.1  # s after the last coordinator's window a catch still counts

@@ -17,7 +17,7 @@ def learned_overhand():
     """The shipped over-hand scenario learned once per test session (no run folder): its
     `LearnResult`; `.coefficients` catch and hold the target bar."""
     from brachi.config import load_scenario
-    from brachi.learn.run import learn
+    from brachi.learning.session import learn
 
     result = learn(*load_scenario(ROOT / "scenarios" / "overhand.yaml"))
     assert result.success, result.message

@@ -1,4 +1,4 @@
-"""`brachi compare` and brachi.learn.compare: runs over seeds and noise, summary, compare.json."""
+"""`brachi compare` and brachi.studies.compare: runs over seeds and noise, summary, compare.json."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ from typer.testing import CliRunner
 
 from brachi.cli import app
 from brachi.config import load_scenario
-from brachi.learn.compare import NOISE, compare, summarise, variant
+from brachi.studies.compare import NOISE, compare, summarise, variant
 
 ROOT = Path(__file__).resolve().parents[1]
 OVERHAND = ROOT / "scenarios" / "overhand.yaml"

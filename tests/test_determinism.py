@@ -14,7 +14,7 @@ from typing import Any
 import pytest
 
 from brachi.config import load_scenario
-from brachi.learn.run import learn
+from brachi.learning.session import learn
 
 ROOT = Path(__file__).resolve().parents[1]
 OVERHAND = ROOT / "scenarios" / "overhand.yaml"
@@ -26,7 +26,7 @@ LEARN = """
 import sys
 from pathlib import Path
 from brachi.config import load_scenario
-from brachi.learn.run import learn
+from brachi.learning.session import learn
 scenario, tree = load_scenario(sys.argv[1], sys.argv[3:])
 learn(scenario, tree, Path(sys.argv[2]))
 """

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from brachi.config.models import IndexSpec
-from brachi.indices import errors, evaluate, grasp_moment, signed_angle, within_tolerance
-from brachi.tracking import Track
+from brachi.measure.indices import errors, evaluate, grasp_moment, signed_angle, within_tolerance
+from brachi.measure.tracking import Track
 
 RATE = 60.0
 BAR = (0.4, 0.0)  # (y, z) m of the target bar's axis

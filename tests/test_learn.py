@@ -10,7 +10,7 @@ import pytest
 
 from brachi.config import load_scenario
 from brachi.env import robot_mass
-from brachi.learn.run import learn
+from brachi.learning.session import learn
 from brachi.trial import TrialRunner
 
 ROOT = Path(__file__).resolve().parents[1]

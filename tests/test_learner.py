@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-from brachi.learn.base import Problem, step_within
-from brachi.learn.loop import drive
-from brachi.learn.newton import NewtonLearner, SingularStep, newton_step, probe_points
+from brachi.learning.base import Problem, step_within
+from brachi.learning.loop import drive
+from brachi.learning.newton import NewtonLearner, SingularStep, newton_step, probe_points
 
 
 def test_probe_points_perturb_one_coefficient_each() -> None:

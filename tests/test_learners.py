@@ -10,8 +10,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from brachi.learn import LEARNERS, Learner, Point, Problem, make_learner
-from brachi.learn.loop import drive
+from brachi.learning import LEARNERS, Learner, Point, Problem, make_learner
+from brachi.learning.loop import drive
 
 N = 6
 RNG = np.random.default_rng(11)

@@ -13,9 +13,9 @@ from typer.testing import CliRunner
 
 from brachi.cli import app
 from brachi.config import load_scenario
-from brachi.learn import Point, Problem, make_learner
-from brachi.learn.loop import MAX_FAILURES, drive
-from brachi.learn.run import learn
+from brachi.learning import Point, Problem, make_learner
+from brachi.learning.loop import MAX_FAILURES, drive
+from brachi.learning.session import learn
 from brachi.trial import TrialResult, TrialRunner
 
 ROOT = Path(__file__).resolve().parents[1]

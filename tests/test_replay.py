@@ -8,7 +8,7 @@ from typer.testing import CliRunner
 
 from brachi.cli import app
 from brachi.config import load_scenario
-from brachi.replay import ContinuousRunner, mirrored
+from brachi.locomotion import ContinuousRunner, mirrored
 
 ROOT = Path(__file__).resolve().parents[1]
 CONTINUOUS = ROOT / "scenarios" / "continuous.yaml"
@@ -74,7 +74,7 @@ def test_a_missing_hand_shows_no_catch() -> None:
 
 
 def test_the_catch_is_read_from_the_wrist_sensor(run_dir: Path, monkeypatch) -> None:
-    from brachi.runconfig import load_run
+    from brachi.run_folder import load_run
 
     scenario, tree, learned, _ = load_run(run_dir, ["ladder.count=3"])
     runner = ContinuousRunner(scenario, tree)

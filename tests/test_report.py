@@ -171,11 +171,11 @@ def test_report_rebuilds_from_a_copied_folder_without_simulating(
         constructed.append(self)
         raise AssertionError("the report ran a trial")
 
-    import brachi.learn.run
+    import brachi.learning.session
     import brachi.trial
 
     monkeypatch.setattr(brachi.trial.TrialRunner, "__init__", spy)
-    monkeypatch.setattr(brachi.learn.run, "learn", spy)
+    monkeypatch.setattr(brachi.learning.session, "learn", spy)
     result = invoke("report", copy)
     assert result.exit_code == 0, result.output
     assert not constructed

@@ -17,8 +17,8 @@ from typer.testing import CliRunner
 
 from brachi.cli import app
 from brachi.config import ConfigError, load_scenario
-from brachi.learn.run import learn, recorded_trials
-from brachi.runconfig import load_run_config, resume_run, save_run_config
+from brachi.learning.session import learn, recorded_trials
+from brachi.run_folder import load_run_config, resume_run, save_run_config
 
 ROOT = Path(__file__).resolve().parents[1]
 OVERHAND = ROOT / "scenarios" / "overhand.yaml"

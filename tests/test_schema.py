@@ -15,7 +15,7 @@ from typer.testing import CliRunner
 
 from brachi.cli import app
 from brachi.config import ConfigError, load_behaviour, load_yaml
-from brachi.schema import KINDS, modeline, schema_file, schema_text, schemas
+from brachi.config.schema import KINDS, modeline, schema_file, schema_text, schemas
 
 ROOT = Path(__file__).resolve().parents[1]
 SCHEMAS = ROOT / "schemas"

@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 import brachi.assets
+from brachi.measure.tracking import CogModel, Mirror, Record, Segment, Track, sample, sample_times
 from brachi.sim.cog_model import cog_model, robot_com
-from brachi.tracking import CogModel, Mirror, Record, Segment, Track, sample, sample_times
 
 PHYS_DT = 0.002  # s: 500 Hz physics
 

@@ -14,11 +14,11 @@ import pytest
 import yaml
 from typer.testing import CliRunner
 
-from brachi import cli_view
 from brachi.cli import app
-from brachi.cli_view import Recording, _Keys, display_problem, play, record
+from brachi.cli import view as cli_view
+from brachi.cli.view import Recording, _Keys, display_problem, play, record
 from brachi.config import load_scenario
-from brachi.runconfig import save_run_config
+from brachi.run_folder import save_run_config
 from brachi.trial import TrialRunner
 
 ROOT = Path(__file__).resolve().parents[1]

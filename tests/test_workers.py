@@ -14,13 +14,13 @@ import pytest
 
 from brachi.config import load_scenario
 from brachi.control import desired_trajectories
-from brachi.learn import make_learner
-from brachi.learn.loop import drive
-from brachi.learn.pool import TrialPool
-from brachi.learn.run import learn, trial_seed
+from brachi.learning import make_learner
+from brachi.learning.loop import drive
+from brachi.learning.pool import TrialPool
+from brachi.learning.session import learn, trial_seed
+from brachi.measure.tracking import Record, sample
 from brachi.sim.grip import NO_BAR
 from brachi.sim.task import hang, update_grips
-from brachi.tracking import Record, sample
 from brachi.trial import TrialRunner, tracked_steps
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -137,7 +137,7 @@ def test_prefetched_trials_past_a_success_are_not_kept() -> None:
 
 
 def _problem(n: int):
-    from brachi.learn.base import Problem
+    from brachi.learning.base import Problem
 
     return Problem(start=np.ones(n), target=np.full(n, 3.0), tolerance=np.ones(n))
 
@@ -166,7 +166,7 @@ class WarmPool(TrialPool):
 @pytest.mark.slow
 def test_one_and_two_workers_give_the_same_run(tmp_path: Path,
                                                monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setattr("brachi.learn.pool.TrialPool", WarmPool)
+    monkeypatch.setattr("brachi.learning.pool.TrialPool", WarmPool)
     scenario, tree = load_scenario(OVERHAND, ["tracker.noise=0.002"])
     docs, logs = [], []
     for workers in (1, 2):

@@ -52,10 +52,10 @@ def manifest(out: Path) -> None:
     with tempfile.TemporaryDirectory() as tmp:
         for name in SCENARIOS:
             run = Path(tmp) / name
-            cmd = ["brachi", "learn", str(ROOT / "scenarios" / f"{name}.yaml"), "--out", str(run)]
+            cmd = [sys.executable, "-m", "brachi", "learn", str(ROOT / "scenarios" / f"{name}.yaml"), "--out", str(run)]
             subprocess.run(cmd, check=False, capture_output=True, cwd=ROOT)
             if name in CONTINUOUS:
-                subprocess.run(["brachi", "replay", str(run), "--no-video"], check=False,
+                subprocess.run([sys.executable, "-m", "brachi", "replay", str(run), "--no-video"], check=False,
                                capture_output=True, cwd=ROOT)
             for path in sorted(p for p in run.rglob("*") if p.is_file()):
                 hashes[f"{name}/{path.relative_to(run)}"] = _digest(path)

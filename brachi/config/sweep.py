@@ -99,7 +99,7 @@ def cells(spec: SweepSpec) -> list[Cell]:
 def load_sweep(path: str | Path) -> tuple[SweepSpec, Path]:
     """The sweep file and its base scenario's path. Each axis key and value is checked
     against the scenario now, so a bad axis is reported at its line in the sweep file."""
-    from brachi.learn import LEARNERS
+    from brachi.learning import LEARNERS
 
     doc = load_yaml(path)
     try:

@@ -27,7 +27,7 @@ import numpy as np
 
 from brachi.config.models import BehaviourTree, Scenario
 from brachi.control import joint_sources
-from brachi.learn.run import trial_seed, write_atomic
+from brachi.learning.session import trial_seed, write_atomic
 from brachi.report import render
 from brachi.report.run_folder import STATES
 from brachi.sim.robot import HAND_OF

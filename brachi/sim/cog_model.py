@@ -1,7 +1,7 @@
 """The tracker's centre-of-gravity model, derived from the compiled robot.
 
 `cog_model` reads the Gorilla Robot II model at its design pose (qpos0: arms straight up, legs
-straight down) and returns a `brachi.tracking.CogModel` built on the paper's assumptions:
+straight down) and returns a `brachi.measure.tracking.CogModel` built on the paper's assumptions:
 
 - the supporting (grasping) arm's elbow is straight: the whole arm (upper arm, forearm, hand)
   is one segment from its hand marker to its shoulder marker;
@@ -30,7 +30,7 @@ from collections.abc import Sequence
 import mujoco
 import numpy as np
 
-from brachi.tracking import DERIVED_POINTS, CogModel, Mirror, Segment
+from brachi.measure.tracking import DERIVED_POINTS, CogModel, Mirror, Segment
 
 __all__ = ["cog_model", "robot_com"]
 

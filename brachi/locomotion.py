@@ -16,13 +16,13 @@ from dataclasses import dataclass, field
 import mujoco
 import numpy as np
 
-from brachi import indices
 from brachi.config.models import BehaviourTree, IndexSpec, Scenario
 from brachi.control import desired_trajectories
+from brachi.measure import indices
+from brachi.measure.tracking import Record, sample
 from brachi.sim.cog_model import cog_model
 from brachi.sim.grip import NO_BAR, SLIP_TIME_CONSTANT
 from brachi.sim.task import PREFIX, GripCheck, hang
-from brachi.tracking import Record, sample
 from brachi.trial import TrialRunner
 
 OTHER = {"l": "r", "r": "l"}

@@ -33,10 +33,10 @@ def replay(
     caught, 1 otherwise.
     """
     from brachi.cli import _config_errors, _stderr
-    from brachi.learn.run import write_atomic
-    from brachi.replay import ContinuousRunner
-    from brachi.replay_media import VIDEO_FPS
-    from brachi.runconfig import load_run
+    from brachi.learning.session import write_atomic
+    from brachi.locomotion import ContinuousRunner
+    from brachi.report.locomotion_media import VIDEO_FPS
+    from brachi.run_folder import load_run
 
     overrides = list(set_ or ())
     if bars is not None:
@@ -59,7 +59,7 @@ def replay(
                   f"fell: {'yes' if result.fell else 'no'} ({result.stop_reason}); {out}",
                   soft_wrap=True)
     if video and result.frames is not None:
-        from brachi.replay_media import write_media  # noqa: I001
+        from brachi.report.locomotion_media import write_media  # noqa: I001
 
         written, note = write_media(out, runner.model, result.frames, result.frame_times,
                                     (scenario.ladder.count - 1) * scenario.ladder.spacing,

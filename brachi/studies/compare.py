@@ -1,6 +1,6 @@
 """Learners against each other on one scenario: seeds x noise settings, in parallel.
 
-Each run is `brachi.learn.run.learn` with one learner, scenario.seed = k (the seed of the
+Each run is `brachi.learning.session.learn` with one learner, scenario.seed = k (the seed of the
 tracker noise of every trial) and the tracker noise on (NOISE m unless the scenario sets its
 own) or off. A run goes on to the learner's own success (a held catch at a point it puts
 forward, as `brachi learn` does) or the trial budget, and records the first trial of any role
@@ -38,7 +38,7 @@ def variant(scenario: Scenario, seed: int, noise: bool) -> Scenario:
 def run_one(scenario: Scenario, tree: BehaviourTree, learner: str, seed: int, noise: bool,
             budget: int) -> dict:
     """One learn run, as a JSON-ready record (see `compare`)."""
-    from brachi.learn.run import learn
+    from brachi.learning.session import learn
     from brachi.trial import TrialRunner
 
     spec = variant(scenario, seed, noise)

@@ -23,7 +23,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from brachi.learn.base import Point, Problem
+from brachi.learning.base import Point, Problem
 
 SIGMA0 = 0.1
 FAILED_COST = 1e6

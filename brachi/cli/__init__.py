@@ -24,8 +24,8 @@ from rich.table import Table
 from rich.tree import Tree
 
 import brachi
-from brachi.cli_compare import compare
-from brachi.cli_report import report
+from brachi.cli.compare import compare
+from brachi.cli.report import report
 from brachi.config import (
     BehaviourTree,
     ConfigError,
@@ -37,7 +37,7 @@ from brachi.config import (
 )
 
 if TYPE_CHECKING:
-    from brachi.learn.run import LearnResult
+    from brachi.learning.session import LearnResult
     from brachi.trial import TrialResult
 
 app = typer.Typer(
@@ -160,9 +160,9 @@ def learn(
     Writes trials.jsonl, result.json and learned.yaml into the run folder. Exits 0 when a
     trial caught and held the target bar, 1 when learning ended without (results kept).
     """
-    from brachi.cli_report import learn_report, start_run
-    from brachi.learn.run import learn as run_learning
-    from brachi.runconfig import resume_run, save_run_config
+    from brachi.cli.report import learn_report, start_run
+    from brachi.learning.session import learn as run_learning
+    from brachi.run_folder import resume_run, save_run_config
 
     recorded: list[dict] = []
     if resume is not None:
@@ -212,7 +212,7 @@ def learn(
 def _learn_periodic(run_dir: Path, spec: Scenario, tree: BehaviourTree,
                     first: dict[str, float]) -> bool:
     """The periodic move of continuous locomotion, after the first move is learned."""
-    from brachi.learn.periodic import add_periodic
+    from brachi.learning.periodic import add_periodic
 
     err = _stderr()
     err.print("learning the periodic move (two-move trials) ...")
@@ -444,7 +444,7 @@ def tree(
     ],
 ) -> None:
     """Show the behaviour tree: coordinators, behaviours, joints, coefficients and knots."""
-    from brachi.cli_tree import origin_marks
+    from brachi.cli.tree import origin_marks
 
     with _config_errors():
         scenario, behaviours = _load_any(file)
@@ -458,8 +458,8 @@ def tree(
 def _tree_view(tree: BehaviourTree, learned: set[str],
                marks: Mapping[str, str] | None = None) -> Tree:
     """Rich tree; coefficients the scenario learns are shown in bold, `marks` (dotted path ->
-    'inherited from ...', see brachi.cli_tree) after the parts they name."""
-    from brachi.cli_tree import coordinator_note, note
+    'inherited from ...', see brachi.cli.tree) after the parts they name."""
+    from brachi.cli.tree import coordinator_note, note
 
     marks = marks or {}
     root = Tree(f"[bold]{tree.name}[/]  (end {tree.end:g} s)")
@@ -536,8 +536,8 @@ def _num(value: float | None, signed: bool = True) -> str:
 
 def _register() -> None:
     """Commands that live in their own modules."""
-    from brachi.cli_replay import replay
-    from brachi.cli_sweep import sweep
+    from brachi.cli.replay import replay
+    from brachi.cli.sweep import sweep
 
     app.command(epilog="Example: `brachi sweep scenarios/sweeps/overhand-robustness.yaml "
                 "--executor ray`")(sweep)
@@ -556,9 +556,9 @@ app.command(epilog="Example: `brachi compare scenarios/overhand.yaml --learners 
 
 def _register_workbench() -> None:
     """The researcher's workbench: editor schemas, the viewer, behaviour diffs."""
-    from brachi.cli_diff import diff
-    from brachi.cli_schema import schema
-    from brachi.cli_view import view
+    from brachi.cli.diff import diff
+    from brachi.cli.schema import schema
+    from brachi.cli.view import view
 
     app.command(epilog="Example: `brachi schema --out schemas`")(schema)
     app.command(epilog="Example: `brachi view runs/overhand-20250101-120000 --speed 0.5`")(view)

@@ -22,7 +22,7 @@ def schema(
     `# yaml-language-server: $schema=../schemas/behaviour.schema.json`. Checks that span
     files (joint names, ranges, markers) stay with `brachi check`.
     """
-    from brachi.schema import stale_schemas, write_schemas
+    from brachi.config.schema import stale_schemas, write_schemas
 
     if check:
         stale = stale_schemas(out)

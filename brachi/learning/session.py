@@ -23,9 +23,9 @@ import yaml
 from brachi.config.errors import ConfigError
 from brachi.config.errors import Problem as ConfigProblem
 from brachi.config.models import BehaviourTree, Scenario
-from brachi.learn import make_learner
-from brachi.learn.base import Point, Problem
-from brachi.learn.loop import drive
+from brachi.learning import make_learner
+from brachi.learning.base import Point, Problem
+from brachi.learning.loop import drive
 from brachi.trial import TrialResult, TrialRunner, trial_coefficients
 
 TRIALS = "trials.jsonl"
@@ -86,7 +86,7 @@ def learn(scenario: Scenario, tree: BehaviourTree, out: Path | None = None,
     trials.jsonl (a line per trial, flushed), then result.json and learned.yaml into `out`
     when given; `meta` (run metadata) goes into result.json as is.
 
-    workers: trial runners at once, this process's included (see `brachi.learn.pool`); a
+    workers: trial runners at once, this process's included (see `brachi.learning.pool`); a
     given `runner` runs every trial here. resume: the trials a killed run recorded
     (`recorded_trials`): they are not run again but fed to the learner, each checked against
     the point the learner proposes (ConfigError on a mismatch); trials.jsonl in `out` keeps
@@ -106,7 +106,7 @@ def learn(scenario: Scenario, tree: BehaviourTree, out: Path | None = None,
     t_start = time.perf_counter()
     pool = None
     if runner is None and workers > 1:
-        from brachi.learn.pool import TrialPool
+        from brachi.learning.pool import TrialPool
 
         pool = TrialPool(scenario, tree, workers)
         runner = pool.runner

@@ -6,7 +6,7 @@ coefficients in order: Eqs. 14-18 list five perturbed vectors for six coefficien
 R = [r, r', ...], P = [p, p', ...], W = P R^-1, dr = W^-1 e with e = p* - p, r <- r + dr.
 
 The learner sees only a function from coefficients to a performance vector: `NewtonLearner`
-is the rule behind the ask/tell interface of `brachi.learn.base`.
+is the rule behind the ask/tell interface of `brachi.learning.base`.
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from brachi.learn.base import Point, Problem, step_within
+from brachi.learning.base import Point, Problem, step_within
 
 Evaluate = Callable[[np.ndarray], np.ndarray]
 

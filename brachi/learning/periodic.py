@@ -14,10 +14,10 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 
-from brachi import indices
 from brachi.config.models import BehaviourTree, Scenario
-from brachi.learn.run import LearnResult, learn
-from brachi.replay import ContinuousRunner, mirror_flips
+from brachi.learning.session import LearnResult, learn
+from brachi.locomotion import ContinuousRunner, mirror_flips
+from brachi.measure import indices
 from brachi.trial import TrialResult
 
 
@@ -80,7 +80,7 @@ def add_periodic(run_dir, scenario: Scenario, tree: BehaviourTree, first: dict[s
 
     import yaml
 
-    from brachi.learn.run import write_atomic
+    from brachi.learning.session import write_atomic
 
     run_dir = Path(run_dir)
     result = learn_periodic(scenario, tree, first, on_trial)

@@ -36,7 +36,7 @@ from collections.abc import Mapping
 import numpy as np
 
 from brachi.config.models import IndexSpec
-from brachi.tracking import Track
+from brachi.measure.tracking import Track
 
 __all__ = ["cost", "errors", "evaluate", "grasp_moment", "signed_angle", "within_tolerance"]
 

@@ -25,8 +25,8 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from brachi.learn.base import Point, Problem, step_within
-from brachi.learn.secant import MAX_CONDITION
+from brachi.learning.base import Point, Problem, step_within
+from brachi.learning.secant import MAX_CONDITION
 
 
 class AffineLearner:

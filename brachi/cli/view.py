@@ -208,7 +208,7 @@ def view(
     overrides = list(set_ or ())
     with _config_errors():
         if source.is_dir() or source.name == "learned.yaml":
-            from brachi.runconfig import load_run
+            from brachi.run_folder import load_run
 
             scenario, tree, values, _ = load_run(source, overrides)
             what = "learned trial"

@@ -40,7 +40,7 @@ def sweep(
 
     from brachi.cli import _config_errors, _fail, _stderr, _stdout
     from brachi.config.sweep import cells, load_sweep
-    from brachi.sweep import SweepError, run_sweep, success_map
+    from brachi.studies.sweep import SweepError, run_sweep, success_map
 
     with _config_errors():
         spec, base = load_sweep(sweep_file)

@@ -12,7 +12,7 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
-from brachi.learn import LEARNERS
+from brachi.learning import LEARNERS
 
 DEFAULT_LEARNERS = ",".join(LEARNERS)
 
@@ -48,9 +48,9 @@ def compare(
     """
     from brachi.cli import _config_errors, _run_folder, _stderr
     from brachi.config import load_scenario
-    from brachi.learn.compare import NOISE_SETTINGS
-    from brachi.learn.compare import compare as run_compare
-    from brachi.learn.run import write_atomic
+    from brachi.learning.session import write_atomic
+    from brachi.studies.compare import NOISE_SETTINGS
+    from brachi.studies.compare import compare as run_compare
 
     names = [n.strip() for n in learners.split(",") if n.strip()]
     unknown = [n for n in names if n not in LEARNERS]

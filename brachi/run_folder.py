@@ -112,7 +112,7 @@ def resume_run(run_dir: Path) -> tuple[Scenario, BehaviourTree, RunConfig, list[
     """What `brachi learn --resume RUN_DIR` continues: the scenario and tree as the run
     loaded them (checked against its resolved_config.json), its config, and the trials its
     trials.jsonl recorded. ConfigError when any of it cannot be read or does not agree."""
-    from brachi.learn.run import recorded_trials
+    from brachi.learning.session import recorded_trials
 
     config = load_run_config(run_dir)
     scenario, tree = load_scenario(config.scenario_file, config.overrides)

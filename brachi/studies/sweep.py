@@ -24,7 +24,7 @@ TIMING_KEYS = ("wall_s",)
 def run_cell(base: str, cell: Cell) -> dict:
     """One cell's learn run; the row sweep.csv and sweep.json keep."""
     from brachi.config import load_scenario
-    from brachi.learn.run import learn
+    from brachi.learning.session import learn
 
     scenario, tree = load_scenario(base, cell.set_values())
     result = learn(scenario, tree, None, learner=cell.learner)
@@ -112,7 +112,7 @@ def run_sweep(spec: SweepSpec, base: Path, out: Path, executor: str = "local",
 
 def write_tables(out: Path, spec: SweepSpec, rows: list[dict]) -> None:
     """sweep.csv (one row per cell, axes as columns) and sweep.json, written atomically."""
-    from brachi.learn.run import write_atomic
+    from brachi.learning.session import write_atomic
 
     axes = list(spec.axes)
     buffer = io.StringIO()

@@ -25,7 +25,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from brachi.learn.base import Learner, Point
+from brachi.learning.base import Learner, Point
 
 Evaluate = Callable[[int, int, Point], tuple[np.ndarray, bool]]
 Prefetch = Callable[[Sequence[tuple[int, Point]]], None]

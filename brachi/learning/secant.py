@@ -21,8 +21,8 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from brachi.learn.base import Point, Problem, step_within
-from brachi.learn.newton import ProbeBatch, SingularStep
+from brachi.learning.base import Point, Problem, step_within
+from brachi.learning.newton import ProbeBatch, SingularStep
 
 MAX_CONDITION = 1e8
 

@@ -1,4 +1,4 @@
-"""Learners behind one ask/tell interface (`brachi.learn.base.Learner`), and the learn loop.
+"""Learners behind one ask/tell interface (`brachi.learning.base.Learner`), and the learn loop.
 
 `make_learner(name, problem)` builds one by name; `LEARNERS` lists the names with a line on
 each. The learners see only coefficients -> performance vector (numpy only; `cma` and scipy
@@ -7,7 +7,7 @@ for the baselines).
 
 from __future__ import annotations
 
-from brachi.learn.base import Learner, Point, Problem
+from brachi.learning.base import Learner, Point, Problem
 
 LEARNERS: dict[str, str] = {
     "newton": "the paper's rule: n trials a step, W = P R^-1 through the origin, dr = W^-1 e",
@@ -24,18 +24,18 @@ __all__ = ["LEARNERS", "Learner", "Point", "Problem", "make_learner"]
 def make_learner(name: str, problem: Problem) -> Learner:
     """The learner called `name` (a key of LEARNERS) for `problem`."""
     if name == "newton":
-        from brachi.learn.newton import NewtonLearner
+        from brachi.learning.newton import NewtonLearner
         return NewtonLearner(problem)
     if name == "broyden":
-        from brachi.learn.secant import BroydenLearner
+        from brachi.learning.secant import BroydenLearner
         return BroydenLearner(problem)
     if name in ("affine", "damped"):
-        from brachi.learn.affine import AffineLearner
+        from brachi.learning.affine import AffineLearner
         return AffineLearner(problem, damped=name == "damped")
     if name == "cma":
-        from brachi.learn.baselines import CMALearner
+        from brachi.learning.baselines import CMALearner
         return CMALearner(problem)
     if name == "fdls":
-        from brachi.learn.baselines import FDLSLearner
+        from brachi.learning.baselines import FDLSLearner
         return FDLSLearner(problem)
     raise ValueError(f"unknown learner {name!r}; known: {', '.join(LEARNERS)}")

@@ -3,7 +3,7 @@
 A learner sees only a function from coefficients to a performance vector, through an
 ask/tell loop: `propose()` returns the points to evaluate next, `tell()` hands back their
 performance vectors. It never sees the simulator, the catch or the success rule: the loop
-(`brachi.learn.loop.drive`) decides when to stop. numpy only.
+(`brachi.learning.loop.drive`) decides when to stop. numpy only.
 """
 
 from __future__ import annotations
