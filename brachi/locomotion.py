@@ -64,7 +64,7 @@ class Move:
 
 
 @dataclass
-class ReplayResult:
+class LocomotionResult:
     moves: list[Move]
     fell: bool
     stop_reason: str
@@ -104,9 +104,9 @@ class ContinuousRunner(TrialRunner):
         desired = desired_trajectories(self.tree, self.joints, coeffs, tau)
         return desired if side == self.free else desired[:, self.mirror]
 
-    def replay(self, moves: int, first: dict[str, float] | None = None,
-               periodic: dict[str, float] | None = None, frame_rate: float = 0.0,
-               seed: int = 0) -> ReplayResult:
+    def run_moves(self, moves: int, first: dict[str, float] | None = None,
+                  periodic: dict[str, float] | None = None, frame_rate: float = 0.0,
+                  seed: int = 0) -> LocomotionResult:
         """Run up to `moves` moves; stop at a miss or a fall. frame_rate > 0 keeps qpos.
 
         first: coefficients of move 1; periodic: of the later moves (default: first's).
@@ -195,7 +195,7 @@ class ContinuousRunner(TrialRunner):
         self.last_events = list(state.events)
         self._measure_moves(log, sites[:last + 1], com[:last + 1], names, seed)
         frame_times = np.arange(len(frames)) * frame_every * self.dt if frames else None
-        return ReplayResult(
+        return LocomotionResult(
             moves=log, fell=fell, stop_reason=reason or "time limit", duration=float(data.time),
             frames=np.array(frames) if frames else None, frame_times=frame_times)
 
@@ -251,5 +251,5 @@ def mirror_spec(spec: IndexSpec) -> IndexSpec:
     return spec.model_copy(update=update)
 
 
-__all__ = ["ContinuousRunner", "Move", "ReplayResult", "mirror_flips", "mirror_spec",
+__all__ = ["ContinuousRunner", "Move", "LocomotionResult", "mirror_flips", "mirror_spec",
            "mirrored"]

@@ -68,7 +68,7 @@ def test_continuous_locomotion_makes_six_moves_on_eight_bars(run_dir: Path,
 def test_a_missing_hand_shows_no_catch() -> None:
     scenario, tree = load_scenario(CONTINUOUS, ["ladder.count=3"])
     runner = ContinuousRunner(scenario, tree)
-    result = runner.replay(2)  # untuned: all coefficients 1, the free hand misses bar 1
+    result = runner.run_moves(2)  # untuned: all coefficients 1, the free hand misses bar 1
     assert result.moves_completed == 0
     assert result.moves[0].catch_time is None and not result.moves[0].caught
 
@@ -78,10 +78,10 @@ def test_the_catch_is_read_from_the_wrist_sensor(run_dir: Path, monkeypatch) -> 
 
     scenario, tree, learned, _ = load_run(run_dir, ["ladder.count=3"])
     runner = ContinuousRunner(scenario, tree)
-    assert runner.replay(1, first=learned).moves_completed == 1
+    assert runner.run_moves(1, first=learned).moves_completed == 1
     # a dead sensor: the gripper still closes on the bar, but the controller never learns it
     monkeypatch.setattr(runner.grips, "load", lambda data, side: 0.0)
-    result = runner.replay(1, first=learned)
+    result = runner.run_moves(1, first=learned)
     assert result.moves_completed == 0
     assert any(e[1] == "close" and e[3] == 1 for e in runner.last_events)
 

@@ -49,7 +49,7 @@ def replay(
     moves = scenario.ladder.count - 1 - scenario.ladder.start
     runner = ContinuousRunner(scenario, tree)
     _stderr().print(f"replaying {moves} moves on a {scenario.ladder.count}-bar ladder ...")
-    result = runner.replay(moves, first=learned, periodic=periodic,
+    result = runner.run_moves(moves, first=learned, periodic=periodic,
                            frame_rate=VIDEO_FPS if video else 0.0, seed=scenario.seed)
     doc = {"scenario": scenario.name, **result.summary()}
     write_atomic(out / "replay.json", json.dumps(doc, indent=2) + "\n")

@@ -36,7 +36,7 @@ class PeriodicTrials:
 
     def run(self, values: dict[str, float] | None = None, seed: int = 0,
             keep: bool = False) -> TrialResult:
-        result = self.engine.replay(self.moves, first=self.first, periodic=values, seed=seed)
+        result = self.engine.run_moves(self.moves, first=self.first, periodic=values, seed=seed)
         later = result.moves[1:]
         judged = next((m for m in later if not m.caught), later[-1] if later else None)
         mirrored_move = judged is not None and judged.free_hand != self.engine.free

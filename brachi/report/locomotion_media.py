@@ -1,4 +1,5 @@
-"""Video and stroboscopic picture of a replay (the paper's Figure 21), rendered offscreen."""
+"""Video and stroboscopic picture of continuous locomotion (the paper's Figure 21), rendered
+offscreen (the files keep the `brachi replay` command's names)."""
 
 from __future__ import annotations
 
