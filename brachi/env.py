@@ -20,7 +20,7 @@ import numpy as np
 from dm_control import composer, mjcf
 
 from brachi.config import BehaviourTree, Scenario, load_scenario
-from brachi.control import desired_trajectories
+from brachi.control import desired_trajectories, resolve_coefficients
 from brachi.sim.task import PREFIX, Brachiation
 
 __all__ = [
@@ -44,9 +44,7 @@ def initial_posture(
     Coefficients are the scenario's initial values (1 where it names none), then
     ``coefficients``.
     """
-    coeffs = dict.fromkeys(tree.coefficient_names(), 1.0)
-    coeffs.update(scenario.coefficients)
-    coeffs.update(coefficients or {})
+    coeffs = resolve_coefficients(scenario, tree, coefficients)
     start = desired_trajectories(tree, joints, coeffs, np.array([0.0]))[0]
     return {j: float(a) for j, a in zip(joints, start, strict=True)}
 

@@ -13,7 +13,6 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-import mujoco
 import numpy as np
 
 from brachi.config.models import BehaviourTree, IndexSpec, Scenario
@@ -21,8 +20,9 @@ from brachi.control import desired_trajectories
 from brachi.measure import indices
 from brachi.measure.tracking import Record, sample
 from brachi.sim.cog_model import cog_model
-from brachi.sim.grip import NO_BAR, SLIP_TIME_CONSTANT
-from brachi.sim.task import PREFIX, GripCheck, hang
+from brachi.sim.grip import NO_BAR
+from brachi.sim.stepper import LoadSense, Stepper
+from brachi.sim.task import PREFIX
 from brachi.trial import TrialRunner
 
 OTHER = {"l": "r", "r": "l"}
@@ -65,21 +65,32 @@ class Move:
 
 @dataclass
 class LocomotionResult:
+    """What a run of moves did. failure: why the simulation stopped when it diverged (then
+    also the stop reason); warnings: MuJoCo's, in the order it gave them."""
+
     moves: list[Move]
     fell: bool
     stop_reason: str
     duration: float
     frames: np.ndarray | None = None  # (F, nq) qpos at the frame times
     frame_times: np.ndarray | None = None
+    failure: str | None = None
+    warnings: list[str] = field(default_factory=list)
 
     @property
     def moves_completed(self) -> int:
         return sum(1 for m in self.moves if m.caught)
 
     def summary(self) -> dict:
-        return {"moves": [m.summary() for m in self.moves],
-                "moves_completed": self.moves_completed, "fell": self.fell,
-                "stop_reason": self.stop_reason, "duration": self.duration}
+        """JSON-ready fields of replay.json; failure and warnings only when there are any."""
+        doc = {"moves": [m.summary() for m in self.moves],
+               "moves_completed": self.moves_completed, "fell": self.fell,
+               "stop_reason": self.stop_reason, "duration": self.duration}
+        if self.failure is not None:
+            doc["failure"] = self.failure
+        if self.warnings:
+            doc["warnings"] = list(self.warnings)
+        return doc
 
 
 class ContinuousRunner(TrialRunner):
@@ -107,97 +118,31 @@ class ContinuousRunner(TrialRunner):
     def run_moves(self, moves: int, first: dict[str, float] | None = None,
                   periodic: dict[str, float] | None = None, frame_rate: float = 0.0,
                   seed: int = 0) -> LocomotionResult:
-        """Run up to `moves` moves; stop at a miss or a fall. frame_rate > 0 keeps qpos.
+        """Run up to `moves` moves; stop at a miss, a fall or a divergence (a MuJoCo warning,
+        a non-finite or absurd velocity). frame_rate > 0 keeps qpos.
 
         first: coefficients of move 1; periodic: of the later moves (default: first's).
         """
         ladder = self.scenario.ladder
         moves = min(moves, ladder.count - 1 - ladder.start)
-        model, data, grips = self.model, self.data, self.grips
-        first_c = self.coefficients(first)
-        periodic_c = self.coefficients({**(first or {}), **(periodic or {})})
-        side, tau0 = self.free, 0.0
-        desired = self._move_desired(first_c, tau0, side)
-        state = hang(model, data, grips, self.scenario,
-                     dict(zip(self.joints, desired[0], strict=True)))
-        check = GripCheck(model, data, grips, state, armed={})
-        threshold = grips.catch_threshold(model)
-        sensor_blend = min(1.0, self.dt / SLIP_TIME_CONSTANT)
-        delay_steps = int(round(self.scenario.grip.release_delay / self.dt))
-        hold_steps = int(round(self.scenario.trial.hold / self.dt))
-        blend_steps = max(1, int(round(self.blend / self.dt)))
-        move = Move(0, side, ladder.start, ladder.start + 1,
-                    release_time=self.locomotion_start, locomotion_time=self.locomotion_start)
-        log = [move]
-        start, held, blend_from, load = 0, None, desired[0].copy(), 0.0
-        rear_release = stop = None
-        fell, reason = False, ""
-        names = list(self._all_sites)
-        ids = list(self._all_sites.values())
-        per_move = self.tree.end - self.secondary_from + self.scenario.grip.release_delay + 0.5
-        limit = int(math.ceil((self.tree.end + moves * per_move + 1.0) / self.dt))
-        sites = np.empty((limit + 1, len(ids), 3))
-        com = np.empty((limit + 1, 3))
-        frame_every = int(round(1.0 / (frame_rate * self.dt))) if frame_rate > 0 else 0
-        frames: list[np.ndarray] = []
-        last = limit
-        for i in range(limit + 1):
-            sites[i] = data.site_xpos[ids]
-            com[i] = data.subtree_com[self._torso]
-            if frame_every and i % frame_every == 0:
-                frames.append(data.qpos.copy())
-            if i == limit or i == stop:
-                last = i
-                break
-            k = i - start  # steps into this move's set-point table
-            locomotion = k >= int(round((self.locomotion_start - tau0) / self.dt))
-            if move.index == 0 and locomotion and state.holding[side] == ladder.start:
-                grips.open(data, state, side, why="release")
-            if held is not None:
-                data.ctrl[:] = held
-            else:
-                w = min(1.0, k / blend_steps) if move.index > 0 else 1.0
-                w = w * w * (3 - 2 * w)  # smoothstep from the held set-points
-                data.ctrl[:] = (1 - w) * blend_from + w * desired[min(k, len(desired) - 1)]
-            mujoco.mj_step(model, data)
-            t = (i + 1) * self.dt
-            check.armed = {side: move.to_bar} if locomotion and held is None else {}
-            check()
-            if held is None and state.holding[side] == move.to_bar:
-                load += sensor_blend * (grips.load(data, side) - load)
-                if load > threshold:  # the catching arm's sensor says it carries the body
-                    move.catch_time, move.caught = t, True
-                    held = data.ctrl.copy()
-                    rear_release = i + 1 + delay_steps
-            if all(b == NO_BAR for b in state.holding.values()):
-                fell, reason, last = True, f"fell at t={t:.2f} s", i + 1
-                break
-            if not np.all(np.isfinite(data.qacc)):
-                fell, reason, last = True, f"simulation diverged at t={t:.2f} s", i + 1
-                break
-            if held is None and tau0 + k * self.dt > self.tree.end + 0.1:
-                reason, last = f"move {move.index + 1} missed bar {move.to_bar}", i + 1
-                break
-            if i + 1 != rear_release:
-                continue
-            rear_release = None
-            if state.holding[OTHER[side]] != NO_BAR:
-                grips.open(data, state, OTHER[side], why="release")
-            if len(log) == moves:  # hang on from the last bar to show it holds
-                stop, reason = i + 1 + hold_steps, f"{moves} moves done"
-                continue
-            side, tau0 = OTHER[side], self.secondary_from
-            desired = self._move_desired(periodic_c, tau0, side)
-            start, blend_from, held, load = i + 1, held, None, 0.0
-            move = Move(len(log), side, move.to_bar, move.to_bar + 1, release_time=t,
-                        locomotion_time=t + self.locomotion_start - tau0)
-            log.append(move)
-        self.last_events = list(state.events)
-        self._measure_moves(log, sites[:last + 1], com[:last + 1], names, seed)
-        frame_times = np.arange(len(frames)) * frame_every * self.dt if frames else None
+        desired = self._move_desired(self.coefficients(first), 0.0, self.free)
+        with Stepper(self.model, self.data, self.grips) as stepper:
+            stepper.hang(self.scenario, dict(zip(self.joints, desired[0], strict=True)),
+                         armed={})
+            schedule = _MoveSchedule(self, stepper, moves, desired,
+                                     self.coefficients(first, periodic), frame_rate)
+            last = stepper.run(schedule.limit, schedule)
+        self.last_events = list(stepper.state.events)
+        self._measure_moves(schedule.log, schedule.sites[:last + 1], schedule.com[:last + 1],
+                            list(self._all_sites), seed)
+        frames, every = schedule.frames, schedule.frame_every
         return LocomotionResult(
-            moves=log, fell=fell, stop_reason=reason or "time limit", duration=float(data.time),
-            frames=np.array(frames) if frames else None, frame_times=frame_times)
+            moves=schedule.log, fell=schedule.fell,
+            stop_reason=stepper.failure or schedule.reason or "time limit",
+            duration=float(self.data.time),
+            frames=np.array(frames) if frames else None,
+            frame_times=np.arange(len(frames)) * every * self.dt if frames else None,
+            failure=stepper.failure, warnings=list(stepper.warnings))
 
     def _measure_moves(self, log: list[Move], sites: np.ndarray, com: np.ndarray,
                        names: list[str], seed: int) -> None:
@@ -230,6 +175,97 @@ class ContinuousRunner(TrialRunner):
             free_x = float(sites[min(k0, len(sites) - 1), names.index(hand), 0])
             move.performance = indices.evaluate(specs, track, window, grasp, bar,
                                                 (free_x, *bar))
+
+
+class _MoveSchedule:
+    """Continuous locomotion's side of the step loop: which set-points each step takes (the
+    move's table, blended from the frozen ones; frozen from the sensed catch on), when each
+    hand lets go, when a move starts, misses or the run ends."""
+
+    def __init__(self, runner: ContinuousRunner, stepper: Stepper, moves: int,
+                 desired: np.ndarray, periodic: dict[str, float], frame_rate: float) -> None:
+        scenario, dt = runner.scenario, runner.dt
+        self.runner, self.stepper, self.moves = runner, stepper, moves
+        self.data, self.state, self.periodic = runner.data, stepper.state, periodic
+        self.sense = LoadSense(runner.model, runner.grips)
+        self.delay_steps = int(round(scenario.grip.release_delay / dt))
+        self.hold_steps = int(round(scenario.trial.hold / dt))
+        self.blend_steps = max(1, int(round(runner.blend / dt)))
+        ladder = scenario.ladder
+        self.move = Move(0, runner.free, ladder.start, ladder.start + 1,
+                         release_time=runner.locomotion_start,
+                         locomotion_time=runner.locomotion_start)
+        self.log = [self.move]
+        self.side, self.tau0, self.desired, self.start = runner.free, 0.0, desired, 0
+        self.held: np.ndarray | None = None
+        self.blend_from = desired[0].copy()
+        self.rear_release: int | None = None
+        self.fell, self.reason = False, ""
+        self.ids = list(runner._all_sites.values())
+        per_move = runner.tree.end - runner.secondary_from + scenario.grip.release_delay + 0.5
+        self.limit = int(math.ceil((runner.tree.end + moves * per_move + 1.0) / dt))
+        self.sites = np.empty((self.limit + 1, len(self.ids), 3))
+        self.com = np.empty((self.limit + 1, 3))
+        self.frame_every = int(round(1.0 / (frame_rate * dt))) if frame_rate > 0 else 0
+        self.frames: list[np.ndarray] = []
+
+    def record(self, i: int) -> None:
+        data = self.data
+        self.sites[i] = data.site_xpos[self.ids]
+        self.com[i] = data.subtree_com[self.runner._torso]
+        if self.frame_every and i % self.frame_every == 0:
+            self.frames.append(data.qpos.copy())
+
+    def controls(self, i: int) -> np.ndarray:
+        runner, move, side = self.runner, self.move, self.side
+        k = i - self.start  # steps into this move's set-point table
+        locomotion = k >= int(round((runner.locomotion_start - self.tau0) / runner.dt))
+        if move.index == 0 and locomotion and \
+                self.state.holding[side] == runner.scenario.ladder.start:
+            self.stepper.open(side)
+        self.stepper.check.armed = {side: move.to_bar} if locomotion and self.held is None \
+            else {}
+        if self.held is not None:
+            return self.held
+        w = min(1.0, k / self.blend_steps) if move.index > 0 else 1.0
+        w = w * w * (3 - 2 * w)  # smoothstep from the held set-points
+        desired = self.desired
+        return (1 - w) * self.blend_from + w * desired[min(k, len(desired) - 1)]
+
+    def after_step(self, i: int, caught: str | None) -> None:
+        runner, move, side, stepper = self.runner, self.move, self.side, self.stepper
+        t = (i + 1) * runner.dt
+        if self.held is None and self.state.holding[side] == move.to_bar and \
+                self.sense(self.data, side):  # the catching arm's sensor: it carries the body
+            move.catch_time, move.caught = t, True
+            self.held = self.data.ctrl.copy()
+            self.rear_release = i + 1 + self.delay_steps
+        if stepper.none_held:
+            self.fell, self.reason, stepper.stop = True, f"fell at t={t:.2f} s", i + 1
+        elif self.held is None and \
+                self.tau0 + (i - self.start) * runner.dt > runner.tree.end + 0.1:
+            self.reason = f"move {move.index + 1} missed bar {move.to_bar}"
+            stepper.stop = i + 1
+        elif i + 1 == self.rear_release:
+            self._next_move(i, t)
+
+    def _next_move(self, i: int, t: float) -> None:
+        """The rear hand lets go; the next move starts, or the run hangs on a hold and ends."""
+        runner, move, stepper = self.runner, self.move, self.stepper
+        self.rear_release = None
+        other = OTHER[self.side]
+        if self.state.holding[other] != NO_BAR:
+            stepper.open(other)
+        if len(self.log) == self.moves:  # hang on from the last bar to show it holds
+            stepper.stop, self.reason = i + 1 + self.hold_steps, f"{self.moves} moves done"
+            return
+        self.side, self.tau0 = other, runner.secondary_from
+        self.desired = runner._move_desired(self.periodic, self.tau0, other)
+        self.start, self.blend_from, self.held = i + 1, self.held, None
+        self.sense.reset()
+        self.move = Move(len(self.log), other, move.to_bar, move.to_bar + 1, release_time=t,
+                         locomotion_time=t + runner.locomotion_start - self.tau0)
+        self.log.append(self.move)
 
 
 def mirror_flips(spec: IndexSpec) -> bool:

@@ -10,8 +10,6 @@ sample), which gives the tracker exactly the samples a full record would.
 from __future__ import annotations
 
 import math
-from collections.abc import Iterator
-from contextlib import contextmanager
 from dataclasses import dataclass, field
 
 import mujoco
@@ -19,15 +17,15 @@ import numpy as np
 from dm_control import mjcf
 
 from brachi.config.models import BehaviourTree, Scenario
-from brachi.control import desired_trajectories
+from brachi.control import desired_trajectories, resolve_coefficients
 from brachi.measure import indices
 from brachi.measure.tracking import Record, Track, sample, sample_times
 from brachi.sim.cog_model import cog_model
 from brachi.sim.grip import NO_BAR, CatchMeter, GripState
 from brachi.sim.robot import HAND_OF, SIDES
-from brachi.sim.task import PREFIX, Brachiation, GripCheck, actuated_joints, hang
+from brachi.sim.stepper import Stepper
+from brachi.sim.task import PREFIX, Brachiation, actuated_joints
 
-DIVERGED_SPEED = 50.0  # m/s or rad/s: no joint of this robot moves that fast unless unstable
 CATCH_LATE = 0.1  # s after the last coordinator's window a catch still counts
 
 
@@ -110,13 +108,7 @@ class TrialResult:
             errors=summary["error"])
 
 
-def trial_coefficients(scenario: Scenario, tree: BehaviourTree,
-                       values: dict[str, float] | None = None) -> dict[str, float]:
-    """Every coefficient of the tree: 1, then the scenario's initial values, then `values`."""
-    coeffs = dict.fromkeys(tree.coefficient_names(), 1.0)
-    coeffs.update(scenario.coefficients)
-    coeffs.update(values or {})
-    return coeffs
+trial_coefficients = resolve_coefficients  # the name the learning session imports
 
 
 class TrialRunner:
@@ -159,9 +151,10 @@ class TrialRunner:
         late = np.flatnonzero(self.times > self.window[1] + CATCH_LATE)
         self._window_step = int(late[0]) if late.size else self.n_steps + 1
 
-    def coefficients(self, values: dict[str, float] | None = None) -> dict[str, float]:
-        """Every coefficient of the tree: scenario initial values, then `values`."""
-        return trial_coefficients(self.scenario, self.tree, values)
+    def coefficients(self, *values: dict[str, float] | None) -> dict[str, float]:
+        """Every coefficient of the tree: 1, the scenario's initial values, then each of
+        `values` in turn."""
+        return resolve_coefficients(self.scenario, self.tree, *values)
 
     def run(self, values: dict[str, float] | None = None, seed: int = 0,
             keep: bool = False) -> TrialResult:
@@ -172,105 +165,23 @@ class TrialRunner:
         `failure` set and every performance index NaN; MuJoCo's warnings are kept in
         `warnings`, never written to stderr or MUJOCO_LOG.TXT.
         """
-        with _mujoco_warnings() as warned:
-            result = self._run(values, seed, keep, warned)
-        result.warnings = list(warned)
-        return result
-
-    def _run(self, values: dict[str, float] | None, seed: int, keep: bool,
-             warned: list[str]) -> TrialResult:
         coeffs = self.coefficients(values)
-        model, data, grips = self.model, self.data, self.grips
         desired = desired_trajectories(self.tree, self.joints, coeffs, self.times)
-        posture = dict(zip(self.joints, desired[0], strict=True))
-        state = hang(model, data, grips, self.scenario, posture)
-        n = self.n_steps
-        tracked = self._tracked
-        ids, torso = self._site_ids, self._torso
-        sites = np.empty((n + 1, len(ids), 3))
-        com = np.empty((n + 1, 3))
-        steps = np.empty(n + 1, dtype=int)  # the physics step of each recorded sample
-        torque = np.empty((n + 1, model.nu))
-        actual = np.empty((n + 1, model.nu)) if keep else None
-        qadr = model.jnt_qposadr[model.actuator_trnid[:, 0]]
-        dof = self._dof
-        speed = np.zeros(model.nu)
-        release_step = int(round(self.locomotion_start / self.dt))
-        catch_step = rear_release_step = None
-        stop = n  # the last step recorded: n, rear release + hold, or one after a miss
-        failure = None
-        hold_steps = int(round(self.scenario.trial.hold / self.dt))
-        delay_steps = int(round(self.scenario.grip.release_delay / self.dt))
-        check = GripCheck(model, data, grips, state)
-        meter: CatchMeter | None = None
-        approach_speed = misaligned = None
-        ctrl, step, free, support = data.ctrl, mujoco.mj_step, self.free, self.support
-        xpos, subtree_com, force = data.site_xpos, data.subtree_com, data.actuator_force
-        grip_site = xpos[grips.site[free]]
-        bar_y, bar_z = self.target_bar
-        nearest = math.inf  # squared distance, m^2, of the free grip site to the target axis
-        k = 0  # recorded samples
-        i = 0
-        for i in range(n + 1):
-            if tracked[i] or i >= stop:
-                sites[k] = xpos[ids]
-                com[k] = subtree_com[torso]
-                steps[k] = i
-                k += 1
-            torque[i] = force
-            if keep:
-                actual[i] = data.qpos[qadr]
-            if i >= stop:
-                break
-            if i == release_step:
-                grips.open(data, state, free, why="release")
-                check.changed()
-            if i == rear_release_step and state.holding[support] != NO_BAR:
-                grips.open(data, state, support, why="release")
-                check.changed()
-            if catch_step is None:  # after the catch the set-points stay where they were
-                ctrl[:] = desired[i]
-            step(model, data)
-            if warned:  # MuJoCo may have reset the state already: stop before using it
-                failure = f"simulation diverged at t={self.times[i]:.3f} s ({warned[0]})"
-                break
-            np.maximum(speed, np.abs(data.qvel[dof]), out=speed)
-            if meter is not None and not meter.done:
-                meter.step(data)
-            caught = check()
-            if catch_step is None and i >= release_step:
-                gap = (grip_site[1] - bar_y) ** 2 + (grip_site[2] - bar_z) ** 2
-                if gap < nearest:
-                    nearest, approach_speed = gap, grips.speed(model, data, free)
-                    misaligned = grips.misalignment(data, free)
-            if caught == free and catch_step is None and i >= release_step:
-                catch_step = i + 1
-                rear_release_step = catch_step + delay_steps
-                stop = min(n, rear_release_step + hold_steps)
-                ctrl[:] = desired[catch_step]
-                meter = CatchMeter(model, grips, free)
-            if i % 25 == 0 and _diverged(data):
-                failure = f"simulation diverged at t={data.time:.3f} s"
-                break  # the state after step i was not recorded
-            if catch_step is None and (i >= self._window_step or (
-                    check.none_held and i > release_step)):
-                stop = i + 1  # the window closed without a catch, or it fell: a legitimate
-                # miss whose indices are still measured
-        last = i  # a failure ends the loop early: its samples are then not used
-        result = self._result(coeffs, desired, steps[:k], sites[:k], com[:k],
-                              torque[:last + 1], actual, state, catch_step, failure, seed,
-                              keep, last)
-        result.closest_approach = math.sqrt(nearest) if math.isfinite(nearest) else None
-        result.approach_speed, result.approach_misalignment = approach_speed, misaligned
-        if meter is not None:
-            result.catch_work, result.catch_peak_force = meter.work, meter.peak_force
-        result.peak_joint_speed = {j: float(v) for j, v in zip(self.joints, speed, strict=True)}
+        with Stepper(self.model, self.data, self.grips) as stepper:
+            state = stepper.hang(self.scenario, dict(zip(self.joints, desired[0], strict=True)))
+            schedule = _TrialSchedule(self, stepper, desired, keep)
+            last = stepper.run(self.n_steps, schedule)  # a failure ends it early: its
+            # samples are then not used
+        result = self._result(coeffs, desired, schedule, state, stepper.failure, seed, keep,
+                              last)
+        result.warnings = list(stepper.warnings)
         return result
 
-    def _result(self, coeffs, desired, steps, sites, com, torque, actual, state: GripState,
-                catch_step, failure, seed, keep, last) -> TrialResult:
+    def _result(self, coeffs, desired, schedule: _TrialSchedule, state: GripState, failure,
+                seed, keep, last) -> TrialResult:
         time = self.times[:last + 1]
         target = self.scenario.ladder.target
+        catch_step = schedule.catch_step
         caught = catch_step is not None and any(
             e[1] == "close" and e[2] == self.free and e[3] == target for e in state.events)
         rear_open = [e[0] for e in state.events if e[1] != "close" and e[2] == self.support]
@@ -279,43 +190,138 @@ class TrialRunner:
                     and time[-1] >= rear_open[-1] + self.scenario.trial.hold - 1e-9)
         catch_time = float(time[catch_step]) if catch_step is not None else None
         release_time = float(self.locomotion_start)
-        perf: dict[str, float]
+        k = schedule.k
+        sites = schedule.sites[:k]
         if failure is None and np.all(np.isfinite(sites)):
-            record = Record(time=self.times[steps], sites=dict(
-                zip(self.markers, sites.transpose(1, 0, 2), strict=True)), com=com)
-            rng = np.random.default_rng(seed)
-            track = sample(record, self.markers, rate=self.scenario.tracker.rate,
-                           noise=self.scenario.tracker.noise, rng=rng, cog_model=self.cog)
-            # the approach ends at the grasping moment: the catch, or without one the
-            # moment the free hand came nearest the target bar (where a catch would be)
-            grasp = catch_time if catch_time is not None else indices.grasp_moment(
-                track, f"hand_{self.free}", (self.window[0], min(self.window[1], float(
-                    time[-1]))), self.target_bar)
-            window = (self.window[0], grasp)
-            free_x = float(sites[0, self.markers.index(f"hand_{self.free}"), 0])
-            target_point = (free_x, *self.target_bar)
-            perf = indices.evaluate(self.scenario.indices, track, window, grasp,
-                                    self.target_bar, target_point)
+            track, perf = self._performance(schedule.steps[:k], sites, schedule.com[:k],
+                                            catch_time, float(time[-1]), seed)
         else:
             track = None
             perf = {name: float("nan") for name in self.scenario.indices}
-        errs = indices.errors(self.scenario.indices, perf)
+        torque = schedule.torque[:last + 1]
         peak = np.nanmax(np.abs(torque), axis=0)
-        return TrialResult(
+        result = TrialResult(
             coefficients={k: float(v) for k, v in coeffs.items()},
             caught=bool(caught), held=held, catch_time=catch_time,
             release_time=release_time,
             bar_to_bar=(catch_time - release_time) if catch_time is not None else None,
-            performance=perf, errors=errs,
+            performance=perf, errors=indices.errors(self.scenario.indices, perf),
             within_tolerance=indices.within_tolerance(self.scenario.indices, perf),
             cost=indices.cost(self.scenario.indices, perf),
             peak_torque={j: float(v) for j, v in zip(self.joints, peak, strict=True)},
             failure=failure, events=list(state.events),
             track=track if keep else None,
             desired=desired[:last + 1] if keep else None,
-            actual=actual[:last + 1] if keep else None,
+            actual=schedule.actual[:last + 1] if keep else None,
             torque=torque if keep else None,
         )
+        schedule.approach(result)
+        return result
+
+    def _performance(self, steps: np.ndarray, sites: np.ndarray, com: np.ndarray,
+                     catch_time: float | None, end: float,
+                     seed: int) -> tuple[Track, dict[str, float]]:
+        """The track of the recorded samples and the performance indices measured on it."""
+        record = Record(time=self.times[steps], sites=dict(
+            zip(self.markers, sites.transpose(1, 0, 2), strict=True)), com=com)
+        rng = np.random.default_rng(seed)
+        track = sample(record, self.markers, rate=self.scenario.tracker.rate,
+                       noise=self.scenario.tracker.noise, rng=rng, cog_model=self.cog)
+        # the approach ends at the grasping moment: the catch, or without one the
+        # moment the free hand came nearest the target bar (where a catch would be)
+        grasp = catch_time if catch_time is not None else indices.grasp_moment(
+            track, f"hand_{self.free}", (self.window[0], min(self.window[1], end)),
+            self.target_bar)
+        window = (self.window[0], grasp)
+        free_x = float(sites[0, self.markers.index(f"hand_{self.free}"), 0])
+        target_point = (free_x, *self.target_bar)
+        return track, indices.evaluate(self.scenario.indices, track, window, grasp,
+                                       self.target_bar, target_point)
+
+
+class _TrialSchedule:
+    """A trial's side of the step loop: the free hand lets go at the locomotion start; a
+    catch by the free hand's jaw freezes the set-points, the rear hand lets go
+    `grip.release_delay` later and the trial stops `trial.hold` after that; without a catch
+    it stops one step after the window closes or the robot falls. Records the markers at
+    the tracked steps, the torques at every step, and the approach to the target bar."""
+
+    def __init__(self, runner: TrialRunner, stepper: Stepper, desired: np.ndarray,
+                 keep: bool) -> None:
+        model, data, n = runner.model, runner.data, runner.n_steps
+        self.runner, self.stepper, self.desired = runner, stepper, desired
+        self.data, self.state, self.grips = data, stepper.state, runner.grips
+        self.sites = np.empty((n + 1, len(runner._site_ids), 3))
+        self.com = np.empty((n + 1, 3))
+        self.steps = np.empty(n + 1, dtype=int)  # the physics step of each recorded sample
+        self.torque = np.empty((n + 1, model.nu))
+        self.actual = np.empty((n + 1, model.nu)) if keep else None
+        self.qadr = model.jnt_qposadr[model.actuator_trnid[:, 0]]
+        self.speed = np.zeros(model.nu)
+        self.k = 0  # recorded samples
+        self.release_step = int(round(runner.locomotion_start / runner.dt))
+        self.catch_step: int | None = None
+        self.rear_release_step: int | None = None
+        self.hold_steps = int(round(runner.scenario.trial.hold / runner.dt))
+        self.delay_steps = int(round(runner.scenario.grip.release_delay / runner.dt))
+        self.meter: CatchMeter | None = None
+        self.approach_speed = self.misaligned = None
+        self.grip_site = data.site_xpos[runner.grips.site[runner.free]]
+        self.nearest = math.inf  # squared distance, m^2, of the free grip site to the target
+
+    def record(self, i: int) -> None:
+        runner, data = self.runner, self.data
+        if runner._tracked[i] or i >= self.stepper.stop:
+            k = self.k
+            self.sites[k] = data.site_xpos[runner._site_ids]
+            self.com[k] = data.subtree_com[runner._torso]
+            self.steps[k] = i
+            self.k = k + 1
+        self.torque[i] = data.actuator_force
+        if self.actual is not None:
+            self.actual[i] = data.qpos[self.qadr]
+
+    def controls(self, i: int) -> np.ndarray:
+        if i == self.release_step:
+            self.stepper.open(self.runner.free)
+        support = self.runner.support
+        if i == self.rear_release_step and self.state.holding[support] != NO_BAR:
+            self.stepper.open(support)
+        # after the catch the set-points stay where they were
+        return self.desired[i if self.catch_step is None else self.catch_step]
+
+    def after_step(self, i: int, caught: str | None) -> None:
+        runner, data = self.runner, self.data
+        np.maximum(self.speed, np.abs(data.qvel[runner._dof]), out=self.speed)
+        if self.meter is not None and not self.meter.done:
+            self.meter.step(data)
+        if self.catch_step is not None or i < self.release_step:
+            return
+        grip_site, (bar_y, bar_z) = self.grip_site, runner.target_bar
+        gap = (grip_site[1] - bar_y) ** 2 + (grip_site[2] - bar_z) ** 2
+        if gap < self.nearest:
+            self.nearest, self.approach_speed = gap, self.grips.speed(runner.model, data,
+                                                                      runner.free)
+            self.misaligned = self.grips.misalignment(data, runner.free)
+        if caught == runner.free:
+            self.catch_step = i + 1
+            self.rear_release_step = self.catch_step + self.delay_steps
+            self.stepper.stop = min(runner.n_steps, self.rear_release_step + self.hold_steps)
+            self.meter = CatchMeter(runner.model, self.grips, runner.free)
+        elif i >= runner._window_step or (self.stepper.none_held and i > self.release_step):
+            self.stepper.stop = i + 1  # the window closed without a catch, or it fell: a
+            # legitimate miss whose indices are still measured
+
+    def approach(self, result: TrialResult) -> None:
+        """The approach and catch measures and peak joint speeds, into `result`."""
+        nearest = self.nearest
+        result.closest_approach = math.sqrt(nearest) if math.isfinite(nearest) else None
+        result.approach_speed, result.approach_misalignment = (self.approach_speed,
+                                                               self.misaligned)
+        if self.meter is not None:
+            result.catch_work, result.catch_peak_force = self.meter.work, self.meter.peak_force
+        result.peak_joint_speed = {j: float(v) for j, v in
+                                   zip(self.runner.joints, self.speed, strict=True)}
 
 
 def tracked_steps(times: np.ndarray, rate: float) -> np.ndarray:
@@ -332,21 +338,3 @@ def tracked_steps(times: np.ndarray, rate: float) -> np.ndarray:
     marks[at] = True
     marks[np.minimum(at + 1, times.size - 1)] = True
     return marks
-
-
-def _diverged(data: mujoco.MjData) -> bool:
-    return (not np.all(np.isfinite(data.qacc))) or float(np.max(np.abs(data.qvel))) > \
-        DIVERGED_SPEED or data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number > 0
-
-
-@contextmanager
-def _mujoco_warnings() -> Iterator[list[str]]:
-    """MuJoCo's warnings during the block, collected into a list (MuJoCo's own handler would
-    write MUJOCO_LOG.TXT into the working folder); the previous handler is restored after."""
-    previous = mujoco.get_mju_user_warning()
-    collected: list[str] = []
-    mujoco.set_mju_user_warning(collected.append)
-    try:
-        yield collected
-    finally:
-        mujoco.set_mju_user_warning(previous)

@@ -1,5 +1,6 @@
 """Feed-forward control: primitive splines and the trajectory equations (numpy/scipy only)."""
 
+from brachi.control.coefficients import resolve_coefficients
 from brachi.control.spline import Primitive
 from brachi.control.trajectory import (
     ONSET_MARGIN,
@@ -23,5 +24,6 @@ __all__ = [
     "desired_trajectories",
     "joint_sources",
     "moved_onset",
+    "resolve_coefficients",
     "timing_warp",
 ]

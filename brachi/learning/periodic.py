@@ -32,7 +32,7 @@ class PeriodicTrials:
         self.flip = {n: mirror_flips(s) for n, s in self.specs.items()}
 
     def coefficients(self, values: dict[str, float] | None = None) -> dict[str, float]:
-        return self.engine.coefficients({**self.first, **(values or {})})
+        return self.engine.coefficients(self.first, values)
 
     def run(self, values: dict[str, float] | None = None, seed: int = 0,
             keep: bool = False) -> TrialResult:
