@@ -233,11 +233,7 @@ def desired_trajectories(
         ValueError: times not 1-D or not finite, a joint listed twice, a joint driven by two
             behaviours of one coordinator, or a timing coefficient <= 0.
     """
-    tt = np.asarray(times, dtype=float)
-    if tt.ndim != 1:
-        raise ValueError(f"times: need a 1-D array, got shape {tt.shape}")
-    if not np.all(np.isfinite(tt)):
-        raise ValueError("times: must be finite")
+    tt = _checked_times(times)
     column = {j: i for i, j in enumerate(joints)}
     if len(column) != len(joints):
         raise ValueError("joints: a joint is listed more than once")
@@ -252,27 +248,46 @@ def desired_trajectories(
     active = np.searchsorted(starts, tt, side="right") - 1  # -1: before the first start
 
     for m, cname in enumerate(names):
-        t0, t1 = windows[cname]
+        t1 = windows[cname][1]
         rows = np.flatnonzero(active == m)
         _coordinator_drivers(tree, cname)  # a joint driven twice in one window is an error
         out[rows] = held
         last = m == len(names) - 1
         t_eval = np.minimum(tt[rows], t1) if last else tt[rows]
-        for beh in tree.coordinators[cname].behaviours.values():
-            channels = _channels(tree, beh)
-            cols = [
-                (c, column[j])
-                for c, ch in enumerate(channels)
-                for j in tree.joint_groups[beh.group][ch]
-                if j in column
-            ]
-            # Evaluate the window's times and its end together: the end value is what the
-            # driven joints hold once a later coordinator stops driving them.
-            values = behaviour_trajectory(
-                beh, channels, (t0, t1), coefficients, np.append(t_eval, t1)
-            )
-            src = [c for c, _ in cols]
-            dst = [j for _, j in cols]
-            out[np.ix_(rows, dst)] = values[:-1, src]
-            held[dst] = values[-1, src]
+        _drive_window(tree, cname, windows[cname], column, coefficients, t_eval, rows, out,
+                      held)
     return out
+
+
+def _checked_times(times: ArrayLike) -> np.ndarray:
+    tt = np.asarray(times, dtype=float)
+    if tt.ndim != 1:
+        raise ValueError(f"times: need a 1-D array, got shape {tt.shape}")
+    if not np.all(np.isfinite(tt)):
+        raise ValueError("times: must be finite")
+    return tt
+
+
+def _drive_window(tree: BehaviourTree, cname: str, window: tuple[float, float],
+                  column: dict[str, int], coefficients: Mapping[str, float],
+                  t_eval: np.ndarray, rows: np.ndarray, out: np.ndarray,
+                  held: np.ndarray) -> None:
+    """Coordinator `cname`'s behaviours into `out`'s `rows` (at times t_eval) and the values
+    its driven joints hold at its window end into `held`."""
+    t1 = window[1]
+    for beh in tree.coordinators[cname].behaviours.values():
+        channels = _channels(tree, beh)
+        cols = [
+            (c, column[j])
+            for c, ch in enumerate(channels)
+            for j in tree.joint_groups[beh.group][ch]
+            if j in column
+        ]
+        # Evaluate the window's times and its end together: the end value is what the
+        # driven joints hold once a later coordinator stops driving them.
+        values = behaviour_trajectory(beh, channels, window, coefficients,
+                                      np.append(t_eval, t1))
+        src = [c for c, _ in cols]
+        dst = [j for _, j in cols]
+        out[np.ix_(rows, dst)] = values[:-1, src]
+        held[dst] = values[-1, src]

@@ -55,35 +55,8 @@ def cog_model(model: mujoco.MjModel, free_hand: str, *, prefix: str = "") -> Cog
     if free_hand not in _SIDES:
         raise ValueError(f"free_hand must be 'left' or 'right', got {free_hand!r}")
     f, s = _SIDES[free_hand]
-
-    data = mujoco.MjData(model)
-    data.qpos[:] = model.qpos0
-    mujoco.mj_kinematics(model, data)
-
-    def site(name: str) -> np.ndarray:
-        if name in DERIVED_POINTS:
-            p, q = DERIVED_POINTS[name]
-            return 0.5 * (site(p) + site(q))
-        return data.site(prefix + name).xpos.copy()
-
-    def body_ids(bodies: Sequence[str]) -> list[int]:
-        return [model.body(prefix + b).id for b in bodies]
-
-    def com_of(bodies: Sequence[str]) -> tuple[float, np.ndarray]:
-        ids = body_ids(bodies)
-        mass = model.body_mass[ids]
-        total = float(mass.sum())
-        if total <= 0:
-            raise ValueError(f"bodies {list(bodies)} have no mass")
-        return total, (mass[:, None] * data.xipos[ids]).sum(axis=0) / total
-
-    def segment(a: str, b: str, bodies: Sequence[str], mass: float | None = None) -> Segment:
-        m, c = com_of(bodies)
-        pa, pb = site(a), site(b)
-        d = pb - pa
-        frac = float(np.clip(np.dot(c - pa, d) / np.dot(d, d), 0.0, 1.0))
-        return Segment(a=a, b=b, mass=m if mass is None else mass, frac=frac)
-
+    pose = _DesignPose(model, prefix)
+    segment = pose.segment
     arm_s = [f"upper_arm_{s}", f"forearm_{s}", f"hand_{s}"]
     segments = (
         segment(f"hand_{s}", f"shoulder_{s}", arm_s),
@@ -91,34 +64,72 @@ def cog_model(model: mujoco.MjModel, free_hand: str, *, prefix: str = "") -> Cog
         segment(f"elbow_{f}", f"hand_{f}", [f"forearm_{f}", f"hand_{f}"]),
         segment("pelvis", "neck", ["torso"]),
     )
-
     # Legs: the left leg's markers place both; each copy carries the mean of the two legs.
     thigh = ["thigh_l"], ["thigh_r"]
     shank = ["shank_l", "foot_l"], ["shank_r", "foot_r"]
-
-    def mean_mass(pair: tuple[list[str], list[str]]) -> float:
-        return 0.5 * (com_of(pair[0])[0] + com_of(pair[1])[0])
-
     legs = (
-        segment("pelvis", "knee_l", thigh[0], mean_mass(thigh)),
-        segment("knee_l", "ankle_l", shank[0], mean_mass(shank)),
+        segment("pelvis", "knee_l", thigh[0], pose.mean_mass(thigh)),
+        segment("knee_l", "ankle_l", shank[0], pose.mean_mass(shank)),
     )
-    lateral = site("shoulder_r") - site("shoulder_l")
+    lateral = pose.site("shoulder_r") - pose.site("shoulder_l")
     lateral /= np.linalg.norm(lateral)
-    left_leg = com_of(thigh[0] + shank[0])[1]
-    right_leg = com_of(thigh[1] + shank[1])[1]
+    left_leg = pose.com_of(thigh[0] + shank[0])[1]
+    right_leg = pose.com_of(thigh[1] + shank[1])[1]
     mirror = Mirror(segments=legs, offset=float(np.dot(right_leg - left_leg, lateral)))
 
-    covered = set(body_ids(arm_s + [f"upper_arm_{f}", f"forearm_{f}", f"hand_{f}", "torso"]))
-    covered |= set(body_ids(thigh[0] + thigh[1] + shank[0] + shank[1]))
-    root = model.body(prefix + "torso").id
+    covered = set(pose.body_ids(arm_s + [f"upper_arm_{f}", f"forearm_{f}", f"hand_{f}",
+                                         "torso"]))
+    covered |= set(pose.body_ids(thigh[0] + thigh[1] + shank[0] + shank[1]))
+    _check_covered(model, model.body(prefix + "torso").id, covered)
+    return CogModel(segments=segments, mirror=mirror)
+
+
+class _DesignPose:
+    """The robot's markers and bodies at qpos0, read for the segments of the model."""
+
+    def __init__(self, model: mujoco.MjModel, prefix: str) -> None:
+        self.model, self.prefix = model, prefix
+        self.data = mujoco.MjData(model)
+        self.data.qpos[:] = model.qpos0
+        mujoco.mj_kinematics(model, self.data)
+
+    def site(self, name: str) -> np.ndarray:
+        if name in DERIVED_POINTS:
+            p, q = DERIVED_POINTS[name]
+            return 0.5 * (self.site(p) + self.site(q))
+        return self.data.site(self.prefix + name).xpos.copy()
+
+    def body_ids(self, bodies: Sequence[str]) -> list[int]:
+        return [self.model.body(self.prefix + b).id for b in bodies]
+
+    def com_of(self, bodies: Sequence[str]) -> tuple[float, np.ndarray]:
+        ids = self.body_ids(bodies)
+        mass = self.model.body_mass[ids]
+        total = float(mass.sum())
+        if total <= 0:
+            raise ValueError(f"bodies {list(bodies)} have no mass")
+        return total, (mass[:, None] * self.data.xipos[ids]).sum(axis=0) / total
+
+    def mean_mass(self, pair: tuple[list[str], list[str]]) -> float:
+        return 0.5 * (self.com_of(pair[0])[0] + self.com_of(pair[1])[0])
+
+    def segment(self, a: str, b: str, bodies: Sequence[str],
+                mass: float | None = None) -> Segment:
+        m, c = self.com_of(bodies)
+        pa, pb = self.site(a), self.site(b)
+        d = pb - pa
+        frac = float(np.clip(np.dot(c - pa, d) / np.dot(d, d), 0.0, 1.0))
+        return Segment(a=a, b=b, mass=m if mass is None else mass, frac=frac)
+
+
+def _check_covered(model: mujoco.MjModel, root: int, covered: set[int]) -> None:
+    """Raise ValueError for a body with mass under `root` that no segment covers."""
     for b in range(model.nbody):
         if _in_subtree(model, b, root) and b not in covered and model.body_mass[b] > 0:
             raise ValueError(
                 f"body {model.body(b).name!r} ({model.body_mass[b]:.3f} kg) is in no segment "
                 "of the centre-of-gravity model"
             )
-    return CogModel(segments=segments, mirror=mirror)
 
 
 def _in_subtree(model: mujoco.MjModel, body: int, root: int) -> bool:
