@@ -1,4 +1,19 @@
-"""What a run folder records of how it was made, so later commands can load it again."""
+"""A run folder: every file name and format of it, and the one atomic writer.
+
+A learn run writes into its folder::
+
+    config.json            how the run was started (scenario file, overrides, learner, budget)
+    resolved_config.json   the scenario and behaviour tree as the run used them
+    trials.jsonl           a line per trial, flushed as it ends
+    result.json            the run's outcome and every trial (``periodic`` when learned)
+    learned.yaml           the learned coefficients (``periodic:`` when learned)
+    states/                the first and final trial re-run for the report (states.json, *.npz)
+    figures/, report.html, report.md   the report
+    replay/replay.json     continuous locomotion with the learned coefficients
+
+`RunFolder` is the only code that reads or writes these files; `write_atomic` is the one
+writer that makes sure a reader never sees half a file.
+"""
 
 from __future__ import annotations
 
@@ -6,14 +21,60 @@ import json
 import os
 from collections.abc import Sequence
 from dataclasses import dataclass
+from datetime import datetime
 from pathlib import Path
+from typing import IO, Any
 
 import yaml
 
 from brachi.config import BehaviourTree, ConfigError, Problem, Scenario, load_scenario
 
 CONFIG = "config.json"
+CONFIG_FILE = "resolved_config.json"  # the scenario and behaviour tree as the run used them
+RESULT = "result.json"
+TRIALS = "trials.jsonl"
 LEARNED = "learned.yaml"
+STATES = "states"
+STATES_FILE = "states.json"
+FIGURE_DIR = "figures"
+HTML_FILE, MD_FILE = "report.html", "report.md"
+REPLAY_DIR, REPLAY_FILE = "replay", "replay.json"
+
+
+class RunFolderError(Exception):
+    """A folder cannot serve as asked (not empty for a new run, ...); the message says why."""
+
+
+def write_atomic(path: Path, data: str | bytes) -> None:
+    """Write `data` (text as UTF-8) to `path` so a reader never sees half a file."""
+    path = Path(path)
+    tmp = path.with_name(f".{path.name}.tmp")
+    with open(tmp, "wb") as handle:
+        handle.write(data.encode("utf-8") if isinstance(data, str) else data)
+        handle.flush()
+        os.fsync(handle.fileno())
+    os.replace(tmp, path)
+
+
+def write_json(path: Path, doc: Any) -> None:
+    """`doc` as indented JSON with a final newline, atomically."""
+    write_atomic(path, json.dumps(doc, indent=2) + "\n")
+
+
+def config_doc(scenario: Scenario, tree: BehaviourTree) -> dict[str, Any]:
+    """The resolved configuration as JSON-ready data; validates back into the models."""
+    return {"scenario": scenario.model_dump(mode="json", by_alias=True),
+            "behaviour": tree.model_dump(mode="json", by_alias=True)}
+
+
+def fresh_folder(out: Path | None, name: str, prefix: str = "") -> Path:
+    """``out``, or a new ``runs/PREFIXNAME-TIME``; RunFolderError when it holds files."""
+    if out is None:
+        out = Path("runs") / f"{prefix}{name.replace(' ', '_')}-{datetime.now():%Y%m%d-%H%M%S}"
+    if out.exists() and (not out.is_dir() or any(out.iterdir())):
+        raise RunFolderError(f"{out}: the run folder exists and is not empty; choose another "
+                             "--out")
+    return out
 
 
 @dataclass(frozen=True)
@@ -26,95 +87,224 @@ class RunConfig:
     max_trials: int | None = None  # None: the default budget
 
 
+def _not_found(path: Path, what: str = "give a run folder written by `brachi learn`") -> \
+        ConfigError:
+    return ConfigError([Problem(str(path), 1, 1, "", f"not found: {what}")])
+
+
+def _valid_config(doc: Any) -> bool:
+    return (isinstance(doc, dict) and isinstance(doc.get("scenario_file"), str)
+            and isinstance(doc.get("overrides"), list)
+            and all(isinstance(o, str) for o in doc["overrides"])
+            and (doc.get("learner") is None or isinstance(doc["learner"], str))
+            and (doc.get("max_trials") is None or type(doc["max_trials"]) is int))
+
+
+def _numbers(mapping: dict) -> dict[str, float]:
+    return {k: float(v) for k, v in mapping.items()}
+
+
+class RunFolder:
+    """One run folder: its paths, and reading and writing each of its files."""
+
+    def __init__(self, path: str | os.PathLike[str]) -> None:
+        self.path = Path(path)
+
+    def __truediv__(self, name: str) -> Path:
+        return self.path / name
+
+    @property
+    def states(self) -> Path:
+        return self.path / STATES
+
+    # ---------------------------------------------------------------- config.json
+
+    def write_config(self, scenario_file: Path, overrides: Sequence[str],
+                     learner: str | None = None, max_trials: int | None = None) -> None:
+        """config.json: the scenario file (absolute), every --set the run applied and, when
+        given, the learner and the trial budget."""
+        self.path.mkdir(parents=True, exist_ok=True)
+        doc: dict[str, Any] = {"scenario_file": str(Path(scenario_file).resolve()),
+                               "overrides": list(overrides)}
+        if learner is not None:
+            doc["learner"] = learner
+        if max_trials is not None:
+            doc["max_trials"] = max_trials
+        write_json(self / CONFIG, doc)
+
+    def read_config(self) -> RunConfig:
+        """config.json; ConfigError when it is missing or not one."""
+        path = self / CONFIG
+        if not path.is_file():
+            raise _not_found(path)
+        try:
+            doc = json.loads(path.read_text(encoding="utf-8"))
+        except json.JSONDecodeError as err:
+            raise ConfigError([Problem(str(path), err.lineno, err.colno, "",
+                                       f"not JSON: {err.msg}")]) from None
+        if not _valid_config(doc):
+            raise ConfigError([Problem(str(path), 1, 1, "", "not a run's config.json: needs "
+                                       "scenario_file, overrides, optional learner and "
+                                       "max_trials")])
+        return RunConfig(doc["scenario_file"], list(doc["overrides"]), doc.get("learner"),
+                         doc.get("max_trials"))
+
+    # ---------------------------------------------------------------- resolved_config.json
+
+    def write_resolved_config(self, scenario: Scenario, tree: BehaviourTree) -> Path:
+        """resolved_config.json: the scenario and tree after every override."""
+        self.path.mkdir(parents=True, exist_ok=True)
+        path = self / CONFIG_FILE
+        write_json(path, config_doc(scenario, tree))
+        return path
+
+    def check_same_config(self, scenario: Scenario, tree: BehaviourTree) -> None:
+        """ConfigError when resolved_config.json (the scenario and tree the run started with)
+        differs from `scenario` and `tree`; nothing when the run has none."""
+        path = self / CONFIG_FILE
+        if not path.is_file():
+            return
+        saved = json.loads(path.read_text(encoding="utf-8"))
+        now = json.loads(json.dumps(config_doc(scenario, tree)))
+        changed = [key for key in ("scenario", "behaviour") if saved.get(key) != now[key]]
+        if changed:
+            raise ConfigError([Problem(str(path), 1, 1, "", f"the {' and the '.join(changed)} "
+                                       "changed since the run started (a YAML file it reads "
+                                       "was edited?): resuming would mix two set-ups")])
+
+    # ---------------------------------------------------------------- trials.jsonl
+
+    def open_trials(self, recorded: Sequence[dict] = ()) -> IO[str]:
+        """trials.jsonl for appending, holding `recorded` (rewritten whole, without a line a
+        kill may have cut short) or, with none, emptied."""
+        self.path.mkdir(parents=True, exist_ok=True)
+        if recorded:
+            write_atomic(self / TRIALS, "".join(json.dumps(e) + "\n" for e in recorded))
+        return open(self / TRIALS, "a" if recorded else "w", encoding="utf-8")  # noqa: SIM115
+
+    def read_trials(self) -> list[dict]:
+        """The trials trials.jsonl holds, in order; a last line a kill cut short (no newline
+        at its end) is left out. ConfigError when a line is not a trial of index 0, 1, ...
+        in turn. No file: no trials."""
+        path = self / TRIALS
+        if not path.is_file():
+            return []
+        lines = path.read_text(encoding="utf-8").split("\n")[:-1]  # last piece: cut short
+        trials = []
+        for number, line in enumerate(lines, start=1):
+            try:
+                entry = json.loads(line)
+            except json.JSONDecodeError as err:
+                raise ConfigError([Problem(str(path), number, err.colno, "",
+                                           f"not a JSON trial record: {err.msg}")]) from None
+            if not isinstance(entry, dict) or entry.get("index") != number - 1:
+                raise ConfigError([Problem(str(path), number, 1, "index",
+                                           f"expected the record of trial {number - 1}")])
+            trials.append(entry)
+        return trials
+
+    # ---------------------------------------------------------------- result and learned
+
+    def write_result(self, doc: dict[str, Any]) -> None:
+        write_json(self / RESULT, doc)
+
+    def read_result(self) -> dict[str, Any]:
+        return json.loads((self / RESULT).read_text(encoding="utf-8"))
+
+    def write_learned(self, doc: dict[str, Any]) -> None:
+        write_atomic(self / LEARNED, yaml.safe_dump(doc, sort_keys=False))
+
+    def add_periodic(self, success: bool, message: str, steps: int, n_trials: int,
+                     coefficients: dict[str, float], trials: list[dict]) -> None:
+        """The periodic move: `periodic:` in learned.yaml, `periodic` in result.json."""
+        learned = yaml.safe_load((self / LEARNED).read_text(encoding="utf-8"))
+        learned["periodic"] = coefficients
+        learned["periodic_success"] = success
+        self.write_learned(learned)
+        doc = self.read_result()
+        doc["periodic"] = {"success": success, "message": message, "steps": steps,
+                           "n_trials": n_trials, "coefficients": coefficients, "trials": trials}
+        self.write_result(doc)
+
+    def load(self, overrides: Sequence[str] = (), learned_file: Path | None = None) -> tuple[
+            Scenario, BehaviourTree, dict[str, float], dict[str, float] | None]:
+        """The scenario as the run had it plus `overrides`, the learned coefficients, and the
+        periodic move's coefficients when they were learned. `learned_file`: a learned.yaml
+        to read instead of the folder's own."""
+        learned_path = learned_file or self / LEARNED
+        config_path = self / CONFIG
+        for path in (learned_path, config_path):
+            if not path.is_file():
+                raise _not_found(path, "give a run folder written by `brachi learn`, or its "
+                                 "learned.yaml")
+        config = self.read_config()
+        scenario, tree = load_scenario(config.scenario_file, [*config.overrides, *overrides])
+        learned = yaml.safe_load(learned_path.read_text(encoding="utf-8")) or {}
+        coefficients = learned.get("coefficients")
+        if not isinstance(coefficients, dict):
+            raise ConfigError([Problem(str(learned_path), 1, 1, "coefficients",
+                                       "a learned.yaml needs a `coefficients:` mapping")])
+        periodic = learned.get("periodic")
+        return scenario, tree, _numbers(coefficients), (
+            _numbers(periodic) if isinstance(periodic, dict) else None)
+
+    # ---------------------------------------------------------------- states, report, replay
+
+    def write_states(self, info: dict[str, Any]) -> None:
+        write_json(self.states / STATES_FILE, info)
+
+    def write_replay(self, out: Path, doc: dict[str, Any]) -> Path:
+        """`doc` as OUT/replay.json (OUT: the folder's replay/ unless given)."""
+        out.mkdir(parents=True, exist_ok=True)
+        write_json(out / REPLAY_FILE, doc)
+        return out / REPLAY_FILE
+
+
+def open_source(source: Path) -> tuple[RunFolder, Path | None]:
+    """A run folder or its learned.yaml: the folder, and the learned.yaml when one was named."""
+    source = Path(source)
+    if source.is_dir():
+        return RunFolder(source), None
+    return RunFolder(source.parent), source
+
+
+# ------------------------------------------------------------------- the functions of old
+
+
 def save_run_config(run_dir: Path, scenario_file: Path, overrides: Sequence[str],
                     learner: str | None = None, max_trials: int | None = None) -> None:
-    """config.json: the scenario file (absolute), every --set the run applied and, when
-    given, the learner and the trial budget; written atomically."""
-    run_dir.mkdir(parents=True, exist_ok=True)
-    doc = {"scenario_file": str(Path(scenario_file).resolve()), "overrides": list(overrides)}
-    if learner is not None:
-        doc["learner"] = learner
-    if max_trials is not None:
-        doc["max_trials"] = max_trials
-    tmp = run_dir / f".{CONFIG}.tmp"
-    tmp.write_text(json.dumps(doc, indent=2) + "\n", encoding="utf-8")
-    os.replace(tmp, run_dir / CONFIG)
+    """`RunFolder.write_config`."""
+    RunFolder(run_dir).write_config(scenario_file, overrides, learner, max_trials)
 
 
 def load_run_config(run_dir: Path) -> RunConfig:
-    """RUN_DIR/config.json as saved by `save_run_config`; ConfigError when it is missing or
-    not one."""
-    path = Path(run_dir) / CONFIG
-    if not path.is_file():
-        raise ConfigError([Problem(str(path), 1, 1, "", "not found: give a run folder "
-                                   "written by `brachi learn`")])
-    try:
-        doc = json.loads(path.read_text(encoding="utf-8"))
-    except json.JSONDecodeError as err:
-        raise ConfigError([Problem(str(path), err.lineno, err.colno, "",
-                                   f"not JSON: {err.msg}")]) from None
-    ok = (isinstance(doc, dict) and isinstance(doc.get("scenario_file"), str)
-          and isinstance(doc.get("overrides"), list)
-          and all(isinstance(o, str) for o in doc["overrides"])
-          and (doc.get("learner") is None or isinstance(doc["learner"], str))
-          and (doc.get("max_trials") is None or type(doc["max_trials"]) is int))
-    if not ok:
-        raise ConfigError([Problem(str(path), 1, 1, "", "not a run's config.json: needs "
-                                   "scenario_file, overrides, optional learner and "
-                                   "max_trials")])
-    return RunConfig(doc["scenario_file"], list(doc["overrides"]), doc.get("learner"),
-                     doc.get("max_trials"))
+    """`RunFolder.read_config`."""
+    return RunFolder(run_dir).read_config()
 
 
 def check_same_config(run_dir: Path, scenario: Scenario, tree: BehaviourTree) -> None:
-    """ConfigError when RUN_DIR/resolved_config.json (the scenario and tree the run started
-    with) differs from `scenario` and `tree`; nothing when the run has none."""
-    from brachi.report.meta import config_doc
-    from brachi.report.run_folder import CONFIG_FILE
+    """`RunFolder.check_same_config`."""
+    RunFolder(run_dir).check_same_config(scenario, tree)
 
-    path = Path(run_dir) / CONFIG_FILE
-    if not path.is_file():
-        return
-    saved = json.loads(path.read_text(encoding="utf-8"))
-    now = json.loads(json.dumps(config_doc(scenario, tree)))
-    changed = [key for key in ("scenario", "behaviour") if saved.get(key) != now[key]]
-    if changed:
-        raise ConfigError([Problem(str(path), 1, 1, "", f"the {' and the '.join(changed)} "
-                                   "changed since the run started (a YAML file it reads was "
-                                   "edited?): resuming would mix two set-ups")])
+
+def recorded_trials(run_dir: Path) -> list[dict]:
+    """`RunFolder.read_trials`."""
+    return RunFolder(run_dir).read_trials()
 
 
 def load_run(source: Path, overrides: Sequence[str] = ()) -> tuple[
         Scenario, BehaviourTree, dict[str, float], dict[str, float] | None]:
-    """A run folder (or its learned.yaml): the scenario as the run had it plus `overrides`,
-    the learned coefficients, and the periodic move's coefficients when they were learned."""
-    source = Path(source)
-    run_dir = source if source.is_dir() else source.parent
-    learned_path = source / LEARNED if source.is_dir() else source
-    config_path = run_dir / CONFIG
-    for path in (learned_path, config_path):
-        if not path.is_file():
-            raise ConfigError([Problem(str(path), 1, 1, "", "not found: give a run folder "
-                                       "written by `brachi learn`, or its learned.yaml")])
-    config = json.loads(config_path.read_text(encoding="utf-8"))
-    scenario, tree = load_scenario(config["scenario_file"], [*config["overrides"], *overrides])
-    learned = yaml.safe_load(learned_path.read_text(encoding="utf-8")) or {}
-    coefficients = learned.get("coefficients")
-    if not isinstance(coefficients, dict):
-        raise ConfigError([Problem(str(learned_path), 1, 1, "coefficients",
-                                   "a learned.yaml needs a `coefficients:` mapping")])
-    periodic = learned.get("periodic")
-    return scenario, tree, {k: float(v) for k, v in coefficients.items()}, (
-        {k: float(v) for k, v in periodic.items()} if isinstance(periodic, dict) else None)
+    """A run folder (or its learned.yaml): see `RunFolder.load`."""
+    folder, learned = open_source(source)
+    return folder.load(overrides, learned)
 
 
 def resume_run(run_dir: Path) -> tuple[Scenario, BehaviourTree, RunConfig, list[dict]]:
     """What `brachi learn --resume RUN_DIR` continues: the scenario and tree as the run
     loaded them (checked against its resolved_config.json), its config, and the trials its
     trials.jsonl recorded. ConfigError when any of it cannot be read or does not agree."""
-    from brachi.learning.session import recorded_trials
-
-    config = load_run_config(run_dir)
+    folder = RunFolder(run_dir)
+    config = folder.read_config()
     scenario, tree = load_scenario(config.scenario_file, config.overrides)
-    check_same_config(run_dir, scenario, tree)
-    return scenario, tree, config, recorded_trials(run_dir)
+    folder.check_same_config(scenario, tree)
+    return scenario, tree, config, folder.read_trials()

@@ -1,14 +1,17 @@
-"""`brachi replay`: continuous locomotion along the ladder with learned coefficients."""
+"""`brachi replay`: continuous locomotion along the ladder with learned coefficients
+(`brachi.jobs.replay_job`)."""
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Annotated
 
 import typer
-from rich.console import Console
 from rich.table import Table
+
+from brachi.cli.console import config_errors, stderr
+
+EXAMPLE = "brachi replay runs/continuous-20261212-120000 --bars 9"
 
 
 def replay(
@@ -32,43 +35,26 @@ def replay(
     available, replay.gif (replay.mp4 with an encoder) and strobe.png. Exits 0 when every move
     caught, 1 otherwise.
     """
-    from brachi.cli import _config_errors, _stderr
-    from brachi.learning.session import write_atomic
-    from brachi.locomotion import ContinuousRunner
-    from brachi.report.locomotion_media import VIDEO_FPS
-    from brachi.run_folder import load_run
+    from rich.console import Console
 
-    overrides = list(set_ or ())
-    if bars is not None:
-        overrides.append(f"ladder.count={bars}")
-    with _config_errors():
-        scenario, tree, learned, periodic = load_run(source, overrides)
-    run_dir = source if source.is_dir() else source.parent
-    out = out or run_dir / "replay"
-    out.mkdir(parents=True, exist_ok=True)
-    moves = scenario.ladder.count - 1 - scenario.ladder.start
-    runner = ContinuousRunner(scenario, tree)
-    _stderr().print(f"replaying {moves} moves on a {scenario.ladder.count}-bar ladder ...")
-    result = runner.run_moves(moves, first=learned, periodic=periodic,
-                           frame_rate=VIDEO_FPS if video else 0.0, seed=scenario.seed)
-    doc = {"scenario": scenario.name, **result.summary()}
-    write_atomic(out / "replay.json", json.dumps(doc, indent=2) + "\n")
+    from brachi.jobs import replay_job
+
+    def starting(moves: int, count: int) -> None:
+        stderr().print(f"replaying {moves} moves on a {count}-bar ladder ...")
+
+    with config_errors():
+        done = replay_job(source, bars=bars, out=out, overrides=tuple(set_ or ()), video=video,
+                          on_start=starting)
     console = Console()
-    console.print(_moves_table(doc))
-    console.print(f"moves completed {result.moves_completed} of {moves}, "
-                  f"fell: {'yes' if result.fell else 'no'} ({result.stop_reason}); {out}",
-                  soft_wrap=True)
-    if video and result.frames is not None:
-        from brachi.report.locomotion_media import write_media  # noqa: I001
-
-        written, note = write_media(out, runner.model, result.frames, result.frame_times,
-                                    (scenario.ladder.count - 1) * scenario.ladder.spacing,
-                                    scenario.ladder.height)
-        if written:
-            console.print("wrote " + ", ".join(written))
-        if note:
-            _stderr().print(note, markup=False, soft_wrap=True)
-    raise typer.Exit(0 if result.moves_completed == moves else 1)
+    console.print(_moves_table(done.doc))
+    console.print(f"moves completed {done.result.moves_completed} of {done.moves}, "
+                  f"fell: {'yes' if done.result.fell else 'no'} ({done.result.stop_reason}); "
+                  f"{done.out}", soft_wrap=True)
+    if done.media:
+        console.print("wrote " + ", ".join(done.media))
+    if done.note:
+        stderr().print(done.note, markup=False, soft_wrap=True)
+    raise typer.Exit(0 if done.success else 1)
 
 
 def _moves_table(doc: dict) -> Table:

@@ -1,17 +1,15 @@
-"""``brachi report RUN_DIR``, and the report step of ``brachi learn``."""
+"""`brachi report RUN_DIR`: report.html and report.md again (`brachi.jobs.make_report`)."""
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated, Any
+from typing import Annotated
 
 import typer
 
-from brachi.config import BehaviourTree, Scenario
+from brachi.cli.console import fail, say_report
 
-if TYPE_CHECKING:
-    from brachi.report import Report
+EXAMPLE = "brachi report runs/overhand-20250101-120000"
 
 
 def report(
@@ -25,37 +23,11 @@ def report(
     Reads result.json, resolved_config.json and states/ only: no trial is run, nothing is
     learned.
     """
-    from brachi.report import ReportError, build_report
+    from brachi.jobs import make_report
+    from brachi.report import ReportError
 
     try:
-        built = build_report(run_dir)
+        built = make_report(run_dir)
     except ReportError as err:
-        typer.echo(str(err), err=True)
-        raise typer.Exit(2) from None
-    _say(built)
-
-
-def start_run(run_dir: Path, scenario: Scenario, tree: BehaviourTree) -> dict[str, Any]:
-    """Write the resolved config into the run folder; return result.json's ``meta``."""
-    from brachi.report.meta import run_meta, write_config
-
-    write_config(run_dir, scenario, tree)
-    return run_meta(scenario, tree)
-
-
-def learn_report(run_dir: Path, scenario: Scenario, tree: BehaviourTree) -> None:
-    """After learning: re-run the first and final trials into states/, render, and write the
-    report (figures that cannot be made are listed as skipped, with what to install)."""
-    from brachi.report import build_report
-    from brachi.report.capture import capture
-
-    trials = json.loads((run_dir / "result.json").read_text(encoding="utf-8"))["trials"]
-    if trials:
-        capture(run_dir, scenario, tree, trials)
-    _say(build_report(run_dir))
-
-
-def _say(built: Report) -> None:
-    typer.echo(f"report: {built.html} and {built.markdown} ({len(built.figures)} figures)")
-    for name, why in built.skipped.items():
-        typer.echo(f"skipped figure {name}.png: {why}", err=True)
+        fail(str(err))
+    say_report(built)

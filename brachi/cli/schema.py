@@ -7,6 +7,8 @@ from typing import Annotated
 
 import typer
 
+EXAMPLE = "brachi schema --out schemas"
+
 
 def schema(
     out: Annotated[Path, typer.Option(

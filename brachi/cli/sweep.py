@@ -8,6 +8,10 @@ from typing import Annotated
 
 import typer
 
+from brachi.cli.console import config_errors, fail, stderr, stdout
+
+EXAMPLE = "brachi sweep scenarios/sweeps/overhand-robustness.yaml --executor ray"
+
 
 class Executor(StrEnum):
     local = "local"
@@ -38,17 +42,16 @@ def sweep(
     """
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
 
-    from brachi.cli import _config_errors, _fail, _stderr, _stdout
     from brachi.config.sweep import cells, load_sweep
-    from brachi.studies.sweep import SweepError, run_sweep, success_map
+    from brachi.studies.sweep import SweepError, sweep_job
 
-    with _config_errors():
+    with config_errors():
         spec, base = load_sweep(sweep_file)
     out = out or Path("runs") / f"sweep-{spec.name}"
-    total = len(cells(spec))
     progress = Progress("[progress.description]{task.description}", BarColumn(),
-                        MofNCompleteColumn(), TimeElapsedColumn(), console=_stderr())
-    task = progress.add_task(f"{spec.name} ({executor.value})", total=total)
+                        MofNCompleteColumn(), TimeElapsedColumn(),
+                        console=stderr(piped_wrap=False))
+    task = progress.add_task(f"{spec.name} ({executor.value})", total=len(cells(spec)))
 
     def on_cell(row: dict, done: int, total: int) -> None:
         mark = "ok" if row["success"] else "--"
@@ -57,11 +60,10 @@ def sweep(
 
     try:
         with progress:
-            rows = run_sweep(spec, base, out, executor=executor.value, address=address,
-                             resume=resume, workers=workers, on_cell=on_cell)
+            rows, figure = sweep_job(spec, base, out, executor=executor.value, address=address,
+                                     resume=resume, workers=workers, on_cell=on_cell)
     except SweepError as err:
-        _fail(str(err))
-    drew = success_map(spec, rows, out / "success_map.png")
+        fail(str(err))
     ok = sum(r["success"] for r in rows)
-    _stdout().print(f"{ok} of {len(rows)} cells learned; {out / 'sweep.csv'}"
-                    + (f", {out / 'success_map.png'}" if drew else ""), soft_wrap=True)
+    stdout().print(f"{ok} of {len(rows)} cells learned; {out / 'sweep.csv'}"
+                   + (f", {figure}" if figure else ""), soft_wrap=True)

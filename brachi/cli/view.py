@@ -1,185 +1,15 @@
-"""``brachi view SCENARIO_or_RUN_DIR``: watch a trial in MuJoCo's viewer.
-
-The trial is run first, by the same engine as ``brachi trial`` (``TrialRunner``), with the
-state recorded before every physics step; the viewer then plays that state back in real time
-(``--speed``), so what it shows is exactly the trial that was measured. Space pauses and
-resumes, Backspace starts again. Needs a display: without one it says so and exits 1.
-"""
+"""`brachi view SCENARIO_or_RUN_DIR`: watch a trial in MuJoCo's viewer (`brachi.views.player`)."""
 
 from __future__ import annotations
 
-import os
-import re
-import sys
-import threading
-import time
-import warnings
-from collections.abc import Callable
-from dataclasses import dataclass
 from pathlib import Path
-from typing import Annotated, Any
+from typing import Annotated
 
 import typer
 
-__all__ = ["Recording", "display_problem", "play", "record", "view"]
+from brachi.cli.console import config_errors, fail, stderr, stdout, trial_line
 
-NO_DISPLAY_HINT = ("to look at a trial without a display, render it to files instead: "
-                   "`brachi replay RUN_DIR --video` (replay.gif, strobe.png), the report of "
-                   "`brachi learn` (report.html), or `brachi trial SCENARIO` for its numbers")
-KEY_SPACE, KEY_BACKSPACE = 32, 259  # GLFW key codes
-LAUNCH_TIMEOUT = 30.0  # s to wait for the viewer's window
-
-
-@dataclass(frozen=True)
-class Recording:
-    """A trial's state before each physics step: times (T,) s, qpos (T, nq), and the grips'
-    equality constraints switched on or off, eq_active (T, neq)."""
-
-    times: Any
-    qpos: Any
-    eq_active: Any
-
-
-def display_problem(env: dict[str, str] | None = None, platform: str | None = None) -> str | None:
-    """Why no viewer window can open here, or None when one may: on Linux (and other X11 or
-    Wayland systems) neither DISPLAY nor WAYLAND_DISPLAY is set."""
-    env = os.environ if env is None else env
-    platform = sys.platform if platform is None else platform
-    if platform in ("darwin", "win32"):
-        return None
-    if not env.get("DISPLAY") and not env.get("WAYLAND_DISPLAY"):
-        return "no display: neither DISPLAY nor WAYLAND_DISPLAY is set"
-    return None
-
-
-def _glfw_problem() -> str | None:
-    """Why GLFW (the viewer's windowing library) cannot start here, or None. Probed first
-    because the viewer starts GLFW in a thread of its own, where a failure would leave the
-    caller waiting; the probe shuts GLFW down again, so the viewer starts it as it would."""
-    if sys.platform == "darwin":  # GLFW belongs to mjpython's main thread there
-        return None
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        try:
-            import glfw
-
-            ok = glfw.init()
-        except Exception as err:  # pyglfw raises its own types, or ImportError
-            return f"could not start GLFW: {err}"
-        if ok:
-            glfw.terminate()
-            return None
-    said = "; ".join(re.sub(r"^\(\d+\) b'(.*)'$", r"\1", str(w.message)) for w in caught)
-    return "could not start GLFW" + (f" ({said})" if said else "")
-
-
-def record(runner: Any, values: dict[str, float] | None, seed: int) -> tuple[Any, Recording]:
-    """Run one trial on ``runner`` (a TrialRunner) and keep its state before each physics
-    step, read through MuJoCo's control callback (which observes and changes nothing)."""
-    import mujoco
-    import numpy as np
-
-    states: dict[float, tuple[Any, Any]] = {}
-
-    def observe(model: mujoco.MjModel, data: mujoco.MjData) -> None:
-        states[round(float(data.time), 9)] = (data.qpos.copy(), data.eq_active.copy())
-
-    previous = mujoco.get_mjcb_control()  # process-wide: put back whatever was there
-    mujoco.set_mjcb_control(observe)
-    try:
-        result = runner.run(values, seed=seed)
-    finally:
-        mujoco.set_mjcb_control(previous)
-    times = np.array(sorted(states))
-    return result, Recording(times, np.array([states[t][0] for t in times]),
-                             np.array([states[t][1] for t in times]))
-
-
-class _Keys:
-    """Space pauses and resumes, Backspace restarts (called from the viewer's thread)."""
-
-    def __init__(self) -> None:
-        self.paused = False
-        self.restart = False
-
-    def __call__(self, key: int) -> None:
-        if key == KEY_SPACE:
-            self.paused = not self.paused
-        elif key == KEY_BACKSPACE:
-            self.restart = True
-
-
-def play(handle: Any, model: Any, data: Any, rec: Recording, speed: float = 1.0,
-         loop: bool = False, keys: _Keys | None = None,
-         clock: Callable[[], float] = time.monotonic,
-         sleep: Callable[[float], None] = time.sleep) -> int:
-    """Show ``rec`` in the viewer ``handle`` at ``speed`` times real time until the window
-    closes; at the end, start again if ``loop``, else hold the last frame. Returns the number
-    of frames shown (viewer syncs)."""
-    import mujoco
-    import numpy as np
-
-    keys = keys or _Keys()
-    start, paused_at, shown, last = clock(), None, 0, (-1, False)
-    while handle.is_running():
-        now = clock()
-        if keys.restart:
-            keys.restart, start, paused_at = False, now, None
-        if keys.paused and paused_at is None:
-            paused_at = now
-        elif not keys.paused and paused_at is not None:
-            start, paused_at = start + (now - paused_at), None
-        t = ((now if paused_at is None else paused_at) - start) * speed
-        if loop and t > rec.times[-1]:
-            start, t = now, 0.0
-        i = min(int(np.searchsorted(rec.times, t, side="right")) - 1, len(rec.times) - 1)
-        i = max(i, 0)
-        if (i, keys.paused) != last:
-            with handle.lock():
-                data.qpos[:] = rec.qpos[i]
-                data.eq_active[:] = rec.eq_active[i]
-                data.time = rec.times[i]
-                mujoco.mj_forward(model, data)
-            last = (i, keys.paused)
-            if hasattr(handle, "set_texts"):  # mujoco >= 3.3: the trial's clock in a corner
-                handle.set_texts((None, mujoco.mjtGridPos.mjGRID_TOPLEFT, "trial time",
-                                  f"{rec.times[i]:.2f} s" + (" (paused)" if keys.paused else "")))
-        handle.sync()
-        shown += 1
-        sleep(1 / 60)
-    return shown
-
-
-def _launch(model: Any, data: Any, keys: _Keys) -> Any:
-    """The passive viewer's handle; raises RuntimeError when it cannot open (an error in the
-    viewer's own thread included: caught by a temporary threading.excepthook)."""
-    import mujoco.viewer
-
-    box: dict[str, Any] = {}
-
-    def target() -> None:
-        try:
-            box["handle"] = mujoco.viewer.launch_passive(model, data, key_callback=keys)
-        except Exception as err:  # reported below, whatever it is
-            box["error"] = err
-
-    if sys.platform == "darwin":  # must run on this thread, under mjpython
-        target()
-    else:
-        previous = threading.excepthook
-        threading.excepthook = lambda args: box.setdefault("error", args.exc_value)
-        try:
-            threading.Thread(target=target, daemon=True).start()
-            deadline = time.monotonic() + LAUNCH_TIMEOUT
-            while not box and time.monotonic() < deadline:
-                time.sleep(0.05)
-        finally:
-            threading.excepthook = previous
-    if "handle" in box:
-        return box["handle"]
-    if "error" in box:
-        raise RuntimeError(str(box["error"]) or type(box["error"]).__name__)
-    raise RuntimeError(f"the viewer's window did not open within {LAUNCH_TIMEOUT:g} s")
+EXAMPLE = "brachi view runs/overhand-20250101-120000 --speed 0.5"
 
 
 def view(
@@ -202,57 +32,33 @@ def view(
     The trial is run first, exactly as `brachi trial` runs it, and its caught/held line is
     printed. Needs a display; without one, exits 1 with a hint to render to files instead.
     """
-    from brachi.cli import _config_errors, _fail, _stderr, _stdout, _trial_line
-    from brachi.config import load_scenario
+    from brachi.jobs import view_source
+    from brachi.views import player
 
-    overrides = list(set_ or ())
-    with _config_errors():
-        if source.is_dir() or source.name == "learned.yaml":
-            from brachi.run_folder import load_run
-
-            scenario, tree, values, _ = load_run(source, overrides)
-            what = "learned trial"
-        else:
-            scenario, tree = load_scenario(source, overrides)
-            values, what = None, "untuned trial"
-    problem = display_problem() or _glfw_problem()
+    with config_errors():
+        scenario, tree, values, what = view_source(source, tuple(set_ or ()))
+    problem = player.viewer_problem()
     if problem:
-        _fail(f"brachi view: {problem}.\n{NO_DISPLAY_HINT}", code=1)
+        fail(f"brachi view: {problem}.\n{player.NO_DISPLAY_HINT}", code=1)
 
     from brachi.trial import TrialRunner
 
     runner = TrialRunner(scenario, tree)
-    result, rec = record(runner, values, scenario.seed)
-    _stdout().print(f"{scenario.name}, {what}: " + _trial_line(result), soft_wrap=True,
-                    markup=False)
-    keys = _Keys()
+    result, rec = player.record(runner, values, scenario.seed)
+    stdout().print(f"{scenario.name}, {what}: " + trial_line(result), soft_wrap=True,
+                   markup=False)
+    keys = player.Keys()
     try:
-        handle = _launch(runner.model, runner.data, keys)
+        handle = player.open_viewer(runner.model, runner.data, keys)
     except RuntimeError as err:
-        hint = (" (on macOS run it under mjpython: `mjpython -m brachi view ...`)"
-                if sys.platform == "darwin" else "")
-        _fail(f"brachi view: the viewer could not open: {err}{hint}.\n{NO_DISPLAY_HINT}",
-              code=1)
-    _stderr().print("playing; Space pauses, Backspace starts again, close the window to end",
-                    markup=False)
+        fail(f"brachi view: the viewer could not open: {err}.\n{player.NO_DISPLAY_HINT}",
+             code=1)
+    stderr().print("playing; Space pauses, Backspace starts again, close the window to end",
+                   markup=False)
     with handle:
-        _side_view(handle, scenario)
+        player.side_view(handle, scenario)
         try:
-            play(handle, runner.model, runner.data, rec, speed=speed, loop=loop, keys=keys)
+            player.play(handle, runner.model, runner.data, rec, speed=speed, loop=loop,
+                        keys=keys)
         except KeyboardInterrupt:  # Ctrl-C in the terminal closes the window, like its button
             pass
-
-
-def _side_view(handle: Any, scenario: Any) -> None:
-    """Start the camera on the +x side looking along -x at the swing between the start and the
-    target bar, as the report's pictures show it (drag to move it)."""
-    import mujoco
-
-    ladder = scenario.ladder
-    with handle.lock():
-        cam = handle.cam
-        cam.type = mujoco.mjtCamera.mjCAMERA_FREE
-        cam.lookat[:] = (0.0, 0.5 * (ladder.start + ladder.target) * ladder.spacing,
-                         ladder.height - 0.6)
-        cam.distance = 2.2 + 1.5 * abs(ladder.target - ladder.start) * ladder.spacing
-        cam.azimuth, cam.elevation = 180.0, -8.0

@@ -13,11 +13,13 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from pathlib import Path
 
 from brachi.config.models import BehaviourTree, Scenario
 from brachi.learning.session import LearnResult, learn
 from brachi.locomotion import ContinuousRunner, mirror_flips
 from brachi.measure import indices
+from brachi.run_folder import RunFolder
 from brachi.trial import TrialResult
 
 
@@ -71,26 +73,11 @@ def learn_periodic(scenario: Scenario, tree: BehaviourTree, first: dict[str, flo
     return learn(periodic_scenario(scenario), tree, None, on_trial=on_trial, runner=trials)
 
 
-def add_periodic(run_dir, scenario: Scenario, tree: BehaviourTree, first: dict[str, float],
-                 on_trial: Callable | None = None) -> LearnResult:
+def add_periodic(run_dir: Path, scenario: Scenario, tree: BehaviourTree,
+                 first: dict[str, float], on_trial: Callable | None = None) -> LearnResult:
     """Learn the periodic move and record it in the run folder: `periodic:` in learned.yaml,
     `periodic` (success, steps, n_trials, coefficients, trials) in result.json."""
-    import json
-    from pathlib import Path
-
-    import yaml
-
-    from brachi.learning.session import write_atomic
-
-    run_dir = Path(run_dir)
     result = learn_periodic(scenario, tree, first, on_trial)
-    learned = yaml.safe_load((run_dir / "learned.yaml").read_text(encoding="utf-8"))
-    learned["periodic"] = result.coefficients
-    learned["periodic_success"] = result.success
-    write_atomic(run_dir / "learned.yaml", yaml.safe_dump(learned, sort_keys=False))
-    doc = json.loads((run_dir / "result.json").read_text(encoding="utf-8"))
-    doc["periodic"] = {"success": result.success, "message": result.message,
-                       "steps": result.steps, "n_trials": result.n_trials,
-                       "coefficients": result.coefficients, "trials": result.trials}
-    write_atomic(run_dir / "result.json", json.dumps(doc, indent=2) + "\n")
+    RunFolder(run_dir).add_periodic(result.success, result.message, result.steps,
+                                    result.n_trials, result.coefficients, result.trials)
     return result

@@ -11,14 +11,12 @@ same points again (checked), and the run goes on from there.
 from __future__ import annotations
 
 import json
-import os
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-import yaml
 
 from brachi.config.errors import ConfigError
 from brachi.config.errors import Problem as ConfigProblem
@@ -26,9 +24,11 @@ from brachi.config.models import BehaviourTree, Scenario
 from brachi.learning import make_learner
 from brachi.learning.base import Point, Problem
 from brachi.learning.loop import drive
+from brachi.run_folder import TRIALS, RunFolder, recorded_trials
 from brachi.trial import TrialResult, TrialRunner, trial_coefficients
 
-TRIALS = "trials.jsonl"
+__all__ = ["LearnResult", "OnTrial", "default_budget", "learn", "problem_of", "recorded_trials",
+           "succeeded", "trial_seed", "write_results"]
 
 OnTrial = Callable[[int, int, TrialResult], None]
 
@@ -47,16 +47,6 @@ class LearnResult:
     first_success: int | None = None  # index of the first trial of any role that succeeded
     trial_wall: list[float] = field(default_factory=list)  # s since the start, per trial
     best: TrialResult | None = None  # the last trial of role "current"
-
-
-def write_atomic(path: Path, text: str) -> None:
-    """Write `text` to `path` so a reader never sees half a file."""
-    tmp = path.with_name(f".{path.name}.tmp")
-    with open(tmp, "w", encoding="utf-8") as handle:
-        handle.write(text)
-        handle.flush()
-        os.fsync(handle.fileno())
-    os.replace(tmp, path)
 
 
 def trial_seed(seed: int, index: int) -> int:
@@ -113,10 +103,9 @@ def learn(scenario: Scenario, tree: BehaviourTree, out: Path | None = None,
     runner = runner or TrialRunner(scenario, tree)
     log = None
     if out is not None:
-        out.mkdir(parents=True, exist_ok=True)
-        if recorded:  # without a line a kill may have cut short
-            write_atomic(out / TRIALS, "".join(json.dumps(e) + "\n" for e in recorded))
-        log = open(out / TRIALS, "a" if recorded else "w", encoding="utf-8")  # noqa: SIM115
+        folder = RunFolder(out)
+        folder.write_resolved_config(scenario, tree)  # what `brachi report` reads
+        log = folder.open_trials(recorded)
 
     def values(point: Point) -> dict[str, float]:
         return dict(zip(names, point.x.tolist(), strict=True))
@@ -187,29 +176,6 @@ def problem_of(scenario: Scenario, start: np.ndarray, names: Sequence[str] = ())
         max_change=spec.max_change, seed=scenario.seed, names=tuple(names))
 
 
-def recorded_trials(run_dir: Path) -> list[dict]:
-    """The trials RUN_DIR/trials.jsonl holds, in order; a last line a kill cut short (no
-    newline at its end) is left out. ConfigError when a line is not a trial of index 0, 1,
-    ... in turn. No file: no trials."""
-    path = Path(run_dir) / TRIALS
-    if not path.is_file():
-        return []
-    text = path.read_text(encoding="utf-8")
-    lines = text.split("\n")[:-1]  # the last piece has no newline: empty, or cut short
-    trials = []
-    for number, line in enumerate(lines, start=1):
-        try:
-            entry = json.loads(line)
-        except json.JSONDecodeError as err:
-            raise ConfigError([ConfigProblem(str(path), number, err.colno, "",
-                                             f"not a JSON trial record: {err.msg}")]) from None
-        if not isinstance(entry, dict) or entry.get("index") != number - 1:
-            raise ConfigError([ConfigProblem(str(path), number, 1, "index",
-                                             f"expected the record of trial {number - 1}")])
-        trials.append(entry)
-    return trials
-
-
 def _check_recorded(entry: dict, index: int, step: int, role: str,
                     coefficients: dict[str, float], out: Path | None) -> None:
     """A recorded trial must be the one the learner asks for now, to the last bit."""
@@ -248,7 +214,7 @@ def write_results(out: Path, scenario: Scenario, result: LearnResult,
         "wall_time": result.wall_time,
         "trials": result.trials,
     }
-    write_atomic(out / "result.json", json.dumps(doc, indent=2) + "\n")
-    learned = {"scenario": scenario.name, "success": result.success,
-               "coefficients": result.coefficients}
-    write_atomic(out / "learned.yaml", yaml.safe_dump(learned, sort_keys=False))
+    folder = RunFolder(out)
+    folder.write_result(doc)
+    folder.write_learned({"scenario": scenario.name, "success": result.success,
+                          "coefficients": result.coefficients})

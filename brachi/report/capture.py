@@ -16,7 +16,6 @@ Writes into RUN_DIR/states/:
 from __future__ import annotations
 
 import copy
-import json
 import math
 from collections.abc import Sequence
 from pathlib import Path
@@ -27,9 +26,9 @@ import numpy as np
 
 from brachi.config.models import BehaviourTree, Scenario
 from brachi.control import joint_sources
-from brachi.learning.session import trial_seed, write_atomic
+from brachi.learning.session import trial_seed
 from brachi.report import render
-from brachi.report.run_folder import STATES
+from brachi.run_folder import STATES, RunFolder
 from brachi.sim.robot import HAND_OF
 from brachi.trial import TrialResult, TrialRunner
 
@@ -208,5 +207,5 @@ def capture(run_dir: Path, scenario: Scenario, tree: BehaviourTree, trials: Sequ
                 info["strobe"] = {"file": f"{STATES}/strobe.npz", "frames": len(frame_times)}
             except render.RenderUnavailable as err:
                 info["skipped"]["strobe"] = str(err)
-    write_atomic(out / "states.json", json.dumps(info, indent=2) + "\n")
+    RunFolder(run_dir).write_states(info)
     return info

@@ -19,13 +19,9 @@ from typing import Any
 
 import brachi
 from brachi.config.models import BehaviourTree, Scenario
-from brachi.report.run_folder import CONFIG_FILE
+from brachi.run_folder import CONFIG_FILE, config_doc
 
-
-def config_doc(scenario: Scenario, tree: BehaviourTree) -> dict[str, Any]:
-    """The resolved configuration as JSON-ready data; validates back into the models."""
-    return {"scenario": scenario.model_dump(mode="json", by_alias=True),
-            "behaviour": tree.model_dump(mode="json", by_alias=True)}
+__all__ = ["canonical_json", "config_doc", "config_sha256", "git_revision", "run_meta"]
 
 
 def canonical_json(doc: Any) -> str:
@@ -82,11 +78,3 @@ def run_meta(scenario: Scenario, tree: BehaviourTree) -> dict[str, Any]:
         "config_file": CONFIG_FILE,
         "created": datetime.now(UTC).isoformat(timespec="seconds"),
     }
-
-
-def write_config(run_dir: Path, scenario: Scenario, tree: BehaviourTree) -> Path:
-    """Write the resolved configuration to RUN_DIR/resolved_config.json (the report reads it)."""
-    run_dir.mkdir(parents=True, exist_ok=True)
-    path = run_dir / CONFIG_FILE
-    path.write_text(json.dumps(config_doc(scenario, tree), indent=2) + "\n", encoding="utf-8")
-    return path

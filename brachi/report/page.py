@@ -6,16 +6,13 @@ from __future__ import annotations
 import base64
 import html
 import math
-import os
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from brachi.report.figures import FIGURES, png_bytes
-from brachi.report.run_folder import Run, load_run
-
-FIGURE_DIR = "figures"
-HTML_FILE, MD_FILE = "report.html", "report.md"
+from brachi.report.run_folder import Run, read_run
+from brachi.run_folder import FIGURE_DIR, HTML_FILE, MD_FILE, write_atomic
 
 
 @dataclass
@@ -38,16 +35,10 @@ class Report:
     skipped: dict[str, str]
 
 
-def _write(path: Path, data: bytes) -> None:
-    tmp = path.with_name(f".{path.name}.tmp")
-    tmp.write_bytes(data)
-    os.replace(tmp, path)
-
-
 def build_report(folder: Path) -> Report:
     """Draw every figure the run folder has the data for, and write report.html and
     report.md beside result.json. Raises ReportError when `folder` is not a run folder."""
-    run = load_run(folder)
+    run = read_run(folder)
     fig_dir = folder / FIGURE_DIR
     fig_dir.mkdir(exist_ok=True)
     built: list[BuiltFigure] = []
@@ -60,13 +51,13 @@ def build_report(folder: Path) -> Report:
             file.unlink(missing_ok=True)  # a stale figure would contradict the page
             continue
         png = png_bytes(spec.draw(run))
-        _write(file, png)
+        write_atomic(file, png)
         caption = " ".join((spec.draw.__doc__ or spec.title).split())
         built.append(BuiltFigure(spec.name, spec.title, caption,
                                  f"{FIGURE_DIR}/{spec.name}.png", png))
     page = _Page(run, built, skipped)
-    _write(folder / HTML_FILE, page.html().encode("utf-8"))
-    _write(folder / MD_FILE, page.markdown().encode("utf-8"))
+    write_atomic(folder / HTML_FILE, page.html().encode("utf-8"))
+    write_atomic(folder / MD_FILE, page.markdown().encode("utf-8"))
     return Report(folder / HTML_FILE, folder / MD_FILE, built, skipped)
 
 

@@ -1,4 +1,5 @@
-"""A learn run's folder, read back: result.json, resolved_config.json and states/.
+"""A learn run's folder, read back for its report: result.json, resolved_config.json and
+states/ (file names and formats: `brachi.run_folder`).
 
 numpy and json only. Nothing here imports the simulator: a report is built from these files alone.
 """
@@ -13,8 +14,10 @@ from typing import Any
 
 import numpy as np
 
-STATES = "states"
-CONFIG_FILE = "resolved_config.json"  # the scenario and behaviour tree as the run used them
+from brachi.run_folder import CONFIG_FILE, RESULT, STATES, STATES_FILE, RunFolder
+
+__all__ = ["CONFIG_FILE", "STATES", "ReportError", "Run", "TrialData", "read_run"]
+
 TRIALS = ("first", "final")
 
 
@@ -86,16 +89,16 @@ def _npz(path: Path) -> dict[str, np.ndarray]:
         return {k: data[k] for k in data.files}
 
 
-def load_run(folder: Path) -> Run:
+def read_run(folder: Path) -> Run:
     """Read a run folder. result.json and resolved_config.json are required; states/ is
     optional (without it the trial figures are skipped, and `Run.missing` says why)."""
     if not folder.is_dir():
         raise ReportError(f"{folder}: not a folder")
-    run = Run(folder=folder, result=_json(folder / "result.json"),
-              config=_json(folder / CONFIG_FILE))
-    states_file = folder / STATES / "states.json"
+    files = RunFolder(folder)
+    run = Run(folder=folder, result=_json(files / RESULT), config=_json(files / CONFIG_FILE))
+    states_file = files.states / STATES_FILE
     if not states_file.exists():
-        run.missing["states"] = (f"the run folder has no {STATES}/states.json (learned with "
+        run.missing["states"] = (f"the run folder has no {STATES}/{STATES_FILE} (learned with "
                                  "--no-report?); run `brachi learn` again without --no-report")
         run.missing["track"] = run.missing["strobe"] = run.missing["states"]
         return run

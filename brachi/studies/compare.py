@@ -17,6 +17,7 @@ import statistics
 from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from multiprocessing import get_context
+from pathlib import Path
 
 import numpy as np
 
@@ -153,3 +154,92 @@ def _stat(fn: Callable[[list[float]], float], values: Iterable[float | None]) ->
         return None
     out = fn(vals)
     return None if math.isinf(out) else out
+
+
+def compare_job(scenario_file: Path, learners: Sequence[str], seeds: int, noise: str = "on",
+                budget: int = 60, workers: int = 2, out: Path | None = None,
+                overrides: Sequence[str] = (),
+                on_run: Callable[[dict], None] | None = None) -> tuple[Path, dict]:
+    """`compare` on a scenario file, written to OUT (default runs/compare-NAME-TIME, which
+    must be empty): compare.json and compare.png. Returns the folder and the document."""
+    from brachi.config import load_scenario
+    from brachi.run_folder import fresh_folder, write_json
+
+    spec, tree = load_scenario(scenario_file, overrides)
+    folder = fresh_folder(out, spec.name, prefix="compare-")
+    folder.mkdir(parents=True, exist_ok=True)
+    doc = compare(spec, tree, learners, seeds, noise, budget, workers, on_run=on_run)
+    write_json(folder / "compare.json", doc)
+    plot_errors(doc, folder / "compare.png")
+    return folder, doc
+
+
+def markdown_table(doc: dict) -> str:
+    """The same table as Markdown (for the README)."""
+    budget = doc["budget"]
+    lines = ["| learner | noise | success | median trials | worst trials | median wall s | "
+             "own success | own median | own worst |", "|---|---|---|---|---|---|---|---|---|"]
+    for e in doc["learners"].values():
+        est = e["estimate"]
+        wall = "-" if e["median_wall_s"] is None else f"{e['median_wall_s']:.2f}"
+        lines.append(f"| {e['learner']} | {e['noise']} | {e['success_rate']:.0%} | "
+                     f"{count(e['median_trials'], budget)} | {count(e['worst_trials'], budget)}"
+                     f" | {wall} | {est['success_rate']:.0%} | "
+                     f"{count(est['median_trials'], budget)} | "
+                     f"{count(est['worst_trials'], budget)} |")
+    return "\n".join(lines)
+
+
+def count(value: float | None, budget: int) -> str:
+    """Trials as shown: the number, or "> budget" for none within it."""
+    if value is None:
+        return f"> {budget}"
+    return f"{value:g}"
+
+
+def plot_errors(doc: dict, path: Path) -> None:
+    """Error norm sum(|e| / tolerance) against trial, a line per run, one colour a learner
+    (median over the runs still going in bold), a dot where a trial caught and held; one panel
+    per noise setting. Reads the compare.json document only."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    settings = doc["noise"]
+    fig, axes = plt.subplots(1, len(settings), figsize=(6.5 * len(settings), 4.2),
+                             squeeze=False, sharey=True)
+    learners = list(dict.fromkeys(r["learner"] for r in doc["runs"]))
+    colours = plt.get_cmap("tab10")
+    for ax, setting in zip(axes[0], settings, strict=True):
+        for k, name in enumerate(learners):
+            runs = [r for r in doc["runs"] if r["learner"] == name and r["noise"] == setting]
+            colour = colours(k % 10)
+            for run in runs:
+                y = np.array([np.nan if v is None else v for v in run["error_norm"]], float)
+                x = np.arange(1, y.size + 1)
+                ax.plot(x, y, color=colour, alpha=0.3, lw=0.8)
+                held = np.array(run["held"], bool)
+                ax.plot(x[held], y[held], "o", color=colour, ms=3, alpha=0.7)
+            longest = max((len(r["error_norm"]) for r in runs), default=0)
+            median = [_median([r["error_norm"][i] for r in runs if len(r["error_norm"]) > i])
+                      for i in range(longest)]
+            ax.plot(np.arange(1, longest + 1), median, color=colour, lw=2, label=name)
+        ax.set_title(f"tracker noise {setting}")
+        ax.set_xlabel("trial")
+        ax.grid(alpha=0.3)
+    axes[0][0].set_ylabel("error norm: sum of |e| / tolerance")
+    axes[0][-1].legend(title="learner (dots: held catch)", fontsize=8)
+    fig.suptitle(f"{doc['scenario']}: error against trials, seeds 0..{len(doc['seeds']) - 1}")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def _median(values: list[float | None]) -> float:
+    finite = sorted(v for v in values if v is not None)
+    if not finite:
+        return float("nan")
+    mid = len(finite) // 2
+    return finite[mid] if len(finite) % 2 else 0.5 * (finite[mid - 1] + finite[mid])

@@ -110,9 +110,21 @@ def run_sweep(spec: SweepSpec, base: Path, out: Path, executor: str = "local",
     return ordered
 
 
+def sweep_job(spec: SweepSpec, base: Path, out: Path, executor: str = "local",
+              address: str | None = None, resume: bool = False, workers: int | None = None,
+              on_cell: Callable[[dict, int, int], None] | None = None) -> tuple[
+                  list[dict], Path | None]:
+    """`run_sweep`, then the success map: the rows, and OUT/success_map.png when drawn (two
+    axes or more)."""
+    rows = run_sweep(spec, base, out, executor=executor, address=address, resume=resume,
+                     workers=workers, on_cell=on_cell)
+    figure = out / "success_map.png"
+    return rows, figure if success_map(spec, rows, figure) else None
+
+
 def write_tables(out: Path, spec: SweepSpec, rows: list[dict]) -> None:
     """sweep.csv (one row per cell, axes as columns) and sweep.json, written atomically."""
-    from brachi.learning.session import write_atomic
+    from brachi.run_folder import write_atomic
 
     axes = list(spec.axes)
     buffer = io.StringIO()

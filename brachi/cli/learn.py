@@ -1,0 +1,207 @@
+"""`brachi learn`: one learn job (`brachi.jobs.learn_job`), its progress and its outcome."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import TYPE_CHECKING, Annotated
+
+import typer
+from rich.markup import escape
+from rich.table import Table
+
+from brachi.cli.console import (
+    SetOption,
+    catch_state,
+    catch_word,
+    config_errors,
+    num,
+    say_report,
+    stderr,
+    stdout,
+)
+
+if TYPE_CHECKING:
+    from brachi.config import Scenario
+    from brachi.jobs import LearnHooks
+    from brachi.learning.session import LearnResult
+    from brachi.trial import TrialResult
+
+EXAMPLE = "brachi learn scenarios/overhand.yaml --max-steps 3 --seed 1"
+
+
+def learn(
+    scenario: Annotated[
+        Path | None,
+        typer.Argument(metavar="SCENARIO", help="Scenario YAML file (none with --resume).",
+                       show_default=False),
+    ] = None,
+    out: Annotated[
+        Path | None,
+        typer.Option(
+            "--out", "-o", help="Run folder; default runs/NAME-YYYYmmdd-HHMMSS. Must be empty.",
+            show_default=False,
+        ),
+    ] = None,
+    seed: Annotated[
+        int | None, typer.Option(min=0, help="Seed of the run (overrides the scenario's seed).")
+    ] = None,
+    max_steps: Annotated[
+        int | None,
+        typer.Option(min=1, max=100, help="Learning steps at most (overrides learning.max_steps)."),
+    ] = None,
+    learner: Annotated[
+        str | None,
+        typer.Option(help="Learner: newton (the paper's rule), broyden, affine, damped, cma or "
+                     "fdls; the same as --set learning.learner=NAME.", show_default=False),
+    ] = None,
+    max_trials: Annotated[
+        int | None,
+        typer.Option(min=1, max=10000, help="Trials at most; default the trials the paper's rule "
+                     "runs in learning.max_steps steps.", show_default=False),
+    ] = None,
+    set_: SetOption = None,
+    no_report: Annotated[
+        bool, typer.Option("--no-report", help="Do not write report.html and report.md.")
+    ] = False,
+    workers: Annotated[
+        int | None,
+        typer.Option(min=1, max=256, help="Trials run at once (this process and worker "
+                     "processes); default: the cores. Results do not depend on it.",
+                     show_default=False),
+    ] = None,
+    resume: Annotated[
+        Path | None,
+        typer.Option("--resume", metavar="RUN_DIR", help="Continue a killed run in RUN_DIR "
+                     "(with its config.json and trials.jsonl); no SCENARIO or other settings.",
+                     show_default=False),
+    ] = None,
+) -> None:
+    """Learn the scenario's coefficients with its learner (default: the paper's rule, newton).
+
+    Writes trials.jsonl, result.json and learned.yaml into the run folder. Exits 0 when a
+    trial caught and held the target bar, 1 when learning ended without (results kept).
+    """
+    from brachi.jobs import LearnJob, learn_job
+
+    job = LearnJob(scenario=scenario, overrides=tuple(set_ or ()), out=out, learner=learner,
+                   max_trials=max_trials, max_steps=max_steps, seed=seed, workers=workers,
+                   report=not no_report, resume=resume)
+    progress = _TrialProgress()
+    try:
+        with config_errors():
+            done = learn_job(job, on_trial=progress, hooks=_hooks(progress))
+    finally:
+        progress.stop()
+    raise typer.Exit(0 if done.success else 1)
+
+
+def _hooks(progress: _TrialProgress) -> LearnHooks:
+    from brachi.jobs import LearnHooks
+
+    return LearnHooks(on_start=progress.start, on_learned=progress.learned,
+                      on_periodic_start=_periodic_start, on_periodic_trial=_periodic_trial,
+                      on_periodic=_periodic_done, on_report=say_report)
+
+
+def _periodic_start() -> None:
+    stderr().print("learning the periodic move (two-move trials) ...")
+
+
+def _periodic_trial(step: int, index: int, res: TrialResult) -> None:
+    stderr().print(f"periodic step {step} trial {index:3d} {catch_state(res)}", markup=False)
+
+
+def _periodic_done(periodic: LearnResult) -> None:
+    stdout().print(f"periodic move: {'learned' if periodic.success else 'not learned'} "
+                   f"({periodic.message}), steps {periodic.steps}, trials "
+                   f"{periodic.n_trials}", soft_wrap=True)
+
+
+class _TrialProgress:
+    """A progress bar over the run's trials on stderr, and one line per trial above it; at
+    the end the steps' table and the outcome on stdout."""
+
+    def __init__(self) -> None:
+        self.progress = None
+        self.step = 0
+        self.run_dir = Path()
+        self.scenario: Scenario | None = None
+
+    def start(self, run_dir: Path, scenario: Scenario, max_trials: int | None,
+              recorded: int) -> None:
+        from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
+
+        if recorded:
+            stderr().print(f"resuming {run_dir}: {recorded} recorded trials fed to the "
+                           "learner without simulating", markup=False, soft_wrap=True)
+        self.run_dir, self.scenario = run_dir, scenario
+        n = len(scenario.learning.coefficients)
+        total = max_trials or (scenario.learning.max_steps - 1) * n + 1  # last: no probes
+        self.first_index = next(iter(scenario.indices))
+        self.progress = Progress(
+            "[progress.description]{task.description}", BarColumn(), MofNCompleteColumn(),
+            TimeElapsedColumn(), console=stderr(), transient=False,
+        )
+        self.task = self.progress.add_task("learning", total=total)
+        self.progress.start()
+
+    def stop(self) -> None:
+        if self.progress is not None:
+            done = self.progress.tasks[0].completed  # learning may end before the last step
+            self.progress.update(self.task, total=done)
+            self.progress.stop()
+            self.progress = None
+
+    def __call__(self, step: int, index: int, trial: TrialResult) -> None:
+        role = "current" if step != self.step else "probe"
+        self.step = step
+        value = trial.performance.get(self.first_index, math.nan)
+        self.progress.console.print(
+            f"step {step} trial {index:>3} {role:<7} {catch_word(trial)}  cost "
+            f"{trial.cost:.3f}  {self.first_index} {num(value)}"
+            + (f"  [yellow]{trial.failure}[/]" if trial.failure else "")
+        )
+        self.progress.update(self.task, advance=1, description=f"step {step}")
+
+    def learned(self, result: LearnResult) -> None:
+        self.stop()
+        console = stdout()
+        console.print(learn_table(self.scenario, result))
+        console.print(learn_line(result, self.run_dir), soft_wrap=True)
+        for line in [*result.notes, result.message]:
+            if line:
+                stderr().print(line, markup=False, soft_wrap=True)
+
+
+def learn_table(scenario: Scenario, result: LearnResult) -> Table:
+    """Per step: the current trial's performance p and error e of each index, and the catch."""
+    table = Table(title="learning steps: p (top) and e = p* - p (bottom) of each index")
+    table.add_column("step", justify="right")
+    table.add_column("caught")
+    table.add_column("cost", justify="right")
+    for name in scenario.indices:
+        table.add_column(name, justify="right")
+    for trial in result.trials:
+        if trial["role"] != "current":
+            continue
+        cells = []
+        for name in scenario.indices:
+            style = "green" if trial["within_tolerance"].get(name, False) else "red"
+            cells.append(f"[{style}]{num(trial['performance'][name])}\n"
+                         f"{num(trial['error'][name])}[/]")
+        caught = ("held" if trial["held"] else "caught") if trial["caught"] else "no"
+        table.add_row(str(trial["step"]), caught, f"{trial['cost']:.3f}", *cells)
+    return table
+
+
+def learn_line(result: LearnResult, run_dir: Path) -> str:
+    last = result.trials[-1] if result.trials else {}
+    b2b = last.get("bar_to_bar")
+    word = "[green]success[/]" if result.success else "[red]no success[/]"
+    rails = len(result.notes)
+    return (f"{word}: steps {result.steps}, trials {result.n_trials}, "
+            f"wall time {result.wall_time:.1f} s, bar to bar "
+            f"{'-' if b2b is None else f'{b2b:.3f} s'}, safety rails acted "
+            f"{'[yellow]' if rails else ''}{rails}{'[/]' if rails else ''} times, run folder "
+            f"{escape(str(run_dir))}")

@@ -1,0 +1,313 @@
+"""Whole jobs, the things the commands run: a learn job, a report, continuous locomotion.
+
+    from brachi.jobs import LearnJob, learn_job, make_report, replay_job
+
+    done = learn_job(LearnJob("scenarios/overhand.yaml", out=Path("runs/mine")))
+    make_report(done.run_dir)            # report.html and report.md again
+    replay_job(done.run_dir, bars=5)     # bar to bar along a five-bar ladder
+
+A learn job validates its settings, applies the overrides once, creates the run folder,
+writes config.json, learns (`brachi.learning.session.learn`), learns the periodic move when
+the scenario asks for it, and writes the report. Every file it writes is described in
+`brachi.run_folder`; `make_report` and `replay_job` accept any folder it writes, and a folder
+written by `brachi.learning.session.learn(scenario, tree, out)` too.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from brachi.config import BehaviourTree, Scenario, load_scenario
+from brachi.run_folder import REPLAY_DIR, RunFolder, RunFolderError, fresh_folder, open_source
+
+if TYPE_CHECKING:
+    from brachi.learning.session import LearnResult, OnTrial
+    from brachi.locomotion import LocomotionResult
+    from brachi.report import Report
+    from brachi.trial import TrialResult
+
+__all__ = ["JobError", "LearnHooks", "LearnJob", "LearnJobResult", "ReplayJobResult",
+           "learn_job", "load_any", "make_report", "read_coefficients", "replay_job",
+           "trial_job", "view_source"]
+
+
+class JobError(RunFolderError):
+    """A job cannot start as asked (settings that do not go together); the message says why."""
+
+
+@dataclass(frozen=True)
+class LearnJob:
+    """What to learn, and how: the settings of `brachi learn`.
+
+    scenario: the scenario YAML file (None with `resume`). overrides: KEY=VALUE settings
+    (as --set). out: the run folder, empty or new (default runs/NAME-YYYYmmdd-HHMMSS).
+    learner, seed, max_steps: the same as the overrides learning.learner=, seed=,
+    learning.max_steps=. max_trials: the trial budget (default: the paper's rule's).
+    workers: trials at once (default the cores; results do not depend on it). report: write
+    report.html and report.md. resume: a killed run's folder to continue, with no other
+    setting.
+    """
+
+    scenario: Path | str | None = None
+    overrides: Sequence[str] = ()
+    out: Path | None = None
+    learner: str | None = None
+    max_trials: int | None = None
+    max_steps: int | None = None
+    seed: int | None = None
+    workers: int | None = None
+    report: bool = True
+    resume: Path | None = None
+
+    def all_overrides(self) -> list[str]:
+        """--set, then --learner, --seed and --max-steps as the --set values that mean the same."""
+        return [*self.overrides,
+                *([f"learning.learner={self.learner}"] if self.learner is not None else []),
+                *([f"seed={self.seed}"] if self.seed is not None else []),
+                *([f"learning.max_steps={self.max_steps}"] if self.max_steps is not None
+                  else [])]
+
+
+@dataclass
+class LearnHooks:
+    """What a caller may watch of a learn job as it goes (each optional)."""
+
+    on_start: Callable[[Path, Scenario, int | None, int], None] | None = None
+    """(run folder, scenario, trial budget or None, trials recorded) before learning."""
+    on_learned: Callable[[LearnResult], None] | None = None
+    on_periodic_start: Callable[[], None] | None = None
+    on_periodic_trial: OnTrial | None = None
+    on_periodic: Callable[[LearnResult], None] | None = None
+    on_report: Callable[[Report], None] | None = None
+
+
+@dataclass
+class LearnJobResult:
+    """What a learn job did: its folder, the learn result, the periodic move's (when learned)
+    and the report (when written)."""
+
+    run_dir: Path
+    scenario: Scenario
+    tree: BehaviourTree
+    result: LearnResult
+    periodic: LearnResult | None = None
+    report: Report | None = None
+    resumed: int = 0  # recorded trials fed back to the learner
+
+    @property
+    def success(self) -> bool:
+        """A held catch (and, when the scenario learns it, the periodic move learned)."""
+        return self.result.success and (self.periodic is None or self.periodic.success)
+
+    @property
+    def report_path(self) -> Path | None:
+        return None if self.report is None else self.report.html
+
+
+@dataclass
+class _Setup:
+    run_dir: Path
+    scenario: Scenario
+    tree: BehaviourTree
+    learner: str | None
+    max_trials: int | None
+    recorded: list[dict] = field(default_factory=list)
+
+
+def _resume_setup(job: LearnJob) -> _Setup:
+    from brachi.run_folder import resume_run
+
+    if job.scenario is not None or job.out is not None or job.overrides or any(
+            v is not None for v in (job.learner, job.seed, job.max_steps, job.max_trials)):
+        raise JobError("--resume RUN_DIR runs on as RUN_DIR/config.json says: give no "
+                       "SCENARIO, --out, --set, --seed, --max-steps, --learner or --max-trials")
+    spec, tree, config, recorded = resume_run(job.resume)
+    return _Setup(Path(job.resume), spec, tree, config.learner, config.max_trials, recorded)
+
+
+def _new_setup(job: LearnJob) -> _Setup:
+    if job.scenario is None:
+        raise JobError("give a SCENARIO file, or --resume RUN_DIR")
+    overrides = job.all_overrides()
+    spec, tree = load_scenario(job.scenario, overrides)
+    run_dir = fresh_folder(job.out, spec.name)
+    RunFolder(run_dir).write_config(Path(job.scenario), overrides,
+                                    learner=spec.learning.learner, max_trials=job.max_trials)
+    return _Setup(run_dir, spec, tree, job.learner, job.max_trials)
+
+
+def learn_job(job: LearnJob, on_trial: OnTrial | None = None,
+              hooks: LearnHooks | None = None) -> LearnJobResult:
+    """Run a whole learn job (see the module's doc); `on_trial(step, index, trial)` after
+    every trial. Raises JobError or RunFolderError for settings or a folder that cannot
+    serve, ConfigError for bad input."""
+    from brachi.learning.session import learn
+    from brachi.report.meta import run_meta
+
+    hooks = hooks or LearnHooks()
+    setup = _resume_setup(job) if job.resume is not None else _new_setup(job)
+    spec, tree = setup.scenario, setup.tree
+    if hooks.on_start is not None:
+        hooks.on_start(setup.run_dir, spec, setup.max_trials, len(setup.recorded))
+    result = learn(spec, tree, setup.run_dir, on_trial=on_trial, meta=run_meta(spec, tree),
+                   max_trials=setup.max_trials, learner=setup.learner,
+                   workers=job.workers or os.cpu_count() or 1, resume=setup.recorded)
+    if hooks.on_learned is not None:
+        hooks.on_learned(result)
+    done = LearnJobResult(setup.run_dir, spec, tree, result, resumed=len(setup.recorded))
+    if result.success and spec.continuous.learn_periodic:
+        done.periodic = _periodic(done, hooks)
+    if job.report:
+        done.report = _learn_report(setup.run_dir, spec, tree)
+        if hooks.on_report is not None:
+            hooks.on_report(done.report)
+    return done
+
+
+def _periodic(done: LearnJobResult, hooks: LearnHooks) -> LearnResult:
+    """The periodic move of continuous locomotion, after the first move is learned."""
+    from brachi.learning.periodic import add_periodic
+
+    if hooks.on_periodic_start is not None:
+        hooks.on_periodic_start()
+    periodic = add_periodic(done.run_dir, done.scenario, done.tree, done.result.coefficients,
+                            hooks.on_periodic_trial)
+    if hooks.on_periodic is not None:
+        hooks.on_periodic(periodic)
+    return periodic
+
+
+def _learn_report(run_dir: Path, scenario: Scenario, tree: BehaviourTree) -> Report:
+    """Re-run the first and final trials into states/, render, and write the report
+    (figures that cannot be made are listed as skipped, with what to install)."""
+    from brachi.report.capture import capture
+
+    trials = RunFolder(run_dir).read_result()["trials"]
+    if trials:
+        capture(run_dir, scenario, tree, trials)
+    return make_report(run_dir)
+
+
+def make_report(run_dir: Path | str) -> Report:
+    """Write report.html and report.md of a run folder from its saved results alone (no
+    trial is run); raises brachi.report.ReportError when the folder has none. The trial
+    figures need states/, which a learn job with its report writes."""
+    from brachi.report import build_report
+
+    return build_report(Path(run_dir))
+
+
+@dataclass
+class ReplayJobResult:
+    """What `replay_job` did: where it wrote, the replay.json document, the locomotion
+    result, the moves asked for, the media files written and a note on media not made."""
+
+    out: Path
+    doc: dict[str, Any]
+    result: LocomotionResult
+    moves: int
+    media: list[str] = field(default_factory=list)
+    note: str | None = None
+
+    @property
+    def success(self) -> bool:
+        """Every move caught."""
+        return self.result.moves_completed == self.moves
+
+
+def replay_job(source: Path | str, bars: int | None = None, out: Path | None = None,
+               overrides: Sequence[str] = (), video: bool = True,
+               on_start: Callable[[int, int], None] | None = None) -> ReplayJobResult:
+    """Continuous locomotion with a run's learned coefficients: bar to bar until the ladder
+    (`bars` bars, default the scenario's) ends, the robot misses or it falls. `source`: a run
+    folder or its learned.yaml. Writes OUT/replay.json (OUT default RUN_DIR/replay) and, with
+    `video` where offscreen rendering works, replay.gif/mp4 and strobe.png.
+    `on_start(moves, bars)` before the moves. ConfigError for a folder that is not a run's."""
+    from brachi.locomotion import ContinuousRunner
+    from brachi.report.locomotion_media import VIDEO_FPS
+
+    folder, learned_file = open_source(Path(source))
+    extra = [*overrides, *([f"ladder.count={bars}"] if bars is not None else [])]
+    scenario, tree, learned, periodic = folder.load(extra, learned_file)
+    out = out or folder / REPLAY_DIR
+    moves = scenario.ladder.count - 1 - scenario.ladder.start
+    runner = ContinuousRunner(scenario, tree)
+    if on_start is not None:
+        on_start(moves, scenario.ladder.count)
+    result = runner.run_moves(moves, first=learned, periodic=periodic,
+                              frame_rate=VIDEO_FPS if video else 0.0, seed=scenario.seed)
+    doc = {"scenario": scenario.name, **result.summary()}
+    folder.write_replay(out, doc)
+    done = ReplayJobResult(out, doc, result, moves)
+    if video and result.frames is not None:
+        from brachi.report.locomotion_media import write_media
+
+        done.media, done.note = write_media(out, runner.model, result.frames,
+                                            result.frame_times,
+                                            (scenario.ladder.count - 1) * scenario.ladder.spacing,
+                                            scenario.ladder.height)
+    return done
+
+
+def load_any(path: Path | str) -> tuple[Scenario | None, BehaviourTree]:
+    """A scenario file (it has a 'behaviour:' key) with its tree, or a behaviour file."""
+    from collections.abc import Mapping
+
+    from brachi.config import load_behaviour, load_yaml
+
+    data = load_yaml(path).data
+    if isinstance(data, Mapping) and "behaviour" in data:
+        return load_scenario(path)
+    return None, load_behaviour(path)
+
+
+def read_coefficients(path: Path | str, tree: BehaviourTree) -> dict[str, float]:
+    """Coefficient name -> value from the ``coefficients:`` mapping of a YAML file (a
+    learned.yaml, say); ConfigError naming each bad entry."""
+    from brachi.config import ConfigError, Problem, load_yaml
+
+    doc = load_yaml(path)
+    data = doc.data.get("coefficients") if isinstance(doc.data, dict) else None
+    if not isinstance(data, dict):
+        raise ConfigError([doc.problem("coefficients", "need a mapping 'coefficients:' of "
+                                       "coefficient name -> value")])
+    known = tree.coefficient_names()
+    problems: list[Problem] = []
+    for name, value in data.items():
+        where = f"coefficients.{name}"
+        if name not in known:
+            problems.append(doc.problem(where, f"no behaviour names coefficient '{name}'",
+                                        key=True))
+        elif isinstance(value, bool) or not isinstance(value, int | float):
+            problems.append(doc.problem(where, f"must be a number, got {value!r}"))
+    if problems:
+        raise ConfigError(problems)
+    return {name: float(value) for name, value in data.items()}
+
+
+def trial_job(scenario: Path | str, overrides: Sequence[str] = (),
+              coefficients: Path | str | None = None) -> tuple[Scenario, TrialResult]:
+    """One trial of a scenario, with the coefficients of a YAML file's ``coefficients:``
+    (a learned.yaml) or, without one, as the scenario sets them."""
+    from brachi.trial import TrialRunner
+
+    spec, tree = load_scenario(scenario, overrides)
+    values = read_coefficients(coefficients, tree) if coefficients else None
+    return spec, TrialRunner(spec, tree).run(values, seed=spec.seed)
+
+
+def view_source(source: Path, overrides: Sequence[str] = ()) -> tuple[
+        Scenario, BehaviourTree, dict[str, float] | None, str]:
+    """What `brachi view` plays: a run folder's (or learned.yaml's) learned trial, or a
+    scenario file's untuned one; the scenario, tree, coefficients and which trial it is."""
+    source = Path(source)
+    if source.is_dir() or source.name == "learned.yaml":
+        folder, learned_file = open_source(source)
+        scenario, tree, values, _ = folder.load(overrides, learned_file)
+        return scenario, tree, values, "learned trial"
+    scenario, tree = load_scenario(source, overrides)
+    return scenario, tree, None, "untuned trial"
