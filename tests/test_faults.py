@@ -100,3 +100,33 @@ def test_a_runner_recovers_after_a_diverged_trial(runner: TrialRunner) -> None:
     after = runner.run(seed=0)
     assert before.failure is None and after.failure is None and after.warnings == []
     assert after.performance == before.performance
+
+
+@pytest.mark.parametrize(("factor", "reason"), [
+    (1000.0, "Nan, Inf or huge value in QACC"),
+    (300.0, "simulation diverged at t="),
+])
+def test_diverging_continuous_locomotion_stops_with_its_reason(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, mujoco_default_handler: None,
+    factor: float, reason: str,
+) -> None:
+    """The one step loop serves continuous locomotion too: a divergence stops the run with
+    its reason, and MuJoCo's warnings are kept, not written to MUJOCO_LOG.TXT."""
+    from brachi.locomotion import ContinuousRunner
+
+    monkeypatch.chdir(tmp_path)
+    # grips that never slip: the stiffened servos would tear both hands off the bar first,
+    # and the run would end at that fall
+    runner = ContinuousRunner(*load_scenario(ROOT / "scenarios" / "continuous.yaml",
+                                             ["ladder.count=3", "grip.hold_force=1e300"]))
+    stiffened(runner, factor)
+    result = runner.run_moves(2)
+    assert result.failure is not None and result.failure.startswith("simulation diverged at t=")
+    assert reason in result.failure and result.stop_reason == result.failure
+    assert result.summary()["failure"] == result.failure
+    assert not result.fell and result.moves_completed == 0
+    if "QACC" in reason:
+        assert len(result.warnings) == 1 and "unstable" in result.warnings[0]
+        assert result.summary()["warnings"] == result.warnings
+    assert os.listdir(tmp_path) == []
+    assert mujoco.get_mju_user_warning() is None
