@@ -17,13 +17,12 @@ import numpy as np
 
 from brachi.config.models import BehaviourTree, IndexSpec, Scenario
 from brachi.control import desired_trajectories
-from brachi.measure import indices
 from brachi.measure.tracking import Record, sample
 from brachi.sim.cog_model import cog_model
 from brachi.sim.grip import NO_BAR
 from brachi.sim.stepper import LoadSense, Stepper
 from brachi.sim.task import PREFIX
-from brachi.trial import TrialRunner
+from brachi.trial import TrialRunner, approach_performance
 
 OTHER = {"l": "r", "r": "l"}
 
@@ -168,13 +167,10 @@ class ContinuousRunner(TrialRunner):
             if span[1] <= span[0]:
                 continue
             hand = f"hand_{move.free_hand}"
-            grasp = move.catch_time if move.catch_time is not None else \
-                indices.grasp_moment(track, hand, span, bar)
-            window = (move.locomotion_time, grasp)
             k0 = int(round(move.release_time / self.dt))
             free_x = float(sites[min(k0, len(sites) - 1), names.index(hand), 0])
-            move.performance = indices.evaluate(specs, track, window, grasp, bar,
-                                                (free_x, *bar))
+            move.performance = approach_performance(specs, track, hand, span, bar,
+                                                    move.catch_time, free_x)
 
 
 class _MoveSchedule:

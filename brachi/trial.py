@@ -227,16 +227,10 @@ class TrialRunner:
         rng = np.random.default_rng(seed)
         track = sample(record, self.markers, rate=self.scenario.tracker.rate,
                        noise=self.scenario.tracker.noise, rng=rng, cog_model=self.cog)
-        # the approach ends at the grasping moment: the catch, or without one the
-        # moment the free hand came nearest the target bar (where a catch would be)
-        grasp = catch_time if catch_time is not None else indices.grasp_moment(
-            track, f"hand_{self.free}", (self.window[0], min(self.window[1], end)),
-            self.target_bar)
-        window = (self.window[0], grasp)
         free_x = float(sites[0, self.markers.index(f"hand_{self.free}"), 0])
-        target_point = (free_x, *self.target_bar)
-        return track, indices.evaluate(self.scenario.indices, track, window, grasp,
-                                       self.target_bar, target_point)
+        return track, approach_performance(
+            self.scenario.indices, track, f"hand_{self.free}",
+            (self.window[0], min(self.window[1], end)), self.target_bar, catch_time, free_x)
 
 
 class _TrialSchedule:
@@ -322,6 +316,20 @@ class _TrialSchedule:
             result.catch_work, result.catch_peak_force = self.meter.work, self.meter.peak_force
         result.peak_joint_speed = {j: float(v) for j, v in
                                    zip(self.runner.joints, self.speed, strict=True)}
+
+
+def approach_performance(specs: dict, track: Track, hand: str, span: tuple[float, float],
+                         bar: tuple[float, float], catch_time: float | None,
+                         free_x: float) -> dict[str, float]:
+    """The performance indices of one approach of `hand` to `bar` (y, z) over `span` (s).
+
+    The approach ends at the grasping moment: the catch, or without one the moment the free
+    hand came nearest the bar within `span` (where a catch would be). free_x: the hand's x at
+    its release, the target point's x.
+    """
+    grasp = catch_time if catch_time is not None else indices.grasp_moment(
+        track, hand, span, bar)
+    return indices.evaluate(specs, track, (span[0], grasp), grasp, bar, (free_x, *bar))
 
 
 def tracked_steps(times: np.ndarray, rate: float) -> np.ndarray:
