@@ -158,6 +158,24 @@ class RunFolder:
         write_json(path, config_doc(scenario, tree))
         return path
 
+    def read_resolved_config(self, overrides: Sequence[str] = ()) -> tuple[
+            Scenario, BehaviourTree]:
+        """The scenario (with `overrides`, as --set) and tree of resolved_config.json."""
+        from pydantic import ValidationError
+
+        from brachi.config import apply_overrides, parse_yaml
+
+        path = self / CONFIG_FILE
+        doc = json.loads(path.read_text(encoding="utf-8"))
+        scenario_doc = apply_overrides(parse_yaml(json.dumps(doc["scenario"]), str(path)),
+                                       overrides)
+        try:
+            return (Scenario.model_validate(scenario_doc.data),
+                    BehaviourTree.model_validate(doc["behaviour"]))
+        except ValidationError as err:
+            raise ConfigError([Problem(str(path), 1, 1, "", f"not a resolved configuration: "
+                                       f"{err.errors()[0]['msg']}")]) from None
+
     def check_same_config(self, scenario: Scenario, tree: BehaviourTree) -> None:
         """ConfigError when resolved_config.json (the scenario and tree the run started with)
         differs from `scenario` and `tree`; nothing when the run has none."""
@@ -233,12 +251,18 @@ class RunFolder:
         to read instead of the folder's own."""
         learned_path = learned_file or self / LEARNED
         config_path = self / CONFIG
+        if not config_path.is_file() and (self / CONFIG_FILE).is_file():
+            config_path = self / CONFIG_FILE  # written by learn() alone: the resolved config
         for path in (learned_path, config_path):
             if not path.is_file():
                 raise _not_found(path, "give a run folder written by `brachi learn`, or its "
                                  "learned.yaml")
-        config = self.read_config()
-        scenario, tree = load_scenario(config.scenario_file, [*config.overrides, *overrides])
+        if config_path.name == CONFIG:
+            config = self.read_config()
+            scenario, tree = load_scenario(config.scenario_file,
+                                           [*config.overrides, *overrides])
+        else:
+            scenario, tree = self.read_resolved_config(overrides)
         learned = yaml.safe_load(learned_path.read_text(encoding="utf-8")) or {}
         coefficients = learned.get("coefficients")
         if not isinstance(coefficients, dict):

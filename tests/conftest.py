@@ -13,12 +13,49 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 @pytest.fixture(scope="session")
-def learned_overhand():
-    """The shipped over-hand scenario learned once per test session (no run folder): its
-    `LearnResult`; `.coefficients` catch and hold the target bar."""
-    from brachi.config import load_scenario
-    from brachi.learning.session import learn
+def learned_overhand(learned_run: Path):
+    """The shipped over-hand scenario learned once per test session (`learned_run`, read
+    back): its `LearnResult`; `.coefficients` catch and hold the target bar."""
+    import json
 
-    result = learn(*load_scenario(ROOT / "scenarios" / "overhand.yaml"))
-    assert result.success, result.message
-    return result
+    from brachi.learning.session import LearnResult
+    from brachi.trial import TrialResult
+
+    doc = json.loads((learned_run / "result.json").read_text(encoding="utf-8"))
+    current = [t for t in doc["trials"] if t["role"] == "current"]
+    return LearnResult(
+        success=doc["success"], steps=doc["steps"], n_trials=doc["n_trials"],
+        coefficients=doc["coefficients"], trials=doc["trials"], message=doc["message"],
+        notes=doc["notes"], wall_time=doc["wall_time"], learner=doc["learner"],
+        first_success=doc["first_success"],
+        best=TrialResult.from_summary(current[-1]) if current else None)
+
+
+@pytest.fixture(scope="session")
+def invoke():
+    """The brachi command, run in-process: ``invoke("learn", path, "--max-steps", "1")`` gives
+    click's Result (exit_code, stdout, stderr, output). Paths may be given as Path."""
+    from typer.testing import CliRunner
+
+    from brachi.cli import app
+
+    runner = CliRunner()
+
+    def run(*args: str | os.PathLike[str], **kwargs):
+        return runner.invoke(app, [os.fspath(a) for a in args], **kwargs)
+
+    return run
+
+
+@pytest.fixture(scope="session")
+def learned_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """The shipped over-hand scenario learned once per test session by
+    `brachi.jobs.learn_job`, without a report: its run folder (config.json,
+    resolved_config.json, trials.jsonl, result.json, learned.yaml). Copy it before changing
+    anything in it."""
+    from brachi.jobs import LearnJob, learn_job
+
+    out = tmp_path_factory.mktemp("learned") / "overhand"
+    done = learn_job(LearnJob(ROOT / "scenarios" / "overhand.yaml", out=out, report=False))
+    assert done.success, done.result.message
+    return out

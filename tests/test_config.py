@@ -124,6 +124,18 @@ def test_missing_behaviour_file_points_at_the_field(files: tuple[Path, Path]) ->
     assert set_problems(files) == [f"{scenario}:2:12: behaviour: no such file '{behaviour}'"]
 
 
+def test_a_copied_scenario_reports_its_broken_behaviour_path_with_its_other_errors(
+    files: tuple[Path, Path], tmp_path: Path
+) -> None:
+    """A scenario copied to another folder, its relative `behaviour:` now broken, with a
+    schema error too: both are reported at once, in line order."""
+    copy = write(tmp_path / "copies" / "deep" / "s.yaml", SCENARIO + "wrong_key: 1\n")
+    behaviour = tmp_path / "copies" / "behaviours" / "swing.yaml"
+    got = problems(load_scenario, copy)
+    assert got[0] == f"{copy}:2:12: behaviour: no such file '{behaviour}'"
+    assert len(got) == 2 and "wrong_key" in got[1]
+
+
 # --------------------------------------------------------------------------- YAML rules
 
 

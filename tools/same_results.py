@@ -25,6 +25,11 @@ CONTINUOUS = {"continuous", "sidehand_continuous"}
 VOLATILE = {"wall_time", "trial_wall", "meta", "created", "run_dir", "out", "path",
             "scenario_file", "behaviour_file", "duration_s", "elapsed"}
 
+PAGE_VOLATILE = (rb"/tmp/[^\s\"<]*", rb"\d{4}-\d\d-\d\d[T ][\d:.+]+", rb"[\d.]+ s wall",
+                 rb"wall time [\d.]+ s", rb"(?<=wall time of learning)(</th><td>| \| )[\d.]+ s",
+                 rb"(?<=git revision)(</th><td>| \| )[^<|]*",
+                 rb"(?<=uncommitted changes)(</th><td>| \| )[^<|]*")
+
 
 def _scrub(value: object) -> object:
     if isinstance(value, dict):
@@ -40,9 +45,8 @@ def _digest(path: Path) -> str:
         lines = data.decode().splitlines() if path.suffix == ".jsonl" else [data.decode()]
         data = "\n".join(json.dumps(_scrub(json.loads(x)), sort_keys=True)
                          for x in lines if x.strip()).encode()
-    if path.suffix == ".html":  # the page names its run folder, date and wall times
-        for pattern in (rb"/tmp/[^\s\"<]*", rb"\d{4}-\d\d-\d\d[T ][\d:.+]+",
-                        rb"[\d.]+ s wall", rb"wall time [\d.]+ s"):
+    if path.suffix in (".html", ".md"):  # the page names its run folder, date, wall times
+        for pattern in PAGE_VOLATILE:  # and the git revision it was made at
             data = re.sub(pattern, b"", data)
     return hashlib.sha256(data).hexdigest()
 

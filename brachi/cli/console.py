@@ -3,7 +3,6 @@
 
 from __future__ import annotations
 
-import math
 import sys
 from collections.abc import Iterator
 from contextlib import contextmanager
@@ -14,6 +13,7 @@ import typer
 from rich.console import Console
 
 from brachi.config import ConfigError
+from brachi.views import num
 
 if TYPE_CHECKING:
     from brachi.report import Report
@@ -68,13 +68,6 @@ def config_errors() -> Iterator[None]:
         yield
     except (ConfigError, RunFolderError) as err:
         fail(str(err))
-
-
-def num(value: float | None, signed: bool = True) -> str:
-    """Three decimals, '-' for a missing or non-finite value."""
-    if value is None or not math.isfinite(value):
-        return "-"
-    return f"{value:+.3f}" if signed else f"{value:.3f}"
 
 
 def catch_state(trial: TrialResult) -> str:

@@ -7,8 +7,6 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Annotated
 
 import typer
-from rich.markup import escape
-from rich.table import Table
 
 from brachi.cli.console import (
     SetOption,
@@ -30,52 +28,42 @@ if TYPE_CHECKING:
 EXAMPLE = "brachi learn scenarios/overhand.yaml --max-steps 3 --seed 1"
 
 
+ScenarioOrNone = Annotated[Path | None, typer.Argument(
+    metavar="SCENARIO", help="Scenario YAML file (none with --resume).", show_default=False)]
+OutOption = Annotated[Path | None, typer.Option(
+    "--out", "-o", help="Run folder; default runs/NAME-YYYYmmdd-HHMMSS. Must be empty.",
+    show_default=False)]
+SeedOption = Annotated[int | None, typer.Option(
+    min=0, help="Seed of the run (overrides the scenario's seed).")]
+MaxStepsOption = Annotated[int | None, typer.Option(
+    min=1, max=100, help="Learning steps at most (overrides learning.max_steps).")]
+LearnerOption = Annotated[str | None, typer.Option(
+    help="Learner: newton (the paper's rule), broyden, affine, damped, cma or fdls; the same "
+    "as --set learning.learner=NAME.", show_default=False)]
+MaxTrialsOption = Annotated[int | None, typer.Option(
+    min=1, max=10000, help="Trials at most; default the trials the paper's rule runs in "
+    "learning.max_steps steps.", show_default=False)]
+NoReportOption = Annotated[bool, typer.Option(
+    "--no-report", help="Do not write report.html and report.md.")]
+WorkersOption = Annotated[int | None, typer.Option(
+    min=1, max=256, help="Trials run at once (this process and worker processes); default: "
+    "the cores. Results do not depend on it.", show_default=False)]
+ResumeOption = Annotated[Path | None, typer.Option(
+    "--resume", metavar="RUN_DIR", help="Continue a killed run in RUN_DIR (with its "
+    "config.json and trials.jsonl); no SCENARIO or other settings.", show_default=False)]
+
+
 def learn(
-    scenario: Annotated[
-        Path | None,
-        typer.Argument(metavar="SCENARIO", help="Scenario YAML file (none with --resume).",
-                       show_default=False),
-    ] = None,
-    out: Annotated[
-        Path | None,
-        typer.Option(
-            "--out", "-o", help="Run folder; default runs/NAME-YYYYmmdd-HHMMSS. Must be empty.",
-            show_default=False,
-        ),
-    ] = None,
-    seed: Annotated[
-        int | None, typer.Option(min=0, help="Seed of the run (overrides the scenario's seed).")
-    ] = None,
-    max_steps: Annotated[
-        int | None,
-        typer.Option(min=1, max=100, help="Learning steps at most (overrides learning.max_steps)."),
-    ] = None,
-    learner: Annotated[
-        str | None,
-        typer.Option(help="Learner: newton (the paper's rule), broyden, affine, damped, cma or "
-                     "fdls; the same as --set learning.learner=NAME.", show_default=False),
-    ] = None,
-    max_trials: Annotated[
-        int | None,
-        typer.Option(min=1, max=10000, help="Trials at most; default the trials the paper's rule "
-                     "runs in learning.max_steps steps.", show_default=False),
-    ] = None,
+    scenario: ScenarioOrNone = None,
+    out: OutOption = None,
+    seed: SeedOption = None,
+    max_steps: MaxStepsOption = None,
+    learner: LearnerOption = None,
+    max_trials: MaxTrialsOption = None,
     set_: SetOption = None,
-    no_report: Annotated[
-        bool, typer.Option("--no-report", help="Do not write report.html and report.md.")
-    ] = False,
-    workers: Annotated[
-        int | None,
-        typer.Option(min=1, max=256, help="Trials run at once (this process and worker "
-                     "processes); default: the cores. Results do not depend on it.",
-                     show_default=False),
-    ] = None,
-    resume: Annotated[
-        Path | None,
-        typer.Option("--resume", metavar="RUN_DIR", help="Continue a killed run in RUN_DIR "
-                     "(with its config.json and trials.jsonl); no SCENARIO or other settings.",
-                     show_default=False),
-    ] = None,
+    no_report: NoReportOption = False,
+    workers: WorkersOption = None,
+    resume: ResumeOption = None,
 ) -> None:
     """Learn the scenario's coefficients with its learner (default: the paper's rule, newton).
 
@@ -167,41 +155,10 @@ class _TrialProgress:
     def learned(self, result: LearnResult) -> None:
         self.stop()
         console = stdout()
+        from brachi.views.learn import learn_line, learn_table
+
         console.print(learn_table(self.scenario, result))
         console.print(learn_line(result, self.run_dir), soft_wrap=True)
         for line in [*result.notes, result.message]:
             if line:
                 stderr().print(line, markup=False, soft_wrap=True)
-
-
-def learn_table(scenario: Scenario, result: LearnResult) -> Table:
-    """Per step: the current trial's performance p and error e of each index, and the catch."""
-    table = Table(title="learning steps: p (top) and e = p* - p (bottom) of each index")
-    table.add_column("step", justify="right")
-    table.add_column("caught")
-    table.add_column("cost", justify="right")
-    for name in scenario.indices:
-        table.add_column(name, justify="right")
-    for trial in result.trials:
-        if trial["role"] != "current":
-            continue
-        cells = []
-        for name in scenario.indices:
-            style = "green" if trial["within_tolerance"].get(name, False) else "red"
-            cells.append(f"[{style}]{num(trial['performance'][name])}\n"
-                         f"{num(trial['error'][name])}[/]")
-        caught = ("held" if trial["held"] else "caught") if trial["caught"] else "no"
-        table.add_row(str(trial["step"]), caught, f"{trial['cost']:.3f}", *cells)
-    return table
-
-
-def learn_line(result: LearnResult, run_dir: Path) -> str:
-    last = result.trials[-1] if result.trials else {}
-    b2b = last.get("bar_to_bar")
-    word = "[green]success[/]" if result.success else "[red]no success[/]"
-    rails = len(result.notes)
-    return (f"{word}: steps {result.steps}, trials {result.n_trials}, "
-            f"wall time {result.wall_time:.1f} s, bar to bar "
-            f"{'-' if b2b is None else f'{b2b:.3f} s'}, safety rails acted "
-            f"{'[yellow]' if rails else ''}{rails}{'[/]' if rails else ''} times, run folder "
-            f"{escape(str(run_dir))}")

@@ -446,19 +446,31 @@ def load_behaviour(path: str | os.PathLike[str]) -> BehaviourTree:
     return _resolve(os.fspath(path))[1]
 
 
+def _missing(doc: Document, named: str) -> list[Problem]:
+    """The problem of a scenario's `behaviour:` naming no file (relative to the scenario)."""
+    behaviour = os.path.normpath(os.path.join(os.path.dirname(doc.file), named))
+    return [] if os.path.isfile(behaviour) else [
+        doc.problem("behaviour", f"no such file '{behaviour}'")]
+
+
 def load_scenario(
     path: str | os.PathLike[str], overrides: Sequence[str] = ()
 ) -> tuple[Scenario, BehaviourTree]:
     """A scenario file with ``--set`` overrides applied, and the behaviour file it names
     (a path relative to the scenario file), both validated and cross-checked."""
     doc = apply_overrides(load_yaml(path), overrides)
-    scenario = _validate(Scenario, doc)
+    try:
+        scenario = _validate(Scenario, doc)
+    except ConfigError as err:  # a broken behaviour path is one more of the file's errors
+        named = doc.data.get("behaviour") if isinstance(doc.data, dict) else None
+        missing = _missing(doc, named) if isinstance(named, str) else []
+        _raise(sorted([*err.problems, *missing], key=lambda p: (p.file == SET, p.line, p.col)))
+        raise
     behaviour = os.path.normpath(os.path.join(os.path.dirname(doc.file), scenario.behaviour))
-    problems: list[Problem] = []
+    missing = _missing(doc, scenario.behaviour)
+    problems: list[Problem] = list(missing)
     tree = None
-    if not os.path.isfile(behaviour):
-        problems.append(doc.problem("behaviour", f"no such file '{behaviour}'"))
-    else:
+    if not missing:
         try:
             tree_doc, tree, _ = _resolve(behaviour)
             problems.extend(check_runnable(tree, tree_doc))

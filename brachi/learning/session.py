@@ -90,73 +90,97 @@ def learn(scenario: Scenario, tree: BehaviourTree, out: Path | None = None,
     problem = problem_of(scenario, np.array([start[n] for n in names], float), names)
     agent = make_learner(name, problem)
     budget = default_budget(scenario) if max_trials is None else max_trials
-    recorded = list(resume or ())
-    trials: list[dict] = []
-    last_current: list[TrialResult] = []
     t_start = time.perf_counter()
-    pool = None
-    if runner is None and workers > 1:
-        from brachi.learning.pool import TrialPool
-
-        pool = TrialPool(scenario, tree, workers)
-        runner = pool.runner
-    runner = runner or TrialRunner(scenario, tree)
-    log = None
-    if out is not None:
-        folder = RunFolder(out)
-        folder.write_resolved_config(scenario, tree)  # what `brachi report` reads
-        log = folder.open_trials(recorded)
-
-    def values(point: Point) -> dict[str, float]:
-        return dict(zip(names, point.x.tolist(), strict=True))
-
-    def prefetch(jobs: Sequence[tuple[int, Point]]) -> None:
-        pool.start([(i, values(point), trial_seed(scenario.seed, i)) for i, point in jobs
-                    if i >= len(recorded)])
-
-    def evaluate(index: int, step: int, point: Point) -> tuple[np.ndarray, bool]:
-        role = point.role if point.coefficient is None else f"probe {names[point.coefficient]}"
-        if index < len(recorded):
-            entry = recorded[index]
-            _check_recorded(entry, index, step, role, trial_coefficients(
-                scenario, tree, values(point)), out)
-            res = TrialResult.from_summary(entry)
-        else:
-            res = (pool.result(index) if pool is not None else
-                   runner.run(values(point), seed=trial_seed(scenario.seed, index)))
-            entry = {"index": index, "step": step, "role": role, **res.summary()}
-            if log is not None:
-                log.write(json.dumps(entry) + "\n")
-                log.flush()
-        trials.append(entry)
-        if point.role == "current":
-            last_current[:] = [res]
-        if on_trial is not None:
-            on_trial(step, index, res)
-        return np.array(list(res.performance.values()), float), succeeded(scenario, res)
-
+    trials = _Trials(scenario, tree, names, list(resume or ()), out, on_trial)
+    trials.start(runner, workers)
     try:
-        outcome = drive(agent, evaluate, budget, prefetch if pool is not None else None)
+        outcome = drive(agent, trials.evaluate, budget,
+                        trials.prefetch if trials.pool is not None else None)
     finally:
-        if log is not None:
-            log.close()
-        if pool is not None:
-            pool.close()
-    if len(recorded) > len(trials):
-        raise ConfigError([ConfigProblem(
-            str(out / TRIALS if out else TRIALS), len(trials) + 1, 1, "",
-            f"the run ends after {len(trials)} trials but {len(recorded)} are recorded: "
-            "was it made with other settings?")])
+        trials.close()
+    trials.check_all_replayed()
     result = LearnResult(
-        success=outcome.success, steps=outcome.steps, n_trials=len(trials),
-        coefficients=dict(zip(names, outcome.estimate.tolist(), strict=True)), trials=trials,
-        message=outcome.message, notes=list(agent.notes),
+        success=outcome.success, steps=outcome.steps, n_trials=len(trials.trials),
+        coefficients=dict(zip(names, outcome.estimate.tolist(), strict=True)),
+        trials=trials.trials, message=outcome.message, notes=list(agent.notes),
         wall_time=time.perf_counter() - t_start, learner=name,
         first_success=outcome.first_success, trial_wall=outcome.wall,
-        best=last_current[0] if last_current else None)
+        best=trials.last_current)
     if out is not None:
         write_results(out, scenario, result, meta)
     return result
+
+
+class _Trials:
+    """The trial function `drive` calls: runs (or, resuming, replays) trial `index`, records
+    it in trials.jsonl and `trials`, and tells `on_trial`."""
+
+    def __init__(self, scenario: Scenario, tree: BehaviourTree, names: list[str],
+                 recorded: list[dict], out: Path | None, on_trial: OnTrial | None) -> None:
+        self.scenario, self.tree, self.names = scenario, tree, names
+        self.recorded, self.out, self.on_trial = recorded, out, on_trial
+        self.trials: list[dict] = []
+        self.last_current: TrialResult | None = None
+        self.pool = None
+        self.runner: TrialRunner | None = None
+        self.log = None
+
+    def start(self, runner: TrialRunner | None, workers: int) -> None:
+        """The runner (a pool of them with `workers` > 1 and none given) and trials.jsonl."""
+        if runner is None and workers > 1:
+            from brachi.learning.pool import TrialPool
+
+            self.pool = TrialPool(self.scenario, self.tree, workers)
+            runner = self.pool.runner
+        self.runner = runner or TrialRunner(self.scenario, self.tree)
+        if self.out is not None:
+            folder = RunFolder(self.out)
+            folder.write_resolved_config(self.scenario, self.tree)  # what `brachi report` reads
+            self.log = folder.open_trials(self.recorded)
+
+    def close(self) -> None:
+        if self.log is not None:
+            self.log.close()
+        if self.pool is not None:
+            self.pool.close()
+
+    def values(self, point: Point) -> dict[str, float]:
+        return dict(zip(self.names, point.x.tolist(), strict=True))
+
+    def prefetch(self, jobs: Sequence[tuple[int, Point]]) -> None:
+        self.pool.start([(i, self.values(point), trial_seed(self.scenario.seed, i))
+                         for i, point in jobs if i >= len(self.recorded)])
+
+    def evaluate(self, index: int, step: int, point: Point) -> tuple[np.ndarray, bool]:
+        role = (point.role if point.coefficient is None
+                else f"probe {self.names[point.coefficient]}")
+        if index < len(self.recorded):
+            entry = self.recorded[index]
+            _check_recorded(entry, index, step, role, trial_coefficients(
+                self.scenario, self.tree, self.values(point)), self.out)
+            res = TrialResult.from_summary(entry)
+        else:
+            res = (self.pool.result(index) if self.pool is not None else
+                   self.runner.run(self.values(point),
+                                   seed=trial_seed(self.scenario.seed, index)))
+            entry = {"index": index, "step": step, "role": role, **res.summary()}
+            if self.log is not None:
+                self.log.write(json.dumps(entry) + "\n")
+                self.log.flush()
+        self.trials.append(entry)
+        if point.role == "current":
+            self.last_current = res
+        if self.on_trial is not None:
+            self.on_trial(step, index, res)
+        return np.array(list(res.performance.values()), float), succeeded(self.scenario, res)
+
+    def check_all_replayed(self) -> None:
+        """ConfigError when the run ended before every recorded trial was asked for."""
+        if len(self.recorded) > len(self.trials):
+            raise ConfigError([ConfigProblem(
+                str(self.out / TRIALS if self.out else TRIALS), len(self.trials) + 1, 1, "",
+                f"the run ends after {len(self.trials)} trials but {len(self.recorded)} are "
+                "recorded: was it made with other settings?")])
 
 
 def default_budget(scenario: Scenario) -> int:
