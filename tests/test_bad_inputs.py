@@ -13,9 +13,7 @@ from pathlib import Path
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from typer.testing import CliRunner
 
-from brachi.cli import app
 from brachi.config import ConfigError, load_behaviour, load_scenario, load_yaml
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -23,7 +21,6 @@ BAD = Path(__file__).parent / "data" / "bad"
 CORPUS = sorted(BAD.glob("*.yaml"))
 SHIPPED = [ROOT / "scenarios" / "overhand.yaml", ROOT / "behaviours" / "overhand.yaml"]
 
-runner = CliRunner()
 
 
 def header(path: Path, key: str) -> list[str]:
@@ -68,32 +65,32 @@ def test_library_reports_exact_problems(path: Path) -> None:
 
 
 @pytest.mark.parametrize("path", CORPUS, ids=lambda p: p.stem)
-def test_cli_reports_exact_problems_with_exit_2(path: Path) -> None:
+def test_cli_reports_exact_problems_with_exit_2(invoke, path: Path) -> None:
     overrides = [arg for o in header(path, "set") for arg in ("--set", o)]
     # a bad override is reported alike by learn and trial; a bad file by check
     commands = [["learn", path, *overrides], ["trial", path, *overrides]] if overrides else [
         ["check", path]]
     for command in commands:
-        result = runner.invoke(app, [str(a) for a in command])
+        result = invoke(*[str(a) for a in command])
         assert result.exit_code == 2, result.output
         assert result.stderr.splitlines() == expected(path)
         assert result.stdout == ""
         assert "Traceback" not in result.output
 
 
-def test_oversized_document(tmp_path: Path) -> None:
+def test_oversized_document(invoke, tmp_path: Path) -> None:
     path = tmp_path / "big.yaml"
     path.write_text("name: big\ndescription: " + "x" * 1_000_000 + "\n")
-    result = runner.invoke(app, ["check", str(path)])
+    result = invoke(*["check", str(path)])
     assert result.exit_code == 2, result.output
     assert result.stderr == f"{path}:1:1: file is over 1 MB (1000024 bytes)\n"
 
 
-def test_trial_and_learn_report_bad_files_alike(tmp_path: Path) -> None:
+def test_trial_and_learn_report_bad_files_alike(invoke, tmp_path: Path) -> None:
     path = BAD / "bool_as_number.yaml"
     for command in ("learn", "trial", "model"):
         extra = ["--xml", str(tmp_path / "m.xml")] if command == "model" else []
-        result = runner.invoke(app, [command, str(path), *extra])
+        result = invoke(*[command, str(path), *extra])
         assert result.exit_code == 2, result.output
         assert result.stderr.splitlines() == expected(path)
     assert not (tmp_path / "m.xml").exists()
@@ -165,13 +162,14 @@ FUZZ = settings(max_examples=60, deadline=None, derandomize=True,
 
 @FUZZ
 @given(mutated())
-def test_mutated_files_raise_only_config_errors(tmp_path: Path, case: tuple[Path, str]) -> None:
+def test_mutated_files_raise_only_config_errors(invoke,
+                                                tmp_path: Path, case: tuple[Path, str]) -> None:
     path = _isolated(tmp_path, *case)
     try:
         load_any(path)
     except ConfigError as err:
         assert err.problems and all(str(p).startswith(str(tmp_path)) for p in err.problems)
-    result = runner.invoke(app, ["check", str(path)])
+    result = invoke(*["check", str(path)])
     assert result.exit_code in (0, 2), result.output
     assert "Traceback" not in result.output
     assert result.exception is None or isinstance(result.exception, SystemExit)
@@ -189,13 +187,14 @@ def test_random_overrides_raise_only_config_errors(pairs: list[tuple[str, str]])
 @settings(max_examples=25, deadline=None, derandomize=True,
           suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(st.lists(st.tuples(st.sampled_from(OVERRIDE_KEYS), VALUES), min_size=1, max_size=2))
-def test_random_overrides_through_the_cli(tmp_path: Path, pairs: list[tuple[str, str]]) -> None:
+def test_random_overrides_through_the_cli(invoke,
+                                          tmp_path: Path, pairs: list[tuple[str, str]]) -> None:
     """``brachi model`` loads like learn and trial, and stops soon after: exit 0 (a good
     override, the model written) or 2 (a bad one, nothing written), never a traceback."""
     out = tmp_path / "m.xml"
     out.unlink(missing_ok=True)
     args = [arg for k, v in pairs for arg in ("--set", f"{k}={v}")]
-    result = runner.invoke(app, ["model", str(SHIPPED[0]), "--xml", str(out), *args])
+    result = invoke(*["model", str(SHIPPED[0]), "--xml", str(out), *args])
     assert result.exit_code in (0, 2), result.output
     assert "Traceback" not in result.output
     assert result.exception is None or isinstance(result.exception, SystemExit)

@@ -13,10 +13,8 @@ import mujoco
 import numpy as np
 import pytest
 import yaml
-from typer.testing import CliRunner
 
 import brachi
-from brachi.cli import app
 
 ROOT = Path(__file__).resolve().parents[1]
 OVERHAND = ROOT / "scenarios" / "overhand.yaml"
@@ -24,11 +22,7 @@ SHIPPED = sorted([*ROOT.glob("behaviours/*.yaml"), *ROOT.glob("scenarios/*.yaml"
 LOCOMOTION = ["leg stretch", "body rotation 2", "body lift", "arm reaching"]
 INDICES = ["d_hand", "x_hand", "g_cog", "theta_body", "theta_shld", "x_neck"]
 
-runner = CliRunner()
 
-
-def invoke(*args: str | os.PathLike[str]):
-    return runner.invoke(app, [os.fspath(a) for a in args])
 
 
 def bad_scenario(tmp_path: Path) -> Path:
@@ -50,13 +44,13 @@ def bad_scenario(tmp_path: Path) -> Path:
 
 
 @pytest.mark.parametrize("command", [[], ["learn"], ["trial"], ["check"], ["tree"], ["model"]])
-def test_every_help_shows_an_example(command: list[str]) -> None:
+def test_every_help_shows_an_example(invoke, command: list[str]) -> None:
     result = invoke(*command, "--help")
     assert result.exit_code == 0, result.output
     assert "Example: brachi" in result.output
 
 
-def test_version() -> None:
+def test_version(invoke) -> None:
     result = invoke("--version")
     assert result.exit_code == 0, result.output
     assert result.stdout.strip() == f"brachi {brachi.__version__}"
@@ -65,14 +59,14 @@ def test_version() -> None:
 # --------------------------------------------------------------------------- check
 
 
-def test_check_accepts_every_shipped_file() -> None:
+def test_check_accepts_every_shipped_file(invoke) -> None:
     assert SHIPPED, "no shipped YAML files found"
     result = invoke("check", *SHIPPED)
     assert result.exit_code == 0, result.output
     assert result.stdout.splitlines() == [f"ok {p}" for p in SHIPPED]
 
 
-def test_check_reports_bad_file_at_its_lines_without_traceback(tmp_path: Path) -> None:
+def test_check_reports_bad_file_at_its_lines_without_traceback(invoke, tmp_path: Path) -> None:
     bad = bad_scenario(tmp_path)
     good = ROOT / "behaviours" / "overhand.yaml"
     result = invoke("check", bad, good)
@@ -88,7 +82,7 @@ def test_check_reports_bad_file_at_its_lines_without_traceback(tmp_path: Path) -
     assert isinstance(result.exception, SystemExit)
 
 
-def test_check_reports_yaml_syntax_and_missing_files(tmp_path: Path) -> None:
+def test_check_reports_yaml_syntax_and_missing_files(invoke, tmp_path: Path) -> None:
     broken = tmp_path / "broken.yaml"
     broken.write_text("name: [unclosed\n")
     result = invoke("check", broken, tmp_path / "missing.yaml")
@@ -99,7 +93,8 @@ def test_check_reports_yaml_syntax_and_missing_files(tmp_path: Path) -> None:
 
 
 @pytest.mark.parametrize("command", ["learn", "trial", "tree", "model"])
-def test_every_command_reports_config_errors_with_exit_2(tmp_path: Path, command: str) -> None:
+def test_every_command_reports_config_errors_with_exit_2(invoke,
+                                                         tmp_path: Path, command: str) -> None:
     extra = ["--xml", os.fspath(tmp_path / "out.xml")] if command == "model" else []
     result = invoke(command, bad_scenario(tmp_path), *extra)
     assert result.exit_code == 2, result.output
@@ -107,7 +102,7 @@ def test_every_command_reports_config_errors_with_exit_2(tmp_path: Path, command
     assert "Traceback" not in result.output
 
 
-def test_bad_override_is_reported_at_its_position() -> None:
+def test_bad_override_is_reported_at_its_position(invoke) -> None:
     result = invoke("trial", OVERHAND, "--set", "ladder.spacing=0.5", "--set", "ladder.spcing=1")
     assert result.exit_code == 2, result.output
     assert result.stderr.startswith("--set:2:8: ladder.spcing: ")
@@ -117,7 +112,7 @@ def test_bad_override_is_reported_at_its_position() -> None:
 # --------------------------------------------------------------------------- tree
 
 
-def test_tree_names_the_locomotion_behaviours() -> None:
+def test_tree_names_the_locomotion_behaviours(invoke) -> None:
     result = invoke("tree", OVERHAND)
     assert result.exit_code == 0, result.output
     for name in ["preliminary swing", "locomotion", "leg swing", *LOCOMOTION]:
@@ -127,7 +122,7 @@ def test_tree_names_the_locomotion_behaviours() -> None:
     assert "learns (bold): r3, r4, r5, r6, t3, t4" in result.stdout
 
 
-def test_tree_of_a_behaviour_file() -> None:
+def test_tree_of_a_behaviour_file(invoke) -> None:
     result = invoke("tree", ROOT / "behaviours" / "overhand.yaml")
     assert result.exit_code == 0, result.output
     assert all(name in result.stdout for name in LOCOMOTION)
@@ -137,7 +132,7 @@ def test_tree_of_a_behaviour_file() -> None:
 # --------------------------------------------------------------------------- model
 
 
-def test_model_writes_a_loadable_xml(tmp_path: Path) -> None:
+def test_model_writes_a_loadable_xml(invoke, tmp_path: Path) -> None:
     out = tmp_path / "sub" / "overhand.xml"
     result = invoke("model", OVERHAND, "--xml", out)
     assert result.exit_code == 0, result.output
@@ -150,7 +145,7 @@ def test_model_writes_a_loadable_xml(tmp_path: Path) -> None:
     assert 0.9 < height < 1.2  # the paper: about 1 m tall
 
 
-def test_model_applies_overrides(tmp_path: Path) -> None:
+def test_model_applies_overrides(invoke, tmp_path: Path) -> None:
     result = invoke("model", OVERHAND, "--xml", tmp_path / "m.xml", "--set",
                     "robot.mass_scale=2.0")
     assert result.exit_code == 0, result.output
@@ -162,7 +157,7 @@ def test_model_applies_overrides(tmp_path: Path) -> None:
 # --------------------------------------------------------------------------- trial
 
 
-def test_trial_prints_indices_and_catch() -> None:
+def test_trial_prints_indices_and_catch(invoke) -> None:
     result = invoke("trial", OVERHAND)
     assert result.exit_code == 0, result.output
     for name in INDICES:
@@ -170,7 +165,7 @@ def test_trial_prints_indices_and_catch() -> None:
     assert re.search(r"caught: (yes at [\d.]+ s|no), held: (yes|no), bar to bar: ", result.stdout)
 
 
-def test_trial_json_runs_learned_coefficients(tmp_path: Path) -> None:
+def test_trial_json_runs_learned_coefficients(invoke, tmp_path: Path) -> None:
     learned = tmp_path / "learned.yaml"
     learned.write_text("scenario: overhand\ncoefficients: {r3: 0.9, t4: 1.1}\n")
     result = invoke("trial", OVERHAND, "--coefficients", learned, "--json")
@@ -182,7 +177,7 @@ def test_trial_json_runs_learned_coefficients(tmp_path: Path) -> None:
     assert {"error", "caught", "held", "bar_to_bar", "peak_torque"} <= set(summary)
 
 
-def test_trial_rejects_bad_coefficients_file(tmp_path: Path) -> None:
+def test_trial_rejects_bad_coefficients_file(invoke, tmp_path: Path) -> None:
     learned = tmp_path / "learned.yaml"
     learned.write_text("coefficients:\n  r3: fast\n  r99: 1.0\n")
     result = invoke("trial", OVERHAND, "--coefficients", learned)
@@ -196,7 +191,8 @@ def test_trial_rejects_bad_coefficients_file(tmp_path: Path) -> None:
 # --------------------------------------------------------------------------- learn
 
 
-def test_learn_one_step_writes_results(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+def test_learn_one_step_writes_results(invoke,
+                                       tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.chdir(tmp_path)
     result = invoke("learn", OVERHAND, "--max-steps", "1", "--seed", "7")
     assert result.exit_code in (0, 1), result.output
@@ -224,7 +220,7 @@ def test_learn_one_step_writes_results(tmp_path: Path, monkeypatch: pytest.Monke
     assert "not empty" in again.stderr
 
 
-def test_learn_rejects_out_of_range_options() -> None:
+def test_learn_rejects_out_of_range_options(invoke) -> None:
     assert invoke("learn", OVERHAND, "--max-steps", "0").exit_code == 2
     assert invoke("learn", OVERHAND, "--seed", "-1").exit_code == 2
 

@@ -3,13 +3,10 @@
 from __future__ import annotations
 
 import json
-import os
 from pathlib import Path
 
 import pytest
-from typer.testing import CliRunner
 
-from brachi.cli import app
 from brachi.config import load_scenario
 from brachi.studies.compare import NOISE, compare, summarise, variant
 
@@ -17,11 +14,7 @@ ROOT = Path(__file__).resolve().parents[1]
 OVERHAND = ROOT / "scenarios" / "overhand.yaml"
 SUMMARY_KEYS = {"success_rate", "median_trials", "worst_trials", "median_wall_s"}
 
-runner = CliRunner()
 
-
-def invoke(*args: str | os.PathLike[str]):
-    return runner.invoke(app, [os.fspath(a) for a in args])
 
 
 def record(trials: int | None, estimate: int | None = None, wall: float | None = 1.0) -> dict:
@@ -65,7 +58,8 @@ def test_both_noise_settings_are_keyed_by_learner_and_noise() -> None:
 
 
 @pytest.mark.slow
-def test_compare_two_learners_two_seeds_writes_its_table_json_and_figure(tmp_path: Path) -> None:
+def test_compare_two_learners_two_seeds_writes_its_table_json_and_figure(invoke,
+                                                                         tmp_path: Path) -> None:
     out = tmp_path / "cmp"
     result = invoke("compare", OVERHAND, "--learners", "newton,broyden", "--seeds", "2",
                     "--noise", "on", "--budget", "13", "--out", out)
@@ -95,13 +89,13 @@ def test_compare_two_learners_two_seeds_writes_its_table_json_and_figure(tmp_pat
     assert timeless == [{k: v for k, v in r.items() if "wall" not in k} for r in runs]
 
 
-def test_compare_refuses_an_unknown_learner() -> None:
+def test_compare_refuses_an_unknown_learner(invoke) -> None:
     result = invoke("compare", OVERHAND, "--learners", "newton,gauss")
     assert result.exit_code == 2
     assert "gauss" in result.output
 
 
-def test_learn_takes_a_learner_and_a_trial_budget(tmp_path: Path) -> None:
+def test_learn_takes_a_learner_and_a_trial_budget(invoke, tmp_path: Path) -> None:
     result = invoke("learn", OVERHAND, "--learner", "broyden", "--max-trials", "3", "--out",
                     tmp_path / "run", "--no-report")
     assert result.exit_code == 1, result.output  # the untuned controller misses

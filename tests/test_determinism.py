@@ -82,7 +82,7 @@ def test_same_result_in_another_process(seed0: tuple[Path, dict], tmp_path: Path
     """Another interpreter, with another hash seed: nothing may depend on set or dict order
     that varies between processes."""
     here = seed0[1]
-    env = {**os.environ, "PYTHONHASHSEED": "12345"}
+    env = {**os.environ, "PYTHONHASHSEED": "12345", "PYTHONPATH": str(ROOT)}  # this checkout
     subprocess.run([sys.executable, "-c", LEARN, str(OVERHAND), str(tmp_path / "there"),
                     *OVERRIDES], check=True, env=env, cwd=tmp_path, capture_output=True)
     there = json.loads((tmp_path / "there" / "result.json").read_text())

@@ -44,12 +44,11 @@ def assert_learned_honestly(doc: dict, runner: TrialRunner, max_steps: int,
 
 
 @pytest.mark.slow
-def test_overhand_is_learned_by_the_pure_rule(tmp_path: Path) -> None:
+def test_overhand_is_learned_by_the_pure_rule(learned_run: Path, learned_overhand) -> None:
     scenario, tree = load_scenario(OVERHAND)
-    result = learn(scenario, tree, tmp_path)
-    doc = json.loads((tmp_path / "result.json").read_text())
+    doc = json.loads((learned_run / "result.json").read_text())
     assert doc["n_trials"] == len(doc["trials"]) == len(
-        (tmp_path / "trials.jsonl").read_text().splitlines()) == result.n_trials
+        (learned_run / "trials.jsonl").read_text().splitlines()) == learned_overhand.n_trials
     assert_learned_honestly(doc, TrialRunner(scenario, tree), 3, (1.02, 1.38))
 
 

@@ -9,9 +9,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from typer.testing import CliRunner
 
-from brachi.cli import app
 from brachi.config import load_scenario
 from brachi.learning import Point, Problem, make_learner
 from brachi.learning.loop import MAX_FAILURES, drive
@@ -174,9 +172,10 @@ def test_a_diverging_current_point_inside_a_learn_run(overhand: tuple) -> None:
 
 
 @pytest.mark.slow
-def test_a_learn_that_cannot_succeed_in_time_exits_1_with_its_results(tmp_path: Path) -> None:
+def test_a_learn_that_cannot_succeed_in_time_exits_1_with_its_results(invoke,
+                                                                      tmp_path: Path) -> None:
     out = tmp_path / "run"
-    done = CliRunner().invoke(app, ["learn", str(OVERHAND), "--max-steps", "2", "--out",
+    done = invoke(*["learn", str(OVERHAND), "--max-steps", "2", "--out",
                                     str(out), "--no-report", "--workers", "1"])
     assert done.exit_code == 1, done.output
     assert "no success: steps 2, trials 7" in done.stdout

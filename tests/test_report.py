@@ -19,9 +19,7 @@ import matplotlib.image
 import mujoco
 import numpy as np
 import pytest
-from typer.testing import CliRunner
 
-from brachi.cli import app
 from brachi.config import load_scenario
 from brachi.report import ReportError, build_report
 from brachi.report.capture import learned_joints, reproduction, strobe_times
@@ -34,11 +32,7 @@ OVERHAND = ROOT / "scenarios" / "overhand.yaml"
 RENDERED = {"strobe", "frames"}
 ALL = [spec.name for spec in FIGURES]
 
-cli = CliRunner()
 
-
-def invoke(*args: str | os.PathLike[str]):
-    return cli.invoke(app, [os.fspath(a) for a in args])
 
 
 @functools.cache
@@ -158,7 +152,7 @@ def test_saved_trials_reproduce_the_recorded_ones(run: Path) -> None:
 
 
 @pytest.mark.slow
-def test_report_rebuilds_from_a_copied_folder_without_simulating(
+def test_report_rebuilds_from_a_copied_folder_without_simulating(invoke,
         run: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     copy = tmp_path / "copy"
     shutil.copytree(run, copy)
@@ -205,7 +199,7 @@ def test_without_gl_the_learn_succeeds_and_the_report_says_what_it_skipped(
 
 
 @pytest.mark.slow
-def test_no_report_skips_the_pages_and_report_builds_what_it_can(tmp_path: Path) -> None:
+def test_no_report_skips_the_pages_and_report_builds_what_it_can(invoke, tmp_path: Path) -> None:
     out = tmp_path / "run"
     result = invoke("learn", OVERHAND, "--out", out, "--max-steps", "1", "--no-report")
     assert result.exit_code == 1, result.output  # one trial: the untuned motion misses
@@ -220,7 +214,7 @@ def test_no_report_skips_the_pages_and_report_builds_what_it_can(tmp_path: Path)
 # --------------------------------------------------------------------------- pieces
 
 
-def test_report_of_a_folder_that_is_no_run_exits_2(tmp_path: Path) -> None:
+def test_report_of_a_folder_that_is_no_run_exits_2(invoke, tmp_path: Path) -> None:
     result = invoke("report", tmp_path)
     assert result.exit_code == 2
     assert "result.json: not found" in result.output

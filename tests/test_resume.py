@@ -13,10 +13,8 @@ import time
 from pathlib import Path
 
 import pytest
-from typer.testing import CliRunner
 
-from brachi.cli import app
-from brachi.config import ConfigError, load_scenario
+from brachi.config import ConfigError
 from brachi.learning.session import learn, recorded_trials
 from brachi.run_folder import load_run_config, resume_run, save_run_config
 
@@ -35,11 +33,10 @@ def lines(path: Path) -> list[str]:
 
 
 @pytest.mark.slow
-def test_a_killed_run_resumes_to_the_same_end(tmp_path: Path) -> None:
-    reference = tmp_path / "reference"
-    scenario, tree = load_scenario(OVERHAND)
-    whole = learn(scenario, tree, reference)
-    assert whole.success and whole.n_trials == 13
+def test_a_killed_run_resumes_to_the_same_end(tmp_path: Path, learned_run: Path) -> None:
+    reference = learned_run  # the whole run, not killed
+    whole = json.loads((reference / "result.json").read_text())
+    assert whole["success"] and whole["n_trials"] == 13
 
     run = tmp_path / "run"
     proc = brachi("learn", str(OVERHAND), "--out", str(run), "--no-report", "--workers", "1",
@@ -62,7 +59,7 @@ def test_a_killed_run_resumes_to_the_same_end(tmp_path: Path) -> None:
     assert f"resuming {run}: {done} recorded trials" in err
 
     doc = json.loads((run / "result.json").read_text())
-    assert doc["success"] and doc["coefficients"] == whole.coefficients
+    assert doc["success"] and doc["coefficients"] == whole["coefficients"]
     records = [json.loads(line) for line in lines(run / "trials.jsonl")]
     assert [r["index"] for r in records] == list(range(13))  # none lost, none twice
     assert lines(run / "trials.jsonl") == lines(reference / "trials.jsonl")
@@ -71,10 +68,10 @@ def test_a_killed_run_resumes_to_the_same_end(tmp_path: Path) -> None:
 
 
 @pytest.fixture(scope="module")
-def short_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
+def short_run(invoke, tmp_path_factory: pytest.TempPathFactory) -> Path:
     """A finished run of two trials, with the config.json `brachi learn` writes."""
     run = tmp_path_factory.mktemp("short") / "run"
-    assert CliRunner().invoke(app, ["learn", str(OVERHAND), "--out", str(run), "--max-trials",
+    assert invoke(*["learn", str(OVERHAND), "--out", str(run), "--max-trials",
                                     "2", "--no-report", "--workers", "1"]).exit_code == 1
     return run
 
@@ -134,15 +131,14 @@ def test_recorded_trials_leave_out_a_line_cut_short(tmp_path: Path) -> None:
     assert recorded_trials(tmp_path / "nowhere") == []
 
 
-def test_resume_takes_no_other_settings(short_run: Path, tmp_path: Path) -> None:
-    runner = CliRunner()
-    both = runner.invoke(app, ["learn", str(OVERHAND), "--resume", str(short_run)])
+def test_resume_takes_no_other_settings(invoke, short_run: Path, tmp_path: Path) -> None:
+    both = invoke(*["learn", str(OVERHAND), "--resume", str(short_run)])
     assert both.exit_code == 2 and "give no SCENARIO" in both.stderr
-    seed = runner.invoke(app, ["learn", "--resume", str(short_run), "--seed", "3"])
+    seed = invoke(*["learn", "--resume", str(short_run), "--seed", "3"])
     assert seed.exit_code == 2 and "--resume RUN_DIR runs on as" in seed.stderr
-    empty = runner.invoke(app, ["learn", "--resume", str(tmp_path)])
+    empty = invoke(*["learn", "--resume", str(tmp_path)])
     assert empty.exit_code == 2
     assert empty.stderr.strip() == (f"{tmp_path / 'config.json'}:1:1: not found: give a run "
                                     "folder written by `brachi learn`")
-    neither = runner.invoke(app, ["learn"])
+    neither = invoke(*["learn"])
     assert neither.exit_code == 2 and "give a SCENARIO file, or --resume RUN_DIR" in neither.stderr

@@ -11,7 +11,6 @@ import jsonschema
 import pytest
 import typer
 import yaml
-from typer.testing import CliRunner
 
 from brachi.cli import app
 from brachi.config import ConfigError, load_behaviour, load_yaml
@@ -24,7 +23,6 @@ SHIPPED_KINDS = {"behaviours": "behaviour", "scenarios": "scenario", "scenarios/
 SHIPPED = sorted((path, kind) for folder, kind in SHIPPED_KINDS.items()
                  for path in (ROOT / folder).glob("*.yaml"))
 OVERHAND = ROOT / "behaviours" / "overhand.yaml"
-runner = CliRunner()
 
 # a number's description must name its unit, or say it has none
 UNIT = re.compile(r"\b(s|m|rad|Hz|N|kg|m/s)\b|dimensionless|no unit|number of|index of|"
@@ -203,23 +201,23 @@ def test_the_scenario_schema_rejects_what_the_model_does(generated: dict[str, di
 # --------------------------------------------------------------------------- brachi schema
 
 
-def test_schema_command_writes_the_committed_files(tmp_path: Path) -> None:
+def test_schema_command_writes_the_committed_files(invoke, tmp_path: Path) -> None:
     out = tmp_path / "schemas"
-    result = runner.invoke(app, ["schema", "--out", os.fspath(out)])
+    result = invoke(*["schema", "--out", os.fspath(out)])
     assert result.exit_code == 0, result.output
     for kind in KINDS:
         written = out / schema_file(kind)
         assert f"wrote {written}" in result.output
         assert written.read_text() == (SCHEMAS / schema_file(kind)).read_text()
         json.loads(written.read_text())
-    result = runner.invoke(app, ["schema", "--out", os.fspath(out), "--check"])
+    result = invoke(*["schema", "--out", os.fspath(out), "--check"])
     assert result.exit_code == 0, result.output
     (out / "scenario.schema.json").write_text("{}\n")
-    result = runner.invoke(app, ["schema", "--out", os.fspath(out), "--check"])
+    result = invoke(*["schema", "--out", os.fspath(out), "--check"])
     assert result.exit_code == 1
     assert f"stale: {out / 'scenario.schema.json'}" in result.stderr
     assert not (tmp_path / "empty").exists()
-    result = runner.invoke(app, ["schema", "--out", os.fspath(tmp_path / "empty"), "--check"])
+    result = invoke(*["schema", "--out", os.fspath(tmp_path / "empty"), "--check"])
     assert result.exit_code == 1 and not (tmp_path / "empty").exists()
 
 
@@ -230,34 +228,34 @@ def _commands() -> list[str]:
     return sorted(typer.main.get_command(app).commands)  # type: ignore[attr-defined]
 
 
-def test_completion_can_be_installed(monkeypatch: pytest.MonkeyPatch) -> None:
+def test_completion_can_be_installed(invoke, monkeypatch: pytest.MonkeyPatch) -> None:
     # typer takes the shell from the process tree when it can; CI's has none, so name it
     monkeypatch.setenv("_TYPER_COMPLETE_TEST_DISABLE_SHELL_DETECTION", "1")
-    result = runner.invoke(app, ["--help"])
+    result = invoke(*["--help"])
     assert result.exit_code == 0
     assert "--install-completion" in result.output and "--show-completion" in result.output
-    result = runner.invoke(app, ["--show-completion", "bash"])
+    result = invoke(*["--show-completion", "bash"])
     assert result.exit_code == 0, result.output
     assert "_BRACHI_COMPLETE=complete_bash" in result.output
 
 
-def test_completion_offers_commands_and_options(monkeypatch: pytest.MonkeyPatch) -> None:
+def test_completion_offers_commands_and_options(invoke, monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setenv("_BRACHI_COMPLETE", "complete_bash")
     monkeypatch.setenv("COMP_WORDS", "brachi di")
     monkeypatch.setenv("COMP_CWORD", "1")
-    result = runner.invoke(app, [], prog_name="brachi")
+    result = invoke(prog_name="brachi")
     assert result.output.split() == ["diff"]
     monkeypatch.setenv("COMP_WORDS", "brachi view --sp")
     monkeypatch.setenv("COMP_CWORD", "2")
-    result = runner.invoke(app, [], prog_name="brachi")
+    result = invoke(prog_name="brachi")
     assert result.output.split() == ["--speed"]
 
 
-def test_every_command_help_has_an_example() -> None:
+def test_every_command_help_has_an_example(invoke) -> None:
     commands = _commands()
     assert {"learn", "trial", "replay", "report", "compare", "schema", "view", "diff"} <= set(
         commands)
     for name in commands:
-        result = runner.invoke(app, [name, "--help"])
+        result = invoke(*[name, "--help"])
         assert result.exit_code == 0, (name, result.output)
         assert re.search(rf"Example: brachi {name}\b", result.output), name

@@ -9,9 +9,7 @@ import time
 from pathlib import Path
 
 import pytest
-from typer.testing import CliRunner
 
-from brachi.cli import app
 from brachi.config import ConfigError
 from brachi.config.sweep import cells, load_sweep
 
@@ -43,13 +41,12 @@ def test_shipped_sweep_has_enough_cells() -> None:
 
 
 @pytest.mark.slow
-def test_local_and_ray_executors_give_identical_rows(tmp_path: Path) -> None:
+def test_local_and_ray_executors_give_identical_rows(invoke, tmp_path: Path) -> None:
     pytest.importorskip("ray")
     sweep = tmp_path / "small.yaml"
     sweep.write_text(SMALL)
-    runner = CliRunner()
     for executor in ("local", "ray"):
-        result = runner.invoke(app, ["sweep", str(sweep), "--out", str(tmp_path / executor),
+        result = invoke(*["sweep", str(sweep), "--out", str(tmp_path / executor),
                                      "--executor", executor])
         assert result.exit_code == 0, result.output
     local = rows_without_timing(tmp_path / "local" / "sweep.csv")
@@ -60,7 +57,7 @@ def test_local_and_ray_executors_give_identical_rows(tmp_path: Path) -> None:
 
 
 @pytest.mark.slow
-def test_a_killed_sweep_resumes_skipping_finished_cells(tmp_path: Path) -> None:
+def test_a_killed_sweep_resumes_skipping_finished_cells(invoke, tmp_path: Path) -> None:
     sweep = tmp_path / "small.yaml"
     sweep.write_text(SMALL.replace("seeds: 1", "seeds: 2"))
     out = tmp_path / "out"
@@ -75,7 +72,7 @@ def test_a_killed_sweep_resumes_skipping_finished_cells(tmp_path: Path) -> None:
     proc.wait()
     before = [json.loads(line) for line in log.read_text().splitlines() if line.strip()]
     assert 1 <= len(before) < 4, "the kill should land mid-sweep"
-    result = CliRunner().invoke(app, ["sweep", str(sweep), "--out", str(out), "--resume",
+    result = invoke(*["sweep", str(sweep), "--out", str(out), "--resume",
                                       "--workers", "1"])
     assert result.exit_code == 0, result.output
     after = [json.loads(line) for line in log.read_text().splitlines()]
@@ -84,22 +81,22 @@ def test_a_killed_sweep_resumes_skipping_finished_cells(tmp_path: Path) -> None:
     assert len(rows_without_timing(out / "sweep.csv")) == 4
 
 
-def test_an_existing_sweep_folder_needs_resume(tmp_path: Path) -> None:
+def test_an_existing_sweep_folder_needs_resume(invoke, tmp_path: Path) -> None:
     sweep = tmp_path / "small.yaml"
     sweep.write_text(SMALL)
     (tmp_path / "out").mkdir()
     (tmp_path / "out" / "sweep.jsonl").write_text("")
-    result = CliRunner().invoke(app, ["sweep", str(sweep), "--out", str(tmp_path / "out")])
+    result = invoke(*["sweep", str(sweep), "--out", str(tmp_path / "out")])
     assert result.exit_code == 2
     assert "--resume" in result.output
 
 
-def test_an_axis_that_is_not_a_scenario_key_is_a_clear_error(tmp_path: Path) -> None:
+def test_an_axis_that_is_not_a_scenario_key_is_a_clear_error(invoke, tmp_path: Path) -> None:
     sweep = tmp_path / "bad.yaml"
     sweep.write_text(SMALL.replace("  robot.mass_scale: [1.0]", "  robot.mass: [1.0]"))
     with pytest.raises(ConfigError) as err:
         load_sweep(sweep)
     assert str(err.value).startswith(f"{sweep}:5:3: axes.robot.mass: no such key 'mass'")
-    result = CliRunner().invoke(app, ["sweep", str(sweep)])
+    result = invoke(*["sweep", str(sweep)])
     assert result.exit_code == 2
     assert "axes.robot.mass" in result.output and "Traceback" not in result.output

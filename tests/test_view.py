@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import os
 import sys
 from contextlib import contextmanager
 from pathlib import Path
@@ -12,22 +11,16 @@ import mujoco.viewer
 import numpy as np
 import pytest
 import yaml
-from typer.testing import CliRunner
 
-from brachi.cli import app
-from brachi.cli import view as cli_view
-from brachi.cli.view import Recording, _Keys, display_problem, play, record
 from brachi.config import load_scenario
 from brachi.run_folder import save_run_config
 from brachi.trial import TrialRunner
+from brachi.views import player as cli_view
+from brachi.views.player import Keys, Recording, display_problem, play, record
 
 ROOT = Path(__file__).resolve().parents[1]
 OVERHAND = ROOT / "scenarios" / "overhand.yaml"
-runner = CliRunner()
 
-
-def invoke(*args: str | os.PathLike[str]):
-    return runner.invoke(app, ["view", *(os.fspath(a) for a in args)])
 
 
 @pytest.fixture(scope="module")
@@ -80,11 +73,11 @@ class Clock:
 # --------------------------------------------------------------------------- no display
 
 
-def test_without_a_display_it_says_so_and_exits_1(monkeypatch: pytest.MonkeyPatch) -> None:
+def test_without_a_display_it_says_so_and_exits_1(invoke, monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.delenv("DISPLAY", raising=False)
     monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
     monkeypatch.setattr(cli_view.sys, "platform", "linux")
-    result = invoke(OVERHAND)
+    result = invoke("view", OVERHAND)
     assert result.exit_code == 1, result.output
     assert result.stdout == ""
     assert result.stderr.startswith("brachi view: no display: neither DISPLAY nor "
@@ -95,8 +88,8 @@ def test_without_a_display_it_says_so_and_exits_1(monkeypatch: pytest.MonkeyPatc
     assert isinstance(result.exception, SystemExit)
 
 
-def test_bad_input_is_reported_before_the_display() -> None:
-    result = invoke(ROOT / "nowhere.yaml")
+def test_bad_input_is_reported_before_the_display(invoke) -> None:
+    result = invoke("view", ROOT / "nowhere.yaml")
     assert result.exit_code == 2
     assert result.stderr.startswith(f"{ROOT / 'nowhere.yaml'}:1:1: ")
 
@@ -115,25 +108,25 @@ def test_display_problem(env: dict, platform: str, problem: bool) -> None:
 
 
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="X11's DISPLAY is Linux's")
-def test_a_display_that_does_not_answer(monkeypatch: pytest.MonkeyPatch) -> None:
+def test_a_display_that_does_not_answer(invoke, monkeypatch: pytest.MonkeyPatch) -> None:
     pytest.importorskip("glfw")
     monkeypatch.setenv("DISPLAY", ":987")  # no X server there
     monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
-    result = invoke(OVERHAND)
+    result = invoke("view", OVERHAND)
     assert result.exit_code == 1, result.output
     assert result.stderr.startswith("brachi view: could not start GLFW")
     assert "brachi replay RUN_DIR --video" in result.stderr and "Traceback" not in result.output
 
 
-def test_a_viewer_that_fails_to_open(monkeypatch: pytest.MonkeyPatch) -> None:
+def test_a_viewer_that_fails_to_open(invoke, monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setattr(cli_view, "display_problem", lambda: None)
-    monkeypatch.setattr(cli_view, "_glfw_problem", lambda: None)
+    monkeypatch.setattr(cli_view, "glfw_problem", lambda: None)
 
     def launch(*args, **kwargs):
         raise RuntimeError("no GL 1.5")
 
     monkeypatch.setattr(mujoco.viewer, "launch_passive", launch)
-    result = invoke(OVERHAND)
+    result = invoke("view", OVERHAND)
     assert result.exit_code == 1, result.output
     assert "overhand, untuned trial: caught: no" in result.stdout  # the trial still ran
     assert result.stderr.startswith("brachi view: the viewer could not open: no GL 1.5")
@@ -152,15 +145,15 @@ def _fake_viewer(monkeypatch: pytest.MonkeyPatch, frames: int) -> list[FakeHandl
         return handles[-1]
 
     monkeypatch.setattr(cli_view, "display_problem", lambda: None)
-    monkeypatch.setattr(cli_view, "_glfw_problem", lambda: None)
+    monkeypatch.setattr(cli_view, "glfw_problem", lambda: None)
     monkeypatch.setattr(mujoco.viewer, "launch_passive", launch)
     monkeypatch.setattr(cli_view.time, "sleep", lambda dt: None)
     return handles
 
 
-def test_view_plays_the_untuned_trial(monkeypatch: pytest.MonkeyPatch) -> None:
+def test_view_plays_the_untuned_trial(invoke, monkeypatch: pytest.MonkeyPatch) -> None:
     handles = _fake_viewer(monkeypatch, frames=5)
-    result = invoke(OVERHAND)
+    result = invoke("view", OVERHAND)
     assert result.exit_code == 0, result.output
     assert result.stdout.startswith("overhand, untuned trial: caught: no, held: no")
     (handle,) = handles
@@ -169,7 +162,7 @@ def test_view_plays_the_untuned_trial(monkeypatch: pytest.MonkeyPatch) -> None:
     assert handle.cam.azimuth == 180.0  # the side view, as the report's pictures
 
 
-def test_view_plays_a_runs_learned_trial(monkeypatch: pytest.MonkeyPatch, tmp_path: Path,
+def test_view_plays_a_runs_learned_trial(invoke, monkeypatch: pytest.MonkeyPatch, tmp_path: Path,
                                          trial_runner: TrialRunner) -> None:
     run = tmp_path / "run"
     save_run_config(run, OVERHAND, ["ladder.spacing=0.42"])
@@ -179,12 +172,12 @@ def test_view_plays_a_runs_learned_trial(monkeypatch: pytest.MonkeyPatch, tmp_pa
     expected = TrialRunner(scenario, tree).run(learned, seed=scenario.seed)
     handles = _fake_viewer(monkeypatch, frames=3)
     for source in (run, run / "learned.yaml"):
-        result = invoke(source)
+        result = invoke("view", source)
         assert result.exit_code == 0, result.output
         caught = "yes" if expected.caught else "no"
         assert result.stdout.startswith(f"overhand, learned trial: caught: {caught}")
     assert len(handles) == 2
-    result = invoke(tmp_path)  # a folder that is not a run
+    result = invoke("view", tmp_path)  # a folder that is not a run
     assert result.exit_code == 2 and "not found" in result.stderr
 
 
@@ -221,7 +214,7 @@ class _Model:
 
 
 def _play(rec: Recording, frames: int, speed: float = 1.0, loop: bool = False,
-          keys: _Keys | None = None, on_sync=None) -> list[float]:
+          keys: Keys | None = None, on_sync=None) -> list[float]:
     m = _Model()
     rec = Recording(rec.times, rec.qpos, np.zeros((len(rec.times), m.model.neq), dtype=bool))
     handle = FakeHandle(m.data, frames, on_sync)
@@ -247,7 +240,7 @@ def test_playback_speed_and_loop() -> None:
 
 
 def test_space_pauses_and_backspace_restarts() -> None:
-    keys = _Keys()
+    keys = Keys()
 
     def press(n: int) -> None:
         if n in (30, 60):
