@@ -56,11 +56,12 @@ def manifest(out: Path) -> None:
     with tempfile.TemporaryDirectory() as tmp:
         for name in SCENARIOS:
             run = Path(tmp) / name
-            cmd = [sys.executable, "-m", "brachi", "learn", str(ROOT / "scenarios" / f"{name}.yaml"), "--out", str(run)]
+            cmd = [sys.executable, "-m", "brachi", "learn",
+                   str(ROOT / "scenarios" / f"{name}.yaml"), "--out", str(run)]
             subprocess.run(cmd, check=False, capture_output=True, cwd=ROOT)
             if name in CONTINUOUS:
-                subprocess.run([sys.executable, "-m", "brachi", "replay", str(run), "--no-video"], check=False,
-                               capture_output=True, cwd=ROOT)
+                subprocess.run([sys.executable, "-m", "brachi", "replay", str(run), "--no-video"],
+                               check=False, capture_output=True, cwd=ROOT)
             for path in sorted(p for p in run.rglob("*") if p.is_file()):
                 hashes[f"{name}/{path.relative_to(run)}"] = _digest(path)
     out.write_text(json.dumps(hashes, indent=1, sort_keys=True) + "\n", encoding="utf-8")
