@@ -13,7 +13,7 @@ from brachi.env import robot_mass
 from brachi.learning.session import learn
 from brachi.trial import TrialRunner
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 OVERHAND = ROOT / "scenarios" / "overhand.yaml"
 SIDEHAND = ROOT / "scenarios" / "sidehand.yaml"
 

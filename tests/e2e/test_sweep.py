@@ -13,7 +13,7 @@ import pytest
 from brachi.config import ConfigError
 from brachi.config.sweep import cells, load_sweep
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 SHIPPED = ROOT / "scenarios" / "sweeps" / "overhand-robustness.yaml"
 
 SMALL = f"""name: small

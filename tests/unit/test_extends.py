@@ -17,7 +17,7 @@ from brachi.config import (
     load_scenario,
 )
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 OVERHAND = (ROOT / "behaviours" / "overhand.yaml").read_text()
 BEHAVIOURS = "coordinators.locomotion.behaviours"
 WIDE = {"COLUMNS": "200"}  # one tree line per part

@@ -11,7 +11,7 @@ from brachi.sim.grip import NO_BAR, GripState
 from brachi.sim.task import hang
 from brachi.trial import TrialRunner
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 TARGET = 1
 
 

@@ -10,7 +10,7 @@ import pytest
 from brachi.config import load_scenario
 from brachi.studies.compare import NOISE, compare, summarise, variant
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 OVERHAND = ROOT / "scenarios" / "overhand.yaml"
 SUMMARY_KEYS = {"success_rate", "median_trials", "worst_trials", "median_wall_s"}
 

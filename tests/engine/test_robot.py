@@ -11,7 +11,7 @@ from brachi.config import load_behaviour, load_scenario
 from brachi.sim.task import PREFIX, Brachiation
 from brachi.trial import TrialRunner
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 SCENARIOS = sorted((ROOT / "scenarios").glob("*.yaml"))
 BEHAVIOURS = sorted((ROOT / "behaviours").glob("*.yaml"))
 ARM_BODIES = ("upper_arm", "forearm", "hand")

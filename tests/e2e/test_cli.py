@@ -16,7 +16,7 @@ import yaml
 
 import brachi
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 OVERHAND = ROOT / "scenarios" / "overhand.yaml"
 SHIPPED = sorted([*ROOT.glob("behaviours/*.yaml"), *ROOT.glob("scenarios/*.yaml")])
 LOCOMOTION = ["leg stretch", "body rotation 2", "body lift", "arm reaching"]
@@ -191,6 +191,7 @@ def test_trial_rejects_bad_coefficients_file(invoke, tmp_path: Path) -> None:
 # --------------------------------------------------------------------------- learn
 
 
+@pytest.mark.slow  # a learn step with its whole report: renders and figures
 def test_learn_one_step_writes_results(invoke,
                                        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.chdir(tmp_path)

@@ -18,7 +18,7 @@ from brachi.trial import TrialRunner
 from brachi.views import player as cli_view
 from brachi.views.player import Keys, Recording, display_problem, play, record
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 OVERHAND = ROOT / "scenarios" / "overhand.yaml"
 
 

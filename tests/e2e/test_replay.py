@@ -10,7 +10,7 @@ from brachi.cli import app
 from brachi.config import load_scenario
 from brachi.locomotion import ContinuousRunner, mirrored
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 CONTINUOUS = ROOT / "scenarios" / "continuous.yaml"
 
 

@@ -16,8 +16,8 @@ from hypothesis import strategies as st
 
 from brachi.config import ConfigError, load_behaviour, load_scenario, load_yaml
 
-ROOT = Path(__file__).resolve().parents[1]
-BAD = Path(__file__).parent / "data" / "bad"
+ROOT = Path(__file__).resolve().parents[2]
+BAD = Path(__file__).parents[1] / "data" / "bad"
 CORPUS = sorted(BAD.glob("*.yaml"))
 SHIPPED = [ROOT / "scenarios" / "overhand.yaml", ROOT / "behaviours" / "overhand.yaml"]
 
@@ -160,6 +160,7 @@ FUZZ = settings(max_examples=60, deadline=None, derandomize=True,
                 suppress_health_check=[HealthCheck.function_scoped_fixture])
 
 
+@pytest.mark.slow  # about 8 s of generated files
 @FUZZ
 @given(mutated())
 def test_mutated_files_raise_only_config_errors(invoke,

@@ -16,7 +16,7 @@ import pytest
 from brachi.config import load_scenario
 from brachi.learning.session import learn
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 OVERHAND = ROOT / "scenarios" / "overhand.yaml"
 # noisy markers, and few enough steps to keep the test short
 OVERRIDES = ["tracker.noise=0.002", "learning.max_steps=2"]

@@ -23,7 +23,7 @@ from brachi.sim.grip import NO_BAR
 from brachi.sim.task import hang, update_grips
 from brachi.trial import TrialRunner, tracked_steps
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 OVERHAND = ROOT / "scenarios" / "overhand.yaml"
 TIMINGS = {"wall_time", "trial_wall", "meta"}  # meta: creation time, git state
 

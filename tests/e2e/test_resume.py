@@ -18,7 +18,7 @@ from brachi.config import ConfigError
 from brachi.learning.session import learn, recorded_trials
 from brachi.run_folder import load_run_config, resume_run, save_run_config
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 OVERHAND = ROOT / "scenarios" / "overhand.yaml"
 
 

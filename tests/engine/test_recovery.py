@@ -16,7 +16,7 @@ from brachi.learning.loop import MAX_FAILURES, drive
 from brachi.learning.session import learn
 from brachi.trial import TrialResult, TrialRunner
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 OVERHAND = ROOT / "scenarios" / "overhand.yaml"
 N = 4
 W = np.eye(N) * 2 + 0.3

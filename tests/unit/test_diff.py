@@ -13,7 +13,7 @@ from brachi.cli import app
 from brachi.config import Knot, load_behaviour
 from brachi.config.diff import Change, KnotChange, align_knots, diff_knots, diff_trees
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 OVERHAND = ROOT / "behaviours" / "overhand.yaml"
 SIDEHAND = ROOT / "behaviours" / "sidehand.yaml"
 PARENT = ROOT / "tests" / "data" / "diff" / "parent.yaml"  # frozen: the child's changes stay put

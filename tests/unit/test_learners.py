@@ -242,7 +242,7 @@ def test_the_loop_keeps_the_budget_and_notes_a_probe_that_succeeds() -> None:
 
 
 def test_newton_runs_a_failed_probe_again_and_goes_on() -> None:
-    """Recovery from failed trials is tested in full in tests/test_recovery.py."""
+    """Recovery from failed trials is tested in full in tests/engine/test_recovery.py."""
     learner = make_learner("newton", problem_for(linear))
     asked: list[Point] = []
 

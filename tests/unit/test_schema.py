@@ -16,7 +16,7 @@ from brachi.cli import app
 from brachi.config import ConfigError, load_behaviour, load_yaml
 from brachi.config.schema import KINDS, modeline, schema_file, schema_text, schemas
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 SCHEMAS = ROOT / "schemas"
 # shipped YAML folder -> the kind of file it holds
 SHIPPED_KINDS = {"behaviours": "behaviour", "scenarios": "scenario", "scenarios/sweeps": "sweep"}

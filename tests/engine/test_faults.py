@@ -15,7 +15,7 @@ import pytest
 from brachi.config import load_scenario
 from brachi.trial import TrialRunner
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 OVERHAND = ROOT / "scenarios" / "overhand.yaml"
 
 

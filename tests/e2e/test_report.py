@@ -27,7 +27,7 @@ from brachi.report.figures import FIGURES, composite
 from brachi.report.meta import canonical_json, config_doc, config_sha256
 from brachi.report.render import RenderUnavailable, render_frames, side_camera
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 OVERHAND = ROOT / "scenarios" / "overhand.yaml"
 RENDERED = {"strobe", "frames"}
 ALL = [spec.name for spec in FIGURES]
