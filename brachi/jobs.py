@@ -22,7 +22,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from brachi.config import BehaviourTree, Scenario, load_scenario
-from brachi.run_folder import REPLAY_DIR, RunFolder, RunFolderError, fresh_folder, open_source
+from brachi.run_folder import RunFolder, RunFolderError, fresh_folder, open_source
 
 if TYPE_CHECKING:
     from brachi.learning.session import LearnResult, OnTrial
@@ -233,7 +233,7 @@ def replay_job(source: Path | str, bars: int | None = None, out: Path | None = N
     folder, learned_file = open_source(Path(source))
     extra = [*overrides, *([f"ladder.count={bars}"] if bars is not None else [])]
     scenario, tree, learned, periodic = folder.load(extra, learned_file)
-    out = out or folder / REPLAY_DIR
+    replay = folder.replay(out)
     moves = scenario.ladder.count - 1 - scenario.ladder.start
     runner = ContinuousRunner(scenario, tree)
     if on_start is not None:
@@ -241,12 +241,12 @@ def replay_job(source: Path | str, bars: int | None = None, out: Path | None = N
     result = runner.run_moves(moves, first=learned, periodic=periodic,
                               frame_rate=VIDEO_FPS if video else 0.0, seed=scenario.seed)
     doc = {"scenario": scenario.name, **result.summary()}
-    folder.write_replay(out, doc)
-    done = ReplayJobResult(out, doc, result, moves)
+    replay.write_doc(doc)
+    done = ReplayJobResult(replay.path, doc, result, moves)
     if video and result.frames is not None:
         from brachi.report.locomotion_media import write_media
 
-        done.media, done.note = write_media(out, runner.model, result.frames,
+        done.media, done.note = write_media(replay, runner.model, result.frames,
                                             result.frame_times,
                                             (scenario.ladder.count - 1) * scenario.ladder.spacing,
                                             scenario.ladder.height)

@@ -9,14 +9,19 @@ A learn run writes into its folder::
     learned.yaml           the learned coefficients (``periodic:`` when learned)
     states/                the first and final trial re-run for the report (states.json, *.npz)
     figures/, report.html, report.md   the report
-    replay/replay.json     continuous locomotion with the learned coefficients
+    replay/                continuous locomotion with the learned coefficients: replay.json,
+                           replay.gif, replay.mp4, strobe.png, strobe_times.txt
 
-`RunFolder` is the only code that reads or writes these files; `write_atomic` is the one
-writer that makes sure a reader never sees half a file.
+`RunFolder` (and `ReplayFolder`, for replay/ or another folder `brachi replay --out` names)
+is the only code that reads or writes these files, and encodes and decodes them (npz arrays,
+GIF, MP4 and PNG images); `write_atomic` is the one writer, which makes sure a reader never
+sees half a file.
 """
 
 from __future__ import annotations
 
+import importlib.util
+import io
 import json
 import os
 from collections.abc import Sequence
@@ -39,6 +44,8 @@ STATES_FILE = "states.json"
 FIGURE_DIR = "figures"
 HTML_FILE, MD_FILE = "report.html", "report.md"
 REPLAY_DIR, REPLAY_FILE = "replay", "replay.json"
+REPLAY_GIF, REPLAY_MP4 = "replay.gif", "replay.mp4"
+STROBE_PNG, STROBE_TIMES = "strobe.png", "strobe_times.txt"
 
 
 class RunFolderError(Exception):
@@ -59,6 +66,34 @@ def write_atomic(path: Path, data: str | bytes) -> None:
 def write_json(path: Path, doc: Any) -> None:
     """`doc` as indented JSON with a final newline, atomically."""
     write_atomic(path, json.dumps(doc, indent=2) + "\n")
+
+
+def write_arrays(path: Path, **arrays: Any) -> None:
+    """`arrays` as a compressed npz (`numpy.savez_compressed`, in the order given), atomically."""
+    import numpy as np
+
+    buffer = io.BytesIO()
+    np.savez_compressed(buffer, **arrays)
+    write_atomic(path, buffer.getvalue())
+
+
+def read_arrays(path: Path) -> dict[str, Any]:
+    """Every array of an npz file by name (no pickled objects)."""
+    import numpy as np
+
+    with np.load(path, allow_pickle=False) as data:
+        return {k: data[k] for k in data.files}
+
+
+def _image_bytes(images: Any, extension: str, **options: Any) -> bytes:
+    """An image, or a (N, H, W, 3) stack as an animation or video, encoded by imageio."""
+    import imageio.v3 as iio
+
+    return iio.imwrite("<bytes>", images, extension=extension, **options)
+
+
+def _read_json(path: Path) -> Any:
+    return json.loads(path.read_text(encoding="utf-8"))
 
 
 def config_doc(scenario: Scenario, tree: BehaviourTree) -> dict[str, Any]:
@@ -166,7 +201,7 @@ class RunFolder:
         from brachi.config import apply_overrides, parse_yaml
 
         path = self / CONFIG_FILE
-        doc = json.loads(path.read_text(encoding="utf-8"))
+        doc = self.read_resolved_doc()
         scenario_doc = apply_overrides(parse_yaml(json.dumps(doc["scenario"]), str(path)),
                                        overrides)
         try:
@@ -176,13 +211,18 @@ class RunFolder:
             raise ConfigError([Problem(str(path), 1, 1, "", f"not a resolved configuration: "
                                        f"{err.errors()[0]['msg']}")]) from None
 
+    def read_resolved_doc(self) -> dict[str, Any]:
+        """resolved_config.json as JSON data (``scenario`` and ``behaviour``), unchecked;
+        OSError or ValueError when it cannot be read."""
+        return _read_json(self / CONFIG_FILE)
+
     def check_same_config(self, scenario: Scenario, tree: BehaviourTree) -> None:
         """ConfigError when resolved_config.json (the scenario and tree the run started with)
         differs from `scenario` and `tree`; nothing when the run has none."""
         path = self / CONFIG_FILE
         if not path.is_file():
             return
-        saved = json.loads(path.read_text(encoding="utf-8"))
+        saved = self.read_resolved_doc()
         now = json.loads(json.dumps(config_doc(scenario, tree)))
         changed = [key for key in ("scenario", "behaviour") if saved.get(key) != now[key]]
         if changed:
@@ -227,7 +267,8 @@ class RunFolder:
         write_json(self / RESULT, doc)
 
     def read_result(self) -> dict[str, Any]:
-        return json.loads((self / RESULT).read_text(encoding="utf-8"))
+        """result.json; OSError or ValueError when it cannot be read."""
+        return _read_json(self / RESULT)
 
     def write_learned(self, doc: dict[str, Any]) -> None:
         write_atomic(self / LEARNED, yaml.safe_dump(doc, sort_keys=False))
@@ -272,16 +313,90 @@ class RunFolder:
         return scenario, tree, _numbers(coefficients), (
             _numbers(periodic) if isinstance(periodic, dict) else None)
 
-    # ---------------------------------------------------------------- states, report, replay
+    # ---------------------------------------------------------------- states/
+
+    @property
+    def states_file(self) -> Path:
+        return self.states / STATES_FILE
 
     def write_states(self, info: dict[str, Any]) -> None:
-        write_json(self.states / STATES_FILE, info)
+        write_json(self.states_file, info)
 
-    def write_replay(self, out: Path, doc: dict[str, Any]) -> Path:
-        """`doc` as OUT/replay.json (OUT: the folder's replay/ unless given)."""
-        out.mkdir(parents=True, exist_ok=True)
-        write_json(out / REPLAY_FILE, doc)
-        return out / REPLAY_FILE
+    def read_states(self) -> dict[str, Any]:
+        """states/states.json; OSError or ValueError when it cannot be read."""
+        return _read_json(self.states_file)
+
+    def write_arrays(self, name: str, **arrays: Any) -> str:
+        """states/NAME.npz (see `write_arrays`); its path in the folder, as states.json
+        names it."""
+        self.states.mkdir(parents=True, exist_ok=True)
+        write_arrays(self.states / f"{name}.npz", **arrays)
+        return f"{STATES}/{name}.npz"
+
+    def read_arrays(self, file: str) -> dict[str, Any]:
+        """The arrays of an npz file of the folder (`file` as states.json names it)."""
+        return read_arrays(self / file)
+
+    # ---------------------------------------------------------------- the report
+
+    def write_figure(self, name: str, png: bytes) -> str:
+        """figures/NAME.png (PNG bytes); its path in the folder."""
+        (self / FIGURE_DIR).mkdir(exist_ok=True)
+        file = f"{FIGURE_DIR}/{name}.png"
+        write_atomic(self / file, png)
+        return file
+
+    def remove_figure(self, name: str) -> None:
+        """figures/NAME.png gone, if it was there (a stale figure would contradict the page)."""
+        (self / FIGURE_DIR / f"{name}.png").unlink(missing_ok=True)
+
+    def write_report(self, html: str, markdown: str) -> tuple[Path, Path]:
+        """report.html and report.md; their paths."""
+        write_atomic(self / HTML_FILE, html)
+        write_atomic(self / MD_FILE, markdown)
+        return self / HTML_FILE, self / MD_FILE
+
+    # ---------------------------------------------------------------- replay/
+
+    def replay(self, out: Path | None = None) -> ReplayFolder:
+        """Where `brachi replay` writes: OUT, or the folder's replay/ when none is given."""
+        return ReplayFolder(self / REPLAY_DIR if out is None else out)
+
+
+class ReplayFolder:
+    """The output of `brachi replay`: replay.json, and the video and strobe picture."""
+
+    def __init__(self, path: str | os.PathLike[str]) -> None:
+        self.path = Path(path)
+
+    def __truediv__(self, name: str) -> Path:
+        return self.path / name
+
+    def write_doc(self, doc: dict[str, Any]) -> Path:
+        """`doc` as replay.json; its path."""
+        self.path.mkdir(parents=True, exist_ok=True)
+        write_json(self / REPLAY_FILE, doc)
+        return self / REPLAY_FILE
+
+    def write_gif(self, images: Any, fps: float) -> str:
+        """replay.gif: `images` (N, H, W, 3) at `fps`, looping; its name."""
+        write_atomic(self / REPLAY_GIF, _image_bytes(images, ".gif", duration=1000 / fps,
+                                                     loop=0))
+        return REPLAY_GIF
+
+    def write_mp4(self, images: Any, fps: float) -> str | None:
+        """replay.mp4 (H.264) of `images` at `fps`; its name, or None without an encoder
+        (imageio-ffmpeg)."""
+        if importlib.util.find_spec("imageio_ffmpeg") is None:
+            return None
+        write_atomic(self / REPLAY_MP4, _image_bytes(images, ".mp4", fps=fps, codec="libx264"))
+        return REPLAY_MP4
+
+    def write_strobe(self, image: Any, times: Sequence[float]) -> str:
+        """strobe.png, and strobe_times.txt: the times (s) of its frames; the PNG's name."""
+        write_atomic(self / STROBE_PNG, _image_bytes(image, ".png"))
+        write_atomic(self / STROBE_TIMES, " ".join(f"{t:.2f}" for t in times) + " s\n")
+        return STROBE_PNG
 
 
 def open_source(source: Path) -> tuple[RunFolder, Path | None]:

@@ -7,6 +7,6 @@ simulator: what the figures need from the trials is saved at learn time by
 """
 
 from brachi.report.page import Report, build_report
-from brachi.report.run_folder import ReportError
+from brachi.report.run import ReportError
 
 __all__ = ["Report", "ReportError", "build_report"]

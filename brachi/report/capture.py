@@ -6,11 +6,13 @@ so re-running trial i with its recorded coefficients and seed reproduces it; the
 performance is compared with the recorded one and the outcome is written down.
 
 Writes into RUN_DIR/states/:
-- ``first.npz``, ``final.npz``: one trial each (see `save_trial` for the arrays);
+- ``first.npz``, ``final.npz``: one trial each (see `trial_arrays` for the arrays);
 - ``strobe.npz``: rendered frames of the final trial, its times and the empty scene (only
   when a GL context could be made);
 - ``states.json``: which trials these are, whether they reproduced, the joints the learned
   coefficients drive, and what was skipped and why.
+
+(`brachi.run_folder.RunFolder` writes them.)
 """
 
 from __future__ import annotations
@@ -28,7 +30,7 @@ from brachi.config.models import BehaviourTree, Scenario
 from brachi.control import joint_sources
 from brachi.learning.session import trial_seed
 from brachi.report import render
-from brachi.run_folder import STATES, RunFolder
+from brachi.run_folder import RunFolder
 from brachi.sim.robot import HAND_OF
 from brachi.trial import TrialResult, TrialRunner
 
@@ -82,9 +84,9 @@ def run_recorded(runner: TrialRunner, entry: dict, seed: int) -> tuple[TrialResu
     return result, times, np.array([states[t] for t in times])
 
 
-def save_trial(path: Path, runner: TrialRunner, result: TrialResult, index: int, seed: int,
-               times: np.ndarray, qpos: np.ndarray) -> None:
-    """One trial's arrays (s, m, rad, N m) as a compressed npz.
+def trial_arrays(runner: TrialRunner, result: TrialResult, index: int, seed: int,
+                 times: np.ndarray, qpos: np.ndarray) -> dict[str, Any]:
+    """One trial's arrays (s, m, rad, N m), as its npz file holds them, in that order.
 
     time (T,); set_point (T, nu): what the servos were given (held at the catch, as the
     controller does); planned (T, nu): the desired trajectory without that hold; actual (T, nu)
@@ -111,14 +113,14 @@ def save_trial(path: Path, runner: TrialRunner, result: TrialResult, index: int,
     earlier = np.clip(near - 1, 0, len(times) - 1)
     pick = np.where(np.abs(times[earlier] - track_time) <= np.abs(times[near] - track_time),
                     earlier, near)
-    np.savez_compressed(
-        path, time=time, set_point=set_point, planned=planned, actual=result.actual[:n],
-        torque=result.torque[:n], torque_limit=runner.limits, joints=np.array(runner.joints),
-        track_time=track_time, track_names=names, track_points=points,
-        qpos_time=times[pick], qpos=qpos[pick],
-        catch_time=np.nan if result.catch_time is None else result.catch_time,
-        release_time=np.nan if result.release_time is None else result.release_time,
-        index=index, seed=seed)
+    return {"time": time, "set_point": set_point, "planned": planned,
+            "actual": result.actual[:n], "torque": result.torque[:n],
+            "torque_limit": runner.limits, "joints": np.array(runner.joints),
+            "track_time": track_time, "track_names": names, "track_points": points,
+            "qpos_time": times[pick], "qpos": qpos[pick],
+            "catch_time": np.nan if result.catch_time is None else result.catch_time,
+            "release_time": np.nan if result.release_time is None else result.release_time,
+            "index": index, "seed": seed}
 
 
 def _same(a: Any, b: Any) -> bool:
@@ -151,9 +153,10 @@ def strobe_times(release: float, catch: float | None, end: float,
     return np.append(np.linspace(release, catch, n - 1), min(catch + AFTER_CATCH, end))
 
 
-def render_strobe(path: Path, runner: TrialRunner, scenario: Scenario, times: np.ndarray,
-                  qpos: np.ndarray, frame_times: np.ndarray) -> None:
-    """Render the states nearest `frame_times` from the side; save frames, times, background.
+def render_strobe(runner: TrialRunner, scenario: Scenario, times: np.ndarray,
+                  qpos: np.ndarray, frame_times: np.ndarray) -> dict[str, np.ndarray]:
+    """Render the states nearest `frame_times` from the side: the strobe's arrays (frames,
+    background, times), as its npz file holds them.
 
     Raises render.RenderUnavailable without GL.
     """
@@ -171,7 +174,7 @@ def render_strobe(path: Path, runner: TrialRunner, scenario: Scenario, times: np
                                               render.side_camera(lookat, distance))
     for image in (*frames, background):
         image[np.all(image == 0, axis=-1)] = SKY
-    np.savez_compressed(path, frames=frames, background=background, times=times[pick])
+    return {"frames": frames, "background": background, "times": times[pick]}
 
 
 def capture(run_dir: Path, scenario: Scenario, tree: BehaviourTree, trials: Sequence[dict],
@@ -183,8 +186,7 @@ def capture(run_dir: Path, scenario: Scenario, tree: BehaviourTree, trials: Sequ
     if not trials:
         raise ValueError("the run has no trials to capture")
     runner = runner or TrialRunner(scenario, tree)
-    out = run_dir / STATES
-    out.mkdir(parents=True, exist_ok=True)
+    folder = RunFolder(run_dir)
     info: dict[str, Any] = {
         "free_hand": f"hand_{HAND_OF[scenario.robot.free_hand]}",
         "learned_joints": learned_joints(tree, runner.joints, scenario.learning.coefficients),
@@ -194,18 +196,19 @@ def capture(run_dir: Path, scenario: Scenario, tree: BehaviourTree, trials: Sequ
     final = final_entry(trials)
     for label, entry in (("first", trials[0]), ("final", final)):
         result, times, qpos = run_recorded(runner, entry, scenario.seed)
-        save_trial(out / f"{label}.npz", runner, result, entry["index"],
-                   trial_seed(scenario.seed, entry["index"]), times, qpos)
+        file = folder.write_arrays(label, **trial_arrays(
+            runner, result, entry["index"], trial_seed(scenario.seed, entry["index"]), times,
+            qpos))
         info["trials"][label] = {"index": entry["index"], "step": entry["step"],
-                                 "file": f"{STATES}/{label}.npz",
-                                 **reproduction(entry, result)}
+                                 "file": file, **reproduction(entry, result)}
         if label == "final":
             frame_times = strobe_times(runner.locomotion_start, result.catch_time,
                                        float(times[-1]))
             try:
-                render_strobe(out / "strobe.npz", runner, scenario, times, qpos, frame_times)
-                info["strobe"] = {"file": f"{STATES}/strobe.npz", "frames": len(frame_times)}
+                strobe = render_strobe(runner, scenario, times, qpos, frame_times)
+                info["strobe"] = {"file": folder.write_arrays("strobe", **strobe),
+                                  "frames": len(frame_times)}
             except render.RenderUnavailable as err:
                 info["skipped"]["strobe"] = str(err)
-    RunFolder(run_dir).write_states(info)
+    folder.write_states(info)
     return info

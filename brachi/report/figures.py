@@ -16,7 +16,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle
 
-from brachi.report.run_folder import Run, TrialData
+from brachi.report.run import Run, TrialData
 
 FIRST, FINAL = "#8c8c8c", "#1f77b4"
 TARGET_BAR, OTHER_BAR = "#d95f0e", "#777777"

@@ -11,8 +11,8 @@ from pathlib import Path
 from typing import Any
 
 from brachi.report.figures import FIGURES, png_bytes
-from brachi.report.run_folder import Run, read_run
-from brachi.run_folder import FIGURE_DIR, HTML_FILE, MD_FILE, write_atomic
+from brachi.report.run import Run, read_run
+from brachi.run_folder import RunFolder
 
 
 @dataclass
@@ -39,26 +39,22 @@ def build_report(folder: Path) -> Report:
     """Draw every figure the run folder has the data for, and write report.html and
     report.md beside result.json. Raises ReportError when `folder` is not a run folder."""
     run = read_run(folder)
-    fig_dir = folder / FIGURE_DIR
-    fig_dir.mkdir(exist_ok=True)
+    files = RunFolder(folder)
     built: list[BuiltFigure] = []
     skipped: dict[str, str] = {}
     for spec in FIGURES:
-        file = fig_dir / f"{spec.name}.png"
         reason = run.missing.get(spec.needs)
         if reason is not None:
             skipped[spec.name] = reason
-            file.unlink(missing_ok=True)  # a stale figure would contradict the page
+            files.remove_figure(spec.name)  # a stale figure would contradict the page
             continue
         png = png_bytes(spec.draw(run))
-        write_atomic(file, png)
+        file = files.write_figure(spec.name, png)
         caption = " ".join((spec.draw.__doc__ or spec.title).split())
-        built.append(BuiltFigure(spec.name, spec.title, caption,
-                                 f"{FIGURE_DIR}/{spec.name}.png", png))
+        built.append(BuiltFigure(spec.name, spec.title, caption, file, png))
     page = _Page(run, built, skipped)
-    write_atomic(folder / HTML_FILE, page.html().encode("utf-8"))
-    write_atomic(folder / MD_FILE, page.markdown().encode("utf-8"))
-    return Report(folder / HTML_FILE, folder / MD_FILE, built, skipped)
+    html_file, md_file = files.write_report(page.html(), page.markdown())
+    return Report(html_file, md_file, built, skipped)
 
 
 def _num(value: Any, fmt: str = "+.3f") -> str:

@@ -1,22 +1,24 @@
-"""A learn run's folder, read back for its report: result.json, resolved_config.json and
-states/ (file names and formats: `brachi.run_folder`).
+"""A learn run as its report sees it: result.json, resolved_config.json and states/, read
+through `brachi.run_folder.RunFolder` (which owns their names and formats).
 
-numpy and json only. Nothing here imports the simulator: a report is built from these files alone.
+Nothing here imports the simulator: a report is built from these files alone.
 """
 
 from __future__ import annotations
 
-import json
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
 import numpy as np
 
 from brachi.run_folder import CONFIG_FILE, RESULT, STATES, STATES_FILE, RunFolder
 
-__all__ = ["CONFIG_FILE", "STATES", "ReportError", "Run", "TrialData", "read_run"]
+__all__ = ["ReportError", "Run", "TrialData", "read_run"]
+
+T = TypeVar("T")
 
 TRIALS = ("first", "final")
 
@@ -27,7 +29,7 @@ class ReportError(Exception):
 
 @dataclass
 class TrialData:
-    """One saved trial (see `brachi.report.capture.save_trial` for the arrays and units)."""
+    """One saved trial (see `brachi.report.capture.trial_arrays` for the arrays and units)."""
 
     label: str
     index: int
@@ -75,18 +77,14 @@ class Run:
         return [t for t in self.result["trials"] if t["role"] == "current"]
 
 
-def _json(path: Path) -> Any:
+def _required(path: Path, read: Callable[[], T]) -> T:
+    """`read()` of the file at `path`; ReportError saying why when it cannot."""
     try:
-        return json.loads(path.read_text(encoding="utf-8"))
+        return read()
     except FileNotFoundError:
         raise ReportError(f"{path}: not found; is this a run folder of `brachi learn`?") from None
     except (OSError, ValueError) as err:
         raise ReportError(f"{path}: cannot read it: {err}") from None
-
-
-def _npz(path: Path) -> dict[str, np.ndarray]:
-    with np.load(path, allow_pickle=False) as data:
-        return {k: data[k] for k in data.files}
 
 
 def read_run(folder: Path) -> Run:
@@ -95,26 +93,26 @@ def read_run(folder: Path) -> Run:
     if not folder.is_dir():
         raise ReportError(f"{folder}: not a folder")
     files = RunFolder(folder)
-    run = Run(folder=folder, result=_json(files / RESULT), config=_json(files / CONFIG_FILE))
-    states_file = files.states / STATES_FILE
-    if not states_file.exists():
+    run = Run(folder=folder, result=_required(files / RESULT, files.read_result),
+              config=_required(files / CONFIG_FILE, files.read_resolved_doc))
+    if not files.states_file.exists():
         run.missing["states"] = (f"the run folder has no {STATES}/{STATES_FILE} (learned with "
                                  "--no-report?); run `brachi learn` again without --no-report")
         run.missing["track"] = run.missing["strobe"] = run.missing["states"]
         return run
-    run.states = _json(states_file)
+    run.states = _required(files.states_file, files.read_states)
     try:
         for label in TRIALS:
             meta = run.states["trials"][label]
             run.trials[label] = TrialData(
                 label=label, index=meta["index"], step=meta["step"], exact=meta["exact"],
-                differences=meta["differences"], arrays=_npz(folder / meta["file"]))
+                differences=meta["differences"], arrays=files.read_arrays(meta["file"]))
         final = run.trials["final"]
         if final.arrays["track_time"].size == 0:
             run.missing["track"] = (f"the final trial (trial {final.index}) has no track: "
                                     "the simulation failed before the tracker saw it")
         if "strobe" in run.states:
-            run.strobe = _npz(folder / run.states["strobe"]["file"])
+            run.strobe = files.read_arrays(run.states["strobe"]["file"])
         else:
             run.missing["strobe"] = run.states["skipped"].get("strobe", "no frames were saved")
     except (OSError, KeyError, ValueError) as err:
