@@ -11,6 +11,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 from brachi.config.errors import ConfigError, Problem
+from brachi.config.learners import LEARNERS
 from brachi.config.loader import load_scenario
 from brachi.config.yamldoc import load_yaml
 
@@ -99,8 +100,6 @@ def cells(spec: SweepSpec) -> list[Cell]:
 def load_sweep(path: str | Path) -> tuple[SweepSpec, Path]:
     """The sweep file and its base scenario's path. Each axis key and value is checked
     against the scenario now, so a bad axis is reported at its line in the sweep file."""
-    from brachi.learning import LEARNERS
-
     doc = load_yaml(path)
     try:
         spec = SweepSpec.model_validate(doc.data)

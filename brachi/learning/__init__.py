@@ -7,16 +7,8 @@ for the baselines).
 
 from __future__ import annotations
 
+from brachi.config.learners import LEARNERS
 from brachi.learning.base import Learner, Point, Problem
-
-LEARNERS: dict[str, str] = {
-    "newton": "the paper's rule: n trials a step, W = P R^-1 through the origin, dr = W^-1 e",
-    "broyden": "the paper's first step, then one trial a step with Broyden's rank-1 update",
-    "affine": "least-squares fit of p = W r + c over all trials (a simplex of n + 1 first)",
-    "damped": "Levenberg-Marquardt on the affine model, damping adapted to the error",
-    "cma": "baseline: CMA-ES (the cma package) on the sum of squared scaled errors",
-    "fdls": "baseline: scipy least_squares, forward differences of step alpha",
-}
 
 __all__ = ["LEARNERS", "Learner", "Point", "Problem", "make_learner"]
 

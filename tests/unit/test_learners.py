@@ -255,3 +255,14 @@ def test_newton_runs_a_failed_probe_again_and_goes_on() -> None:
     assert asked[6].coefficient == asked[3].coefficient == 2  # run again, half the offset
     assert asked[6].x[2] - asked[0].x[2] == pytest.approx(0.025)
     assert any("running it again" in note for note in learner.notes)
+
+
+def test_the_scenario_model_names_exactly_the_learners_that_exist() -> None:
+    from typing import get_args
+
+    from brachi.config.models import LearningSpec
+
+    assert set(get_args(LearningSpec.model_fields["learner"].annotation)) == set(LEARNERS)
+    problem = Problem(start=np.ones(2), target=np.zeros(2), tolerance=np.ones(2))
+    for name in LEARNERS:
+        assert make_learner(name, problem).name == name
