@@ -116,3 +116,19 @@ def step_within(r: np.ndarray, dr: np.ndarray, problem: Problem) -> tuple[np.nda
     for j in np.flatnonzero(clipped != x):
         acted.append(f"{problem.name(int(j))} {x[j]:.3g} kept at the bound {clipped[j]:g}")
     return clipped, acted
+
+
+class BestSoFar:
+    """What the learners that answer with the best point measured share: that point
+    (`estimate`, the start until a trial is told), its cost, their notes and stop reason."""
+
+    def __init__(self, problem: Problem) -> None:
+        self.problem = problem
+        self.best_x = problem.start.astype(float).copy()
+        self.best_cost = float("inf")
+        self.notes: list[str] = []
+        self.stopped: str | None = None
+
+    @property
+    def estimate(self) -> np.ndarray:
+        return self.best_x.copy()

@@ -23,14 +23,14 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from brachi.learning.base import Point, Problem
+from brachi.learning.base import BestSoFar, Point, Problem
 
 SIGMA0 = 0.1
 FAILED_COST = 1e6
 FAILED_RESIDUAL = 100.0
 
 
-class CMALearner:
+class CMALearner(BestSoFar):
     """CMA-ES: one generation (popsize trials) a step; every sample is a candidate."""
 
     name = "cma"
@@ -38,7 +38,7 @@ class CMALearner:
     def __init__(self, problem: Problem, sigma0: float = SIGMA0) -> None:
         import cma
 
-        self.problem = problem
+        super().__init__(problem)
         rng = np.random.default_rng(np.random.SeedSequence([problem.seed, 0xC4A]))
         options = {
             "bounds": [problem.bounds[0], problem.bounds[1]],
@@ -48,14 +48,6 @@ class CMALearner:
         }
         self.es = cma.CMAEvolutionStrategy(problem.start.astype(float).tolist(), sigma0,
                                            options)
-        self.best_x = problem.start.astype(float).copy()
-        self.best_cost = float("inf")
-        self.notes: list[str] = []
-        self.stopped: str | None = None
-
-    @property
-    def estimate(self) -> np.ndarray:
-        return self.best_x.copy()
 
     def propose(self) -> list[Point]:
         if self.es.stop():
@@ -86,22 +78,14 @@ class _Need(Exception):
         self.points = points
 
 
-class FDLSLearner:
+class FDLSLearner(BestSoFar):
     """scipy least_squares with forward differences, replayed ask/tell style."""
 
     name = "fdls"
 
     def __init__(self, problem: Problem) -> None:
-        self.problem = problem
+        super().__init__(problem)
         self.measured: dict[bytes, np.ndarray] = {}
-        self.best_x = problem.start.astype(float).copy()
-        self.best_cost = float("inf")
-        self.notes: list[str] = []
-        self.stopped: str | None = None
-
-    @property
-    def estimate(self) -> np.ndarray:
-        return self.best_x.copy()
 
     def propose(self) -> list[Point]:
         from scipy.optimize import least_squares

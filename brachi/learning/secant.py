@@ -21,22 +21,21 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from brachi.learning.base import Point, Problem, step_within
+from brachi.learning.base import BestSoFar, Point, Problem, step_within
 from brachi.learning.newton import ProbeBatch, SingularStep
 
 MAX_CONDITION = 1e8
 
 
-class BroydenLearner:
+class BroydenLearner(BestSoFar):
     """Secant learner: n trials to build W, then one trial a step with rank-1 updates."""
 
     name = "broyden"
 
     def __init__(self, problem: Problem, stale_after: int = 2) -> None:
-        self.problem = problem
+        super().__init__(problem)
         self.stale_after = stale_after
         self.seen: dict[bytes, tuple[np.ndarray, list[np.ndarray]]] = {}
-        self.best_x = problem.start.astype(float).copy()
         self.best_p: np.ndarray | None = None
         self.W: np.ndarray | None = None
         self.failures = 0
@@ -46,12 +45,6 @@ class BroydenLearner:
         self.probing = True
         self.batch: ProbeBatch | None = None
         self.steps = 0
-        self.notes: list[str] = []
-        self.stopped: str | None = None
-
-    @property
-    def estimate(self) -> np.ndarray:
-        return self.best_x.copy()
 
     def propose(self) -> list[Point]:
         if self.stopped:
