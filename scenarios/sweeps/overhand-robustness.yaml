@@ -1,14 +1,15 @@
 # yaml-language-server: $schema=../../schemas/sweep.schema.json
-# Where does the over-hand behaviour file still learn? Bar spacing against robot mass, with
-# the paper's rule and the Broyden learner, tracker noise on (2 mm). 3 x 3 x 2 learners x 2
-# repeats = 36 learn runs, each with its own seed.
+# Does the over-hand behaviour file still learn when the task changes? Issue 13's robustness
+# set and the grid around it: bar spacing -15 %, -8 %, 0, +8 %, +15 % against robot mass
+# x0.9, x1, x1.1, tracker noise off and 2 mm, the paper's rule, 3 seeds:
+# 5 x 3 x 2 x 3 = 90 learn runs, each with its own seed.
 name: overhand-robustness
-description: Over-hand brachiation across bar spacings and robot masses.
+description: Over-hand brachiation across bar spacings, robot masses and tracker noise.
 scenario: ../overhand.yaml
 axes:
-  ladder.spacing: [0.36, 0.40, 0.44]              # m: -10 %, default, +10 %
+  ladder.spacing: [0.34, 0.368, 0.40, 0.432, 0.46]   # m: -15 %, -8 %, default, +8 %, +15 %
   robot.mass_scale: {start: 0.9, stop: 1.1, num: 3}
-  tracker.noise: [0.002]                           # m
-learners: [newton, broyden]
-seeds: 2
+  tracker.noise: [0.0, 0.002]                          # m
+learners: [newton]
+seeds: 3
 seed: 0
