@@ -158,7 +158,8 @@ class ContinuousRunner(TrialRunner):
             markers = [mirrored(m) if mirror else m for m in self.markers]
             cog = self.cog if not mirror else self.cog_mirror
             track = sample(record, markers, rate=self.scenario.tracker.rate,
-                           noise=self.scenario.tracker.noise, rng=rng, cog_model=cog)
+                           noise=self.scenario.tracker.noise, rng=rng, cog_model=cog,
+                           cutoff=self.scenario.tracker.filter)
             bar = (move.to_bar * ladder.spacing, ladder.height)
             # a trial's rule: the approach ends at the catch, or without one at the moment
             # the free hand came nearest the bar within the locomotion coordinators' span

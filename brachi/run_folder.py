@@ -274,15 +274,18 @@ class RunFolder:
         write_atomic(self / LEARNED, yaml.safe_dump(doc, sort_keys=False))
 
     def add_periodic(self, success: bool, message: str, steps: int, n_trials: int,
-                     coefficients: dict[str, float], trials: list[dict]) -> None:
-        """The periodic move: `periodic:` in learned.yaml, `periodic` in result.json."""
+                     coefficients: dict[str, float], trials: list[dict],
+                     notes: Sequence[str] = ()) -> None:
+        """The periodic move: `periodic:` in learned.yaml, `periodic` in result.json (its
+        safety rails' `notes` and their count `rail_events` too, as the run's own)."""
         learned = yaml.safe_load((self / LEARNED).read_text(encoding="utf-8"))
         learned["periodic"] = coefficients
         learned["periodic_success"] = success
         self.write_learned(learned)
         doc = self.read_result()
         doc["periodic"] = {"success": success, "message": message, "steps": steps,
-                           "n_trials": n_trials, "coefficients": coefficients, "trials": trials}
+                           "n_trials": n_trials, "coefficients": coefficients,
+                           "notes": list(notes), "rail_events": len(notes), "trials": trials}
         self.write_result(doc)
 
     def load(self, overrides: Sequence[str] = (), learned_file: Path | None = None) -> tuple[

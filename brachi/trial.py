@@ -226,7 +226,8 @@ class TrialRunner:
             zip(self.markers, sites.transpose(1, 0, 2), strict=True)), com=com)
         rng = np.random.default_rng(seed)
         track = sample(record, self.markers, rate=self.scenario.tracker.rate,
-                       noise=self.scenario.tracker.noise, rng=rng, cog_model=self.cog)
+                       noise=self.scenario.tracker.noise, rng=rng, cog_model=self.cog,
+                       cutoff=self.scenario.tracker.filter)
         free_x = float(sites[0, self.markers.index(f"hand_{self.free}"), 0])
         return track, approach_performance(
             self.scenario.indices, track, f"hand_{self.free}",

@@ -21,6 +21,7 @@ ladder:
 tracker:
   rate: 60.0                # Hz
   noise: 0.0                # m, std of marker noise
+  filter: 6.0               # Hz, zero-phase low-pass on each marker's track
 
 # p(s) = (d_hand, x_hand, g_cog, theta_body, theta_shld, x_neck). Targets p*: the indices of
 # the designed side-hand target motion (see behaviours/sidehand.yaml); tolerances as over-hand's.

@@ -103,7 +103,10 @@ def _periodic_trial(step: int, index: int, res: TrialResult) -> None:
 def _periodic_done(periodic: LearnResult) -> None:
     stdout().print(f"periodic move: {'learned' if periodic.success else 'not learned'} "
                    f"({periodic.message}), steps {periodic.steps}, trials "
-                   f"{periodic.n_trials}", soft_wrap=True)
+                   f"{periodic.n_trials}, safety rails acted {len(periodic.notes)} times",
+                   soft_wrap=True)
+    for line in periodic.notes:
+        stderr().print(f"periodic {line}", markup=False, soft_wrap=True)
 
 
 class _TrialProgress:

@@ -248,11 +248,23 @@ class TrialSpec(Strict):
 class TrackerSpec(Strict):
     rate: Finite = Field(default=60.0, gt=1, le=1000, description="Hz, marker sampling rate")
     noise: Finite = Field(default=0.0, ge=0, le=0.05, description="m, std of marker noise")
+    filter: Finite | None = Field(
+        default=None, gt=0,
+        description="Hz, cut-off of the zero-phase low-pass (2nd-order Butterworth, run "
+                    "forward and back) on each marker's samples; none: the raw samples",
+    )
     markers: list[Name] = Field(
         default_factory=lambda: ["hand_l", "hand_r", "elbow_l", "elbow_r", "shoulder_l",
                                  "shoulder_r", "neck", "pelvis", "knee_l", "ankle_l"],
         description="robot marker sites the tracker follows",
     )
+
+    @model_validator(mode="after")
+    def _filter_below_nyquist(self) -> TrackerSpec:
+        if self.filter is not None and self.filter >= self.rate / 2:
+            raise ValueError(f"filter: {self.filter:g} Hz must be below half the rate "
+                             f"({self.rate / 2:g} Hz)")
+        return self
 
 
 Quantity = Literal["marker", "cog", "com"]

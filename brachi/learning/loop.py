@@ -63,7 +63,7 @@ def drive(learner: Learner, evaluate: Evaluate, budget: int,
     index, steps, failures = 0, 0, 0
     first: int | None = None
     wall: list[float] = []
-    spent = f"no held catch within {budget} trials"
+    spent = f"no held catch within {budget} trial{'' if budget == 1 else 's'}"
 
     def end(message: str) -> Outcome:
         return Outcome(False, steps, index, message, learner.estimate, first, None, wall)

@@ -11,6 +11,7 @@ is the rule behind the ask/tell interface of `brachi.learning.base`.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
@@ -72,6 +73,32 @@ def damped_step(R: np.ndarray, P: np.ndarray, target: np.ndarray,
     e = target - P[:, 0]
     lam = damping * float(np.linalg.norm(W, 2)) ** 2
     return np.linalg.solve(W.T @ W + lam * np.eye(W.shape[1]), W.T @ e)
+
+
+def bounded_step(W: np.ndarray, e: np.ndarray, tolerance: np.ndarray,
+                 radius: float) -> tuple[np.ndarray, float | None]:
+    """The step the rail takes when W^-1 e would move a coefficient more than `radius`.
+
+    Scaling that step down keeps its direction, which near a weak direction of W is mostly
+    the weak direction: the step shrinks to almost nothing and the errors W can fix stay.
+    Instead: the Levenberg-Marquardt step on the errors in tolerances, (A'A + lam I)^-1 A'b
+    with A = W / tol, b = e / tol, its damping lam found by bisection so the largest change
+    is `radius` (a trust region in the max norm). Returns dr and lam as a fraction of
+    |A|^2 (None when the Newton step fits and is returned as is).
+    """
+    A = W / tolerance[:, None]
+    b = e / tolerance
+    dr = np.linalg.lstsq(A, b, rcond=None)[0]
+    if float(np.max(np.abs(dr))) <= radius:
+        return dr, None
+    scale = float(np.linalg.norm(A, 2)) ** 2
+    gram, rhs, eye = A.T @ A, A.T @ b, np.eye(A.shape[1])
+    low, high = 1e-12, 1e3  # lam / |A|^2: the step's peak change falls as lam grows
+    for _ in range(60):
+        mid = math.sqrt(low * high)
+        peak = float(np.max(np.abs(np.linalg.solve(gram + mid * scale * eye, rhs))))
+        low, high = (mid, high) if peak > radius else (low, mid)
+    return np.linalg.solve(gram + high * scale * eye, rhs), high
 
 
 class ProbeBatch:
@@ -152,7 +179,8 @@ class ProbeBatch:
 class NewtonLearner:
     """The paper's rule: each step proposes r and its n - 1 probes, then moves r by W^-1 e.
 
-    Safety rails: the step is scaled so no coefficient moves more than max_change, r stays
+    Safety rails: a step that would move a coefficient more than max_change (less after
+    the cost rose: `_within_radius`) is replaced by the damped step of that size, r stays
     inside the bounds, and a damped least-squares step replaces W^-1 e when R or W is
     ill-conditioned (a note says so). Failed trials: a failed probe is run again with half
     its offset, twice at most, then left out (W from the other trials, a damped
@@ -173,6 +201,8 @@ class NewtonLearner:
         self.step = 0
         self.notes: list[str] = []
         self.stopped: str | None = None
+        self.radius = problem.max_change  # the largest change a step may make
+        self.last_cost: float | None = None  # the cost at the last step's current point
 
     @property
     def estimate(self) -> np.ndarray:
@@ -214,11 +244,41 @@ class NewtonLearner:
                               "trials; took a damped least-squares step")
         else:
             try:
-                dr = newton_step(R, P, target).dr
+                step = newton_step(R, P, target)
             except SingularStep as err:
                 dr = damped_step(R, P, target)
                 self.notes.append(f"step {self.step}: {err}; took a damped least-squares "
                                   "step instead")
+            else:
+                dr = self._within_radius(step, P[:, 0])
         self.previous, self.previous_step, self.fraction = self.r.copy(), self.step, 1.0
         self.r, acted = step_within(self.r, dr, self.problem)
         self.notes.extend(f"step {self.step}: {line}" for line in acted)
+
+    def _within_radius(self, step: NewtonStep, p: np.ndarray) -> np.ndarray:
+        """W^-1 e when it moves no coefficient more than the radius, else `bounded_step`.
+
+        The radius starts at max_change; it halves when the current point's cost rose since
+        the last step (the linear model was trusted too far) and doubles back after a fall.
+        """
+        problem = self.problem
+        cost = problem.cost(p)
+        if self.last_cost is not None:
+            if cost > self.last_cost:
+                self.radius /= 2
+                self.notes.append(f"step {self.step}: the cost rose from {self.last_cost:.3g} "
+                                  f"to {cost:.3g}; a step now moves a coefficient at most "
+                                  f"{self.radius:g}")
+            else:
+                self.radius = min(problem.max_change, 2 * self.radius)
+        self.last_cost = cost
+        if float(np.max(np.abs(step.dr))) <= self.radius:
+            return step.dr  # the paper's rule as it is
+        dr, lam = bounded_step(step.W, problem.target - p, problem.tolerance, self.radius)
+        if lam is not None:
+            j = int(np.argmax(np.abs(step.dr)))
+            self.notes.append(f"step {self.step}: W^-1 e would move {problem.name(j)} by "
+                              f"{step.dr[j]:+.3g}; took the damped step that moves no "
+                              f"coefficient more than {self.radius:g} "
+                              f"(damping {lam:.3g} |W/tol|^2)")
+        return dr

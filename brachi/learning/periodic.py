@@ -76,8 +76,10 @@ def learn_periodic(scenario: Scenario, tree: BehaviourTree, first: dict[str, flo
 def add_periodic(run_dir: Path, scenario: Scenario, tree: BehaviourTree,
                  first: dict[str, float], on_trial: Callable | None = None) -> LearnResult:
     """Learn the periodic move and record it in the run folder: `periodic:` in learned.yaml,
-    `periodic` (success, steps, n_trials, coefficients, trials) in result.json."""
+    `periodic` (success, steps, n_trials, coefficients, notes, rail_events, trials) in
+    result.json."""
     result = learn_periodic(scenario, tree, first, on_trial)
     RunFolder(run_dir).add_periodic(result.success, result.message, result.steps,
-                                    result.n_trials, result.coefficients, result.trials)
+                                    result.n_trials, result.coefficients, result.trials,
+                                    result.notes)
     return result

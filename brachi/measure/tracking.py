@@ -21,6 +21,7 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
+from scipy.signal import butter, filtfilt
 
 __all__ = [
     "COG",
@@ -270,6 +271,7 @@ def sample(
     noise: float = 0.0,
     rng: np.random.Generator | None = None,
     cog_model: CogModel | None = None,
+    cutoff: float | None = None,
 ) -> Track:
     """Sample a record like the tracker.
 
@@ -281,7 +283,8 @@ def sample(
     tracker would see. ``com`` is the record's true centre of mass, without noise.
 
     Samples are taken at t = k / rate for every integer k with t inside the record, by linear
-    interpolation between physics samples.
+    interpolation between physics samples. cutoff (Hz): each marker's noisy samples are then
+    low-passed, zero-phase (`low_pass`), before anything reads them.
     """
     if not (math.isfinite(noise) and noise >= 0):
         raise ValueError(f"noise must be >= 0 m, got {noise!r}")
@@ -302,8 +305,20 @@ def sample(
         pos = _interp(record.time, t, record.sites[name])
         if noise > 0:
             pos = pos + rng.normal(0.0, noise, size=pos.shape)
+        if cutoff is not None:
+            pos = low_pass(pos, cutoff, rate)
         points[name] = pos
     if cog_model is not None:
         points[COG] = cog_model.estimate(points)
     points[COM] = _interp(record.time, t, record.com)
     return Track(time=t, points=points)
+
+
+def low_pass(samples: np.ndarray, cutoff: float, rate: float) -> np.ndarray:
+    """`samples` (time along axis 0) through a 2nd-order Butterworth low-pass at `cutoff` Hz,
+    run forward and back (no lag, as an offline motion-capture filter). Tracks too short
+    for the filter's padding are returned as they are."""
+    b, a = butter(2, cutoff / (rate / 2))
+    if len(samples) <= 3 * max(len(a), len(b)):
+        return samples
+    return filtfilt(b, a, samples, axis=0)

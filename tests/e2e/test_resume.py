@@ -23,7 +23,7 @@ OVERHAND = ROOT / "scenarios" / "overhand.yaml"
 
 
 def brachi(*args: str, cwd: Path) -> subprocess.Popen:
-    env = {**os.environ, "MUJOCO_GL": "disable"}
+    env = {**os.environ, "MUJOCO_GL": "disable", "PYTHONPATH": str(ROOT)}  # this checkout
     return subprocess.Popen([sys.executable, "-m", "brachi", *args], cwd=cwd, env=env,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
 
@@ -36,7 +36,8 @@ def lines(path: Path) -> list[str]:
 def test_a_killed_run_resumes_to_the_same_end(tmp_path: Path, learned_run: Path) -> None:
     reference = learned_run  # the whole run, not killed
     whole = json.loads((reference / "result.json").read_text())
-    assert whole["success"] and whole["n_trials"] == 13
+    n = whole["n_trials"]
+    assert whole["success"] and n > 6  # a whole step, then the current point that catches
 
     run = tmp_path / "run"
     proc = brachi("learn", str(OVERHAND), "--out", str(run), "--no-report", "--workers", "1",
@@ -49,7 +50,7 @@ def test_a_killed_run_resumes_to_the_same_end(tmp_path: Path, learned_run: Path)
     proc.communicate()
     assert proc.returncode == -signal.SIGKILL
     done = len(lines(run / "trials.jsonl"))
-    assert 3 <= done < 13 and not (run / "result.json").exists()
+    assert 3 <= done < n and not (run / "result.json").exists()
     with open(run / "trials.jsonl", "a") as log:  # a kill in the middle of a line, too
         log.write(f'{{"index": {done}, "step": 1, "role": "pro')
 
@@ -61,7 +62,7 @@ def test_a_killed_run_resumes_to_the_same_end(tmp_path: Path, learned_run: Path)
     doc = json.loads((run / "result.json").read_text())
     assert doc["success"] and doc["coefficients"] == whole["coefficients"]
     records = [json.loads(line) for line in lines(run / "trials.jsonl")]
-    assert [r["index"] for r in records] == list(range(13))  # none lost, none twice
+    assert [r["index"] for r in records] == list(range(n))  # none lost, none twice
     assert lines(run / "trials.jsonl") == lines(reference / "trials.jsonl")
     assert doc["trials"] == records
     assert (run / "learned.yaml").read_text() == (reference / "learned.yaml").read_text()

@@ -175,12 +175,13 @@ def test_a_diverging_current_point_inside_a_learn_run(overhand: tuple) -> None:
 def test_a_learn_that_cannot_succeed_in_time_exits_1_with_its_results(invoke,
                                                                       tmp_path: Path) -> None:
     out = tmp_path / "run"
-    done = invoke(*["learn", str(OVERHAND), "--max-steps", "2", "--out",
+    # over-hand learns at step 2: one step (the untuned trial alone) cannot
+    done = invoke(*["learn", str(OVERHAND), "--max-steps", "1", "--out",
                                     str(out), "--no-report", "--workers", "1"])
     assert done.exit_code == 1, done.output
-    assert "no success: steps 2, trials 7" in done.stdout
-    assert "no held catch within 7 trials" in done.stderr
+    assert "no success: steps 1, trials 1" in done.stdout
+    assert "no held catch within 1 trial\n" in done.stderr
     doc = json.loads((out / "result.json").read_text())
-    assert not doc["success"] and doc["n_trials"] == 7 == len(doc["trials"])
-    assert len((out / "trials.jsonl").read_text().splitlines()) == 7
+    assert not doc["success"] and doc["n_trials"] == 1 == len(doc["trials"])
+    assert len((out / "trials.jsonl").read_text().splitlines()) == 1
     assert (out / "learned.yaml").is_file()

@@ -71,7 +71,7 @@ def plain_trial(r: TrialRunner, values: dict[str, float], seed: int) -> tuple[bo
                                               strict=True)), com=com[:last + 1])
     track = sample(record, r.markers, rate=r.scenario.tracker.rate,
                    noise=r.scenario.tracker.noise, rng=np.random.default_rng(seed),
-                   cog_model=r.cog)
+                   cog_model=r.cog, cutoff=r.scenario.tracker.filter)
     return catch is not None, {"track": track, "events": list(state.events), "last": last}
 
 
@@ -172,11 +172,10 @@ def test_one_and_two_workers_give_the_same_run(tmp_path: Path,
     for workers in (1, 2):
         out = tmp_path / f"w{workers}"
         result = learn(scenario, tree, out, workers=workers, meta={"workers": workers})
-        # the same run either way, caught or not: 2 mm noise is a robustness cell the rule
-        # does not yet learn (issue 13), so success is not what this test is about
+        # the same run either way, caught or not: success is not what this test is about
         assert result.n_trials > len(scenario.learning.coefficients)
         docs.append(json.loads((out / "result.json").read_text()))
         logs.append((out / "trials.jsonl").read_text())
     assert without_timings(docs[0]) == without_timings(docs[1])
     assert logs[0] == logs[1]
-    assert len(WarmPool.made) == 1 and WarmPool.made[0].by_workers >= 4  # of 13 trials
+    assert len(WarmPool.made) == 1 and WarmPool.made[0].by_workers >= 4  # of its trials

@@ -5,7 +5,13 @@ import pytest
 
 from brachi.learning.base import Problem, step_within
 from brachi.learning.loop import drive
-from brachi.learning.newton import NewtonLearner, SingularStep, newton_step, probe_points
+from brachi.learning.newton import (
+    NewtonLearner,
+    SingularStep,
+    bounded_step,
+    newton_step,
+    probe_points,
+)
 
 
 def test_probe_points_perturb_one_coefficient_each() -> None:
@@ -94,9 +100,38 @@ def test_the_pure_rule_needs_no_rail_on_a_linear_map() -> None:
 def test_a_rail_that_acts_is_a_note() -> None:
     learner, outcome = _linear_run(max_change=0.1)  # the first step needs 0.3: clamped
     assert outcome.success and outcome.steps > 2
-    assert learner.notes[0] == ("step 1: the step was scaled to 0.333 of its length so no "
-                                "coefficient moves more than max_change 0.1")
-    assert all("max_change" in note for note in learner.notes)
+    assert learner.notes[0].startswith("step 1: W^-1 e would move r3 by +0.3; took the damped "
+                                       "step that moves no coefficient more than 0.1")
+    assert all("more than 0.1" in note for note in learner.notes)
+
+
+def test_the_bounded_step_keeps_its_size_and_fixes_more_than_a_scaled_newton_step() -> None:
+    # one strong and one weak direction: W^-1 e is huge along the weak one
+    W = np.array([[1.0, 1.0], [1.0, 1.001]])
+    e, tol = np.array([0.3, 0.2]), np.array([0.1, 0.1])
+    newton = np.linalg.solve(W, e)
+    scaled = newton * 0.5 / np.max(np.abs(newton))
+    dr, lam = bounded_step(W, e, tol, radius=0.5)
+    assert lam is not None and np.max(np.abs(dr)) == pytest.approx(0.5, rel=1e-6)
+    left = lambda d: float(np.linalg.norm((e - W @ d) / tol))  # noqa: E731
+    assert left(dr) < 0.5 * left(scaled)  # scaling keeps the weak direction, and fixes little
+    small, none = bounded_step(W, e, tol, radius=1e3)
+    assert none is None  # it fits: the Newton step
+    np.testing.assert_allclose(small, newton)
+
+
+def test_a_cost_that_rises_halves_the_step_size_and_says_so() -> None:
+    problem = Problem(start=np.ones(2), target=np.zeros(2), tolerance=np.ones(2),
+                      max_change=0.5, names=("r3", "r4"))
+    learner = NewtonLearner(problem)
+    learner.step = 1
+    step = newton_step(np.array([[1.0, 1.05], [1.0, 1.0]]),
+                       np.array([[1.0, 1.05], [1.0, 1.0]]), problem.target)
+    learner._within_radius(step, np.array([1.0, 1.0]))
+    learner._within_radius(step, np.array([2.0, 2.0]))  # the cost rose
+    assert learner.radius == 0.25
+    assert "the cost rose from 1 to 2; a step now moves a coefficient at most 0.25" in \
+        learner.notes[-2]
 
 
 def test_cost_is_the_root_mean_square_of_errors_in_tolerances() -> None:
