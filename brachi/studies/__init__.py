@@ -1,0 +1,1 @@
+"""Studies over many learn runs: learners compared on one scenario, robustness sweeps."""
