@@ -32,7 +32,7 @@ indices:
     to: target_bar
     axes: yz
     target: 0.019
-    tolerance: 0.01
+    tolerance: 0.005           # keeps the band inside the jaw's 0.025 m: a catch with margin
   x_hand:       # the free hand's x deviation from the target point at the grasping moment
     kind: deviation
     of: hand_l

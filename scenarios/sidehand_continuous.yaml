@@ -33,7 +33,7 @@ indices:
     to: target_bar
     axes: yz
     target: 0.015
-    tolerance: 0.01
+    tolerance: 0.005           # keeps the band inside the jaw's 0.025 m: a catch with margin
   x_hand:       # the free hand's x deviation from the target point at the grasping moment
     kind: deviation     # (side-hand: the hand catches beside the turned body, inward along the bar)
     of: hand_l
