@@ -58,7 +58,7 @@ def test_replay_takes_learned_yaml_too(run_dir: Path, tmp_path: Path) -> None:
 
 @pytest.mark.slow
 @pytest.mark.xfail(strict=True, reason="issue 13: the first move's coefficients carry 1 move of "
-                   "7 on 8 bars (the second misses by about 14 cm)")
+                   "7 on 8 bars (the second misses by about 13 cm)")
 def test_continuous_locomotion_makes_six_moves_on_eight_bars(run_dir: Path,
                                                               tmp_path: Path) -> None:
     _, doc = replay_doc(run_dir, tmp_path, bars=8)
@@ -93,8 +93,8 @@ def test_mirrored_names() -> None:
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="issue 13: periodic learning's cost falls (4.97 -> about "
-                   "1.5) but not into tolerance in 5 steps; the periodic move is not learned")
+@pytest.mark.xfail(strict=True, reason="issue 13: periodic learning's cost falls (6.6 -> about "
+                   "1.9) but not into tolerance in 5 steps; the periodic move is not learned")
 def test_the_periodic_move_is_learned_where_the_first_does_not_carry(tmp_path: Path) -> None:
     # a shorter secondary swing: the first move's coefficients miss the second bar
     sets = ["--set", "continuous.secondary_from=3.15", "--set", "ladder.count=8"]
