@@ -11,7 +11,7 @@ from rich.table import Table
 
 from brachi.cli.console import config_errors, stderr, stdout
 from brachi.learning import LEARNERS
-from brachi.studies.compare import count
+from brachi.studies.compare import count, misses
 
 EXAMPLE = "brachi compare scenarios/overhand.yaml --learners newton,broyden,cma --seeds 5"
 
@@ -44,8 +44,10 @@ def compare(
 
     A run's trials to success count to its first trial that caught and held (any trial, probes
     included); the "own" columns count to the first held catch at a point the learner put
-    forward as its answer, where `brachi learn` stops. Writes compare.json and
-    compare.png (error against trial) into the output folder.
+    forward as its answer, where `brachi learn` stops; "to tol" counts to the first held catch
+    with every index within tolerance, "misses after" the trials after a run's first held
+    catch that missed. Writes compare.json and compare.png (cost against trial) into the
+    output folder.
     """
     from brachi.studies.compare import NOISE_SETTINGS, compare_job
 
@@ -87,9 +89,12 @@ def compare_table(doc: dict) -> Table:
     table = Table(title=f"{doc['scenario']}: trials to a held catch, seeds "
                   f"0..{len(doc['seeds']) - 1}, budget {budget} trials",
                   caption="own: counted at the learner's own estimate, where `brachi learn` "
-                  "stops", collapse_padding=True)
+                  "stops; to tol: median trials to a held catch with every index within "
+                  "tolerance; misses after: median trials after a run's first held catch that "
+                  "were not held catches (runs with a catch)", collapse_padding=True)
     for column in ("learner", "noise", "success", "median\ntrials", "worst\ntrials",
-                   "median\nwall s", "own\nsuccess", "own\nmedian", "own\nworst"):
+                   "median\nwall s", "own\nsuccess", "own\nmedian", "own\nworst",
+                   "to\ntol", "misses\nafter"):
         table.add_column(column, justify="left" if column in ("learner", "noise") else "right",
                          no_wrap=True)
     for entry in doc["learners"].values():
@@ -99,5 +104,7 @@ def compare_table(doc: dict) -> Table:
                       count(entry["worst_trials"], budget),
                       "-" if entry["median_wall_s"] is None else f"{entry['median_wall_s']:.2f}",
                       f"{est['success_rate']:.0%}", count(est["median_trials"], budget),
-                      count(est["worst_trials"], budget))
+                      count(est["worst_trials"], budget),
+                      count(entry["trials_to_tolerance"], budget),
+                      misses(entry["median_misses_after_first_catch"]))
     return table

@@ -2,9 +2,11 @@
 
 Each run is `brachi.learning.session.learn` with one learner, scenario.seed = k (the seed of the
 tracker noise of every trial) and the tracker noise on (NOISE m unless the scenario sets its
-own) or off. A run goes on to the learner's own success (a held catch at a point it puts
-forward, as `brachi learn` does) or the trial budget, and records the first trial of any role
-that caught and held: "trials to success" counts to that trial.
+own) or off. A run goes on to the learner's own success (a trial at a point it puts forward
+that meets the scenario's success rule, as `brachi learn` does) or the trial budget, and
+records the first trial of any role that met the rule: "trials to success" counts to that
+trial. Whatever the rule, each run also records its trials to tolerance (the first held catch
+with every index within its tolerance) and its misses after its first held catch.
 
 Runs go to a process pool; each worker builds one TrialRunner per scenario variant and
 reuses it. Trials are deterministic, so the records equal a serial run's except wall times.
@@ -51,6 +53,8 @@ def run_one(scenario: Scenario, tree: BehaviourTree, learner: str, seed: int, no
     first = result.first_success
     tol = np.array([s.tolerance for s in spec.indices.values()])
     norms = [float(np.sum(np.abs(list(t["error"].values())) / tol)) for t in result.trials]
+    held = [bool(t["caught"] and t["held"]) for t in result.trials]
+    within = [all(t["within_tolerance"].values()) for t in result.trials]
     return {
         "learner": learner,
         "noise": "on" if noise else "off",
@@ -63,13 +67,38 @@ def run_one(scenario: Scenario, tree: BehaviourTree, learner: str, seed: int, no
         "estimate_trials": result.n_trials if result.success else None,
         "n_trials": result.n_trials,
         "total_wall_s": result.wall_time,
-        "error_norm": [x if math.isfinite(x) else None for x in norms],
-        "held": [bool(t["caught"] and t["held"]) for t in result.trials],
+        "error_norm": [_finite(x) for x in norms],
+        "held": held,
         "roles": [t["role"] for t in result.trials],
+        "cost": [_finite(t["cost"]) for t in result.trials],
+        "within_tolerance": within,
+        "trials_to_tolerance": trials_to_tolerance(held, within),
+        "misses_after_first_catch": misses_after_first_catch(held),
         "coefficients": result.coefficients,
         "message": result.message,
         "notes": result.notes,
     }
+
+
+def _finite(x: float | None) -> float | None:
+    """x, or None (JSON null) when it is missing or not finite."""
+    return float(x) if x is not None and math.isfinite(x) else None
+
+
+def trials_to_tolerance(held: Sequence[bool], within: Sequence[bool]) -> int | None:
+    """The 1-based number of the first trial that was a held catch with every index within its
+    tolerance (the rule `success: catch_and_tolerance`); None when no trial was."""
+    return next((i + 1 for i, (h, w) in enumerate(zip(held, within, strict=True)) if h and w),
+                None)
+
+
+def misses_after_first_catch(held: Sequence[bool]) -> int | None:
+    """The trials after the first held catch (any role) that were not held catches; None when
+    no trial caught and held."""
+    if True not in held:
+        return None
+    first = list(held).index(True)
+    return sum(not h for h in held[first + 1:])
 
 
 def _run_job(job: tuple) -> dict:
@@ -122,19 +151,26 @@ def compare(scenario: Scenario, tree: BehaviourTree, learners: Sequence[str], se
 
 
 def summarise(runs: Iterable[dict]) -> dict:
-    """success_rate, median_trials, worst_trials, median_wall_s over runs (to the first held
-    catch of any trial), and the same counted at the learner's own estimate.
+    """success_rate, median_trials, worst_trials, median_wall_s over runs (to the first success
+    of any trial), and the same counted at the learner's own estimate; trials_to_tolerance,
+    the median of the runs' trials to a held catch within tolerance; and
+    median_misses_after_first_catch, over the runs that had a held catch (None if none did).
 
-    A run without success counts as infinitely many trials: a median or worst that is
-    infinite is None (more than the budget).
+    A run without success (or that never reached tolerance) counts as infinitely many trials:
+    a median or worst that is infinite is None (more than the budget). The last two are
+    computed from each record's per-trial `held` and `within_tolerance`.
     """
     runs = list(runs)
+    misses = [m for m in (misses_after_first_catch(r["held"]) for r in runs) if m is not None]
     return {
         "runs": len(runs),
         "success_rate": _rate(r["success"] for r in runs),
         "median_trials": _stat(statistics.median, (r["trials"] for r in runs)),
         "worst_trials": _stat(max, (r["trials"] for r in runs)),
         "median_wall_s": _stat(statistics.median, (r["wall_s"] for r in runs)),
+        "trials_to_tolerance": _stat(statistics.median, (
+            trials_to_tolerance(r["held"], r["within_tolerance"]) for r in runs)),
+        "median_misses_after_first_catch": statistics.median(misses) if misses else None,
         "estimate": {
             "success_rate": _rate(r["estimate_success"] for r in runs),
             "median_trials": _stat(statistics.median, (r["estimate_trials"] for r in runs)),
@@ -170,7 +206,7 @@ def compare_job(scenario_file: Path, learners: Sequence[str], seeds: int, noise:
     folder.mkdir(parents=True, exist_ok=True)
     doc = compare(spec, tree, learners, seeds, noise, budget, workers, on_run=on_run)
     write_json(folder / "compare.json", doc)
-    plot_errors(doc, folder / "compare.png")
+    plot_costs(doc, folder / "compare.png")
     return folder, doc
 
 
@@ -178,7 +214,8 @@ def markdown_table(doc: dict) -> str:
     """The same table as Markdown (for the README)."""
     budget = doc["budget"]
     lines = ["| learner | noise | success | median trials | worst trials | median wall s | "
-             "own success | own median | own worst |", "|---|---|---|---|---|---|---|---|---|"]
+             "own success | own median | own worst | to tolerance | misses after catch |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     for e in doc["learners"].values():
         est = e["estimate"]
         wall = "-" if e["median_wall_s"] is None else f"{e['median_wall_s']:.2f}"
@@ -186,7 +223,9 @@ def markdown_table(doc: dict) -> str:
                      f"{count(e['median_trials'], budget)} | {count(e['worst_trials'], budget)}"
                      f" | {wall} | {est['success_rate']:.0%} | "
                      f"{count(est['median_trials'], budget)} | "
-                     f"{count(est['worst_trials'], budget)} |")
+                     f"{count(est['worst_trials'], budget)} | "
+                     f"{count(e['trials_to_tolerance'], budget)} | "
+                     f"{misses(e['median_misses_after_first_catch'])} |")
     return "\n".join(lines)
 
 
@@ -197,49 +236,54 @@ def count(value: float | None, budget: int) -> str:
     return f"{value:g}"
 
 
-def plot_errors(doc: dict, path: Path) -> None:
-    """Error norm sum(|e| / tolerance) against trial, a line per run, one colour a learner
-    (median over the runs still going in bold), a dot where a trial caught and held; one panel
-    per noise setting. Reads the compare.json document only."""
-    import matplotlib
+def misses(value: float | None) -> str:
+    """Median misses after the first held catch as shown: the number, or "-" for no catch."""
+    return "-" if value is None else f"{value:g}"
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    import numpy as np
+
+def plot_costs(doc: dict, path: Path) -> None:
+    """Cost sqrt(mean((e_i / tol_i)^2)) against trial on a log axis, a colour per learner: the
+    median over the seeds still running at that trial in bold, their 25-75 % range shaded;
+    a line at cost 1 (every index one tolerance off); one panel per noise setting. Reads the
+    compare.json document only (each run's `cost`); writes a PNG."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+    from matplotlib.ticker import MaxNLocator
+
+    from brachi.report.figures import png_bytes
 
     settings = doc["noise"]
-    fig, axes = plt.subplots(1, len(settings), figsize=(6.5 * len(settings), 4.2),
-                             squeeze=False, sharey=True)
+    fig = Figure(figsize=(6.5 * len(settings), 4.2), dpi=110, layout="constrained")
+    FigureCanvasAgg(fig)
+    axes = fig.subplots(1, len(settings), squeeze=False, sharey=True)[0]
     learners = list(dict.fromkeys(r["learner"] for r in doc["runs"]))
-    colours = plt.get_cmap("tab10")
-    for ax, setting in zip(axes[0], settings, strict=True):
+    for ax, setting in zip(axes, settings, strict=True):
         for k, name in enumerate(learners):
             runs = [r for r in doc["runs"] if r["learner"] == name and r["noise"] == setting]
-            colour = colours(k % 10)
-            for run in runs:
-                y = np.array([np.nan if v is None else v for v in run["error_norm"]], float)
-                x = np.arange(1, y.size + 1)
-                ax.plot(x, y, color=colour, alpha=0.3, lw=0.8)
-                held = np.array(run["held"], bool)
-                ax.plot(x[held], y[held], "o", color=colour, ms=3, alpha=0.7)
-            longest = max((len(r["error_norm"]) for r in runs), default=0)
-            median = [_median([r["error_norm"][i] for r in runs if len(r["error_norm"]) > i])
-                      for i in range(longest)]
-            ax.plot(np.arange(1, longest + 1), median, color=colour, lw=2, label=name)
+            x, low, mid, high = cost_spread(runs)
+            if x.size:
+                ax.fill_between(x, low, high, color=f"C{k % 10}", alpha=0.2, lw=0)
+                ax.plot(x, mid, color=f"C{k % 10}", lw=2, label=name)
+        ax.axhline(1.0, color="k", lw=0.8, ls="--")
+        ax.set_yscale("log")
         ax.set_title(f"tracker noise {setting}")
         ax.set_xlabel("trial")
-        ax.grid(alpha=0.3)
-    axes[0][0].set_ylabel("error norm: sum of |e| / tolerance")
-    axes[0][-1].legend(title="learner (dots: held catch)", fontsize=8)
-    fig.suptitle(f"{doc['scenario']}: error against trials, seeds 0..{len(doc['seeds']) - 1}")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+        ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+        ax.grid(alpha=0.3, which="both")
+    axes[0].set_ylabel("cost: sqrt(mean of (e / tolerance)²)")
+    axes[-1].legend(title="learner: median, 25-75 % shaded", fontsize=8)
+    fig.suptitle(f"{doc['scenario']}: cost against trials, seeds 0..{len(doc['seeds']) - 1} "
+                 "(over the runs still going; dashed: cost 1)")
+    Path(path).write_bytes(png_bytes(fig))
 
 
-def _median(values: list[float | None]) -> float:
-    finite = sorted(v for v in values if v is not None)
-    if not finite:
-        return float("nan")
-    mid = len(finite) // 2
-    return finite[mid] if len(finite) % 2 else 0.5 * (finite[mid - 1] + finite[mid])
+def cost_spread(runs: Sequence[dict]) -> tuple[np.ndarray, ...]:
+    """Trial numbers 1..longest run, and per trial the 25th, 50th and 75th percentile of the
+    finite costs of the runs that got that far (NaN where none is finite)."""
+    longest = max((len(r["cost"]) for r in runs), default=0)
+    stats = np.full((3, longest), np.nan)
+    for i in range(longest):
+        vals = [r["cost"][i] for r in runs if len(r["cost"]) > i and r["cost"][i] is not None]
+        if vals:
+            stats[:, i] = np.percentile(vals, [25, 50, 75])
+    return (np.arange(1, longest + 1), *stats)

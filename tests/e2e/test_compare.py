@@ -7,20 +7,36 @@ from pathlib import Path
 
 import pytest
 
+from brachi.cli.compare import compare_table
 from brachi.config import load_scenario
-from brachi.studies.compare import NOISE, compare, summarise, variant
+from brachi.studies.compare import (
+    NOISE,
+    compare,
+    cost_spread,
+    markdown_table,
+    misses_after_first_catch,
+    plot_costs,
+    summarise,
+    trials_to_tolerance,
+    variant,
+)
 
 ROOT = Path(__file__).resolve().parents[2]
 OVERHAND = ROOT / "scenarios" / "overhand.yaml"
-SUMMARY_KEYS = {"success_rate", "median_trials", "worst_trials", "median_wall_s"}
+SUMMARY_KEYS = {"success_rate", "median_trials", "worst_trials", "median_wall_s",
+                "trials_to_tolerance", "median_misses_after_first_catch"}
+RUN_KEYS = {"cost", "within_tolerance", "trials_to_tolerance", "misses_after_first_catch",
+            "error_norm", "held", "roles"}
 
 
-
-
-def record(trials: int | None, estimate: int | None = None, wall: float | None = 1.0) -> dict:
+def record(trials: int | None, estimate: int | None = None, wall: float | None = 1.0,
+           held: str = "", within: str = "") -> dict:
+    """A hand-made run record; held and within: a letter a trial, "x" for yes, "." for no."""
+    within = within or "." * len(held)
     return {"success": trials is not None, "trials": trials,
             "wall_s": wall if trials is not None else None,
-            "estimate_success": estimate is not None, "estimate_trials": estimate}
+            "estimate_success": estimate is not None, "estimate_trials": estimate,
+            "held": [c == "x" for c in held], "within_tolerance": [c == "x" for c in within]}
 
 
 def test_summary_counts_a_run_without_success_as_beyond_the_budget() -> None:
@@ -34,6 +50,48 @@ def test_summary_counts_a_run_without_success_as_beyond_the_budget() -> None:
                                    "worst_trials": None}
     assert summarise([record(None), record(None), record(4, 4)])["median_trials"] is None
     assert summarise([record(4, 6), record(8, 9)])["worst_trials"] == 8
+
+
+def test_misses_after_the_first_held_catch_count_the_later_trials_that_did_not_hold() -> None:
+    assert misses_after_first_catch([False, False, True, False, True, False, False]) == 3
+    assert misses_after_first_catch([True, True, True]) == 0
+    assert misses_after_first_catch([False, False]) is None  # no held catch
+    assert misses_after_first_catch([]) is None
+    runs = [record(None, held="..x.x.."), record(None, held="x.x"), record(None, held="...")]
+    assert summarise(runs)["median_misses_after_first_catch"] == 2  # median of 3 and 1
+    assert summarise([record(None, held="..")])["median_misses_after_first_catch"] is None
+
+
+def test_a_run_that_never_reaches_tolerance_counts_as_beyond_the_budget() -> None:
+    assert trials_to_tolerance([True, False, True, True], [False, True, True, True]) == 3
+    assert trials_to_tolerance([True, True], [False, False]) is None  # held, never within
+    assert trials_to_tolerance([False, False], [True, True]) is None  # within, never held
+    reached = record(None, held=".xx", within="..x")
+    never = record(None, held="xxx", within="...")
+    assert summarise([reached, reached, never])["trials_to_tolerance"] == 3
+    assert summarise([reached, never, never])["trials_to_tolerance"] is None
+    assert summarise([record(None, held=".x.x", within="...x"), reached]
+                     )["trials_to_tolerance"] == 3.5
+
+
+def test_the_table_and_the_figure_show_the_new_columns(tmp_path: Path) -> None:
+    runs = [dict(record(3, 3, held="..x", within="..x"), learner="newton", noise="on", seed=0,
+                 cost=[4.0, None, 0.5]),
+            dict(record(None, held="x..", within="..."), learner="newton", noise="on", seed=1,
+                 cost=[3.0, 2.0, 1.5, 1.2])]
+    doc = {"scenario": "hand-made", "budget": 4, "seeds": [0, 1], "noise": ["on"],
+           "learners": {"newton": {"learner": "newton", "noise": "on", **summarise(runs)}},
+           "runs": runs}
+    entry = doc["learners"]["newton"]
+    assert entry["trials_to_tolerance"] is None and entry["median_misses_after_first_catch"] == 1
+    assert markdown_table(doc).splitlines()[2].endswith("| > 4 | 1 |")
+    table = compare_table(doc)
+    assert [c.header for c in table.columns][-2:] == ["to\ntol", "misses\nafter"]
+    x, low, mid, high = cost_spread(runs)
+    assert list(x) == [1, 2, 3, 4] and mid[0] == 3.5 and mid[1] == 2.0 and mid[3] == 1.2
+    assert low[0] <= mid[0] <= high[0]
+    plot_costs(doc, tmp_path / "compare.png")
+    assert (tmp_path / "compare.png").read_bytes()[:4] == b"\x89PNG"
 
 
 def test_a_run_variant_sets_its_seed_and_noise() -> None:
@@ -55,6 +113,9 @@ def test_both_noise_settings_are_keyed_by_learner_and_noise() -> None:
         ("on", NOISE, 1), ("off", 0.0, 1)]
     on, off = doc["runs"]
     assert on["error_norm"] != off["error_norm"]  # the noise reached the tracker
+    assert RUN_KEYS <= set(on) and len(on["cost"]) == len(on["within_tolerance"]) == 1
+    assert on["cost"] != off["cost"]
+    assert SUMMARY_KEYS <= set(doc["learners"]["newton/noise-on"])
 
 
 @pytest.mark.slow
@@ -76,12 +137,19 @@ def test_compare_two_learners_two_seeds_writes_its_table_json_and_figure(invoke,
     for run in runs:
         assert run["tracker_noise"] == NOISE
         assert 1 <= run["n_trials"] <= 13 and len(run["error_norm"]) == run["n_trials"]
+        assert RUN_KEYS <= set(run) and len(run["cost"]) == run["n_trials"]
         if run["success"]:
-            assert run["held"][run["trials"] - 1] and not any(run["held"][:run["trials"] - 1])
+            assert run["held"][run["trials"] - 1]
+        # the shipped scenario's rule is catch_and_tolerance: success is reaching tolerance
+        assert run["trials_to_tolerance"] == run["trials"]
+        assert run["trials_to_tolerance"] == trials_to_tolerance(run["held"],
+                                                                 run["within_tolerance"])
+        assert run["misses_after_first_catch"] == misses_after_first_catch(run["held"])
     # the paper's rule and broyden share their first n trials: the same trials, the same noise
     assert runs[0]["error_norm"][:6] == runs[2]["error_norm"][:6]
     assert (out / "compare.png").stat().st_size > 10_000
     assert "newton" in result.stdout and "median" in result.stdout
+    assert "to tol" in result.stdout and "misses after" in result.stdout
 
     serial = compare(*load_scenario(OVERHAND), ["newton", "broyden"], seeds=2, noise="on",
                      budget=13, workers=1)
