@@ -9,6 +9,10 @@ LEARNERS: dict[str, str] = {
     "broyden": "the paper's first step, then one trial a step with Broyden's rank-1 update",
     "affine": "least-squares fit of p = W r + c over all trials (a simplex of n + 1 first)",
     "damped": "Levenberg-Marquardt on the affine model, damping adapted to the error",
+    "jacobian": "the paper's first step, then one trial a step on the kept W (Broyden-updated); "
+                "a fresh W when a step fails to lower the cost",
     "cma": "baseline: CMA-ES (the cma package) on the sum of squared scaled errors",
     "fdls": "baseline: scipy least_squares, forward differences of step alpha",
+    "bo": "baseline: Bayesian optimisation (bayesian-optimization, brachi[bo]) of the cost "
+          "over start +- max_change",
 }

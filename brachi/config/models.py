@@ -325,7 +325,8 @@ class IndexSpec(Strict):
 
 
 class LearningSpec(Strict):
-    learner: Literal["newton", "broyden", "affine", "damped", "cma", "fdls"] = Field(
+    learner: Literal["newton", "broyden", "jacobian", "affine", "damped", "cma", "fdls",
+                     "bo"] = Field(
         default="newton", description="the learning rule: newton is the paper's"
     )
     coefficients: list[Name] = Field(min_length=1, description="coefficients learned, in order")

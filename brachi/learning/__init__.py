@@ -1,8 +1,8 @@
 """Learners behind one ask/tell interface (`brachi.learning.base.Learner`), and the learn loop.
 
 `make_learner(name, problem)` builds one by name; `LEARNERS` lists the names with a line on
-each. The learners see only coefficients -> performance vector (numpy only; `cma` and scipy
-for the baselines).
+each. The learners see only coefficients -> performance vector (numpy only; `cma`, scipy and
+the optional bayesian-optimization package for the baselines).
 """
 
 from __future__ import annotations
@@ -24,6 +24,12 @@ def make_learner(name: str, problem: Problem) -> Learner:
     if name in ("affine", "damped"):
         from brachi.learning.affine import AffineLearner
         return AffineLearner(problem, damped=name == "damped")
+    if name == "jacobian":
+        from brachi.learning.jacobian import JacobianLearner
+        return JacobianLearner(problem)
+    if name == "bo":
+        from brachi.learning.bayes import BOLearner
+        return BOLearner(problem)  # ImportError naming `pip install 'brachi[bo]'` without it
     if name == "cma":
         from brachi.learning.baselines import CMALearner
         return CMALearner(problem)

@@ -72,9 +72,7 @@ class BroydenLearner(BestSoFar):
                               "point halved")
             return
         self.shrink = 1.0
-        s = x - self.from_x
-        if s @ s > 0:
-            self.W = self.W + np.outer(p - self.from_p - self.W @ s, s) / (s @ s)
+        self.W = broyden_update(self.W, x - self.from_x, p - self.from_p)
         self._record(x, p)
         if np.array_equal(self.best_x, x):
             self.failures = 0
@@ -102,7 +100,7 @@ class BroydenLearner(BestSoFar):
             return
         for x, p in zip(R.T, P.T, strict=True):
             self._record(x.copy(), p.copy())
-        self.W = P @ (np.linalg.inv(R) if R.shape[0] == R.shape[1] else np.linalg.pinv(R))
+        self.W = batch_jacobian(R, P)
         self.probing = False
 
     def _record(self, x: np.ndarray, p: np.ndarray) -> None:
@@ -123,6 +121,18 @@ class BroydenLearner(BestSoFar):
             lam = 1e-3 * float(np.linalg.norm(self.W, 2)) ** 2
             n = self.W.shape[1]
             return np.linalg.solve(self.W.T @ self.W + lam * np.eye(n), self.W.T @ e)
+
+
+def broyden_update(W: np.ndarray, s: np.ndarray, dp: np.ndarray) -> np.ndarray:
+    """Broyden's rank-1 update: the W nearest the old one (Frobenius norm) with W s = dp,
+    W + (dp - W s) s^T / (s^T s); W as it is when the step s is zero."""
+    ss = float(s @ s)
+    return W + np.outer(dp - W @ s, s) / ss if ss > 0 else W
+
+
+def batch_jacobian(R: np.ndarray, P: np.ndarray) -> np.ndarray:
+    """W = P R^-1 through the origin (P R^+ when a dropped probe left R with fewer columns)."""
+    return P @ (np.linalg.inv(R) if R.shape[0] == R.shape[1] else np.linalg.pinv(R))
 
 
 def _solve(W: np.ndarray, e: np.ndarray) -> np.ndarray:

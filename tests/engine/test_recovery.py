@@ -98,7 +98,7 @@ def test_one_trial_learners_halve_a_failed_step(name: str) -> None:
     assert outcome.n_trials == first + 3
 
 
-@pytest.mark.parametrize("name", ["cma", "fdls"])
+@pytest.mark.parametrize("name", ["cma", "fdls", "bo"])
 def test_baselines_score_a_failed_trial_and_note_it(name: str) -> None:
     outcome, asked, learner = run(name, {1}, budget=12)
     assert outcome.n_trials == 12 and any("failed" in note for note in learner.notes)

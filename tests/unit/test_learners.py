@@ -266,3 +266,152 @@ def test_the_scenario_model_names_exactly_the_learners_that_exist() -> None:
     problem = Problem(start=np.ones(2), target=np.zeros(2), tolerance=np.ones(2))
     for name in LEARNERS:
         assert make_learner(name, problem).name == name
+
+
+# --------------------------------------------------------------------------- jacobian
+
+
+def quadratic_bend(r: np.ndarray) -> np.ndarray:
+    """Mildly nonlinear: p = W r + 0.1 (r - 1)^2, elementwise."""
+    return W_TRUE @ r + 0.1 * (r - 1) ** 2
+
+
+def reach(name: str, perf, budget: int, tolerance: float = 1e-3, n: int = N,
+          r_star: np.ndarray = R_STAR, seed: int = 0):
+    """Drive learner `name` until a current point's performance is within `tolerance` of
+    p* = perf(r_star) on every index (the scenario's catch_and_tolerance, on a map)."""
+    problem = Problem(start=np.ones(n), target=perf(r_star), tolerance=np.full(n, tolerance),
+                      seed=seed)
+    learner = make_learner(name, problem)
+    asked: list[Point] = []
+
+    def evaluate(index: int, step: int, point: Point) -> tuple[np.ndarray, bool]:
+        asked.append(point)
+        p = perf(point.x)
+        return p, bool(np.all(np.abs(p - problem.target) < problem.tolerance))
+
+    return drive(learner, evaluate, budget), asked, learner
+
+
+def test_jacobian_on_a_linear_map_is_exact_after_the_papers_first_batch() -> None:
+    outcome, asked, learner = solve("jacobian", linear)
+    assert outcome.success and outcome.n_trials == N + 1 <= N + 3
+    assert [p.role for p in asked] == ["current"] + ["probe"] * (N - 1) + ["current"]
+    assert learner.fallbacks == 0 and learner.notes == []
+    np.testing.assert_allclose(outcome.estimate, R_STAR, atol=1e-9)
+
+
+def test_jacobian_reaches_tolerance_on_a_mildly_nonlinear_map_one_trial_a_step() -> None:
+    outcome, asked, learner = reach("jacobian", quadratic_bend, budget=N + 4)
+    assert outcome.success, outcome.message
+    assert sum(p.role == "probe" for p in asked) == N - 1  # W measured once, then kept
+    assert learner.fallbacks == 0
+
+
+def test_jacobian_falls_back_to_a_fresh_w_when_the_first_one_is_wrong() -> None:
+    runs = [0]
+
+    def slope_doubles(r: np.ndarray) -> np.ndarray:  # after the first batch: the first W is wrong
+        runs[0] += 1
+        return W_TRUE @ r * (1 if runs[0] <= N else 2)
+
+    outcome, asked, learner = reach("jacobian", slope_doubles, budget=3 * N)
+    assert outcome.success, outcome.message
+    assert any("fallback 1: a fresh W around the best point" in note for note in learner.notes)
+    batches = [i for i, p in enumerate(asked) if p.role == "probe" and p.coefficient == 0]
+    assert len(batches) >= 2  # the paper's batch again ...
+    np.testing.assert_array_equal(asked[batches[1] - 1].x, np.ones(N))  # ... at the best point
+
+
+def test_jacobian_steps_never_move_a_coefficient_more_than_max_change() -> None:
+    far = np.full(N, 1.9)  # W^-1 e moves every coefficient by about 0.9
+    outcome, asked, learner = reach("jacobian", linear, budget=40, r_star=far)
+    assert outcome.success, outcome.message
+    steps = [p.x for p in asked if p.role == "current"]
+    assert all(np.max(np.abs(b - a)) <= 0.5 + 1e-9 for a, b in zip(steps, steps[1:],
+                                                                    strict=False))
+    assert any("took the damped step" in note for note in learner.notes)
+
+
+def test_jacobian_takes_a_failed_step_again_with_half_the_radius() -> None:
+    learner = make_learner("jacobian", problem_for(linear))
+    batch = learner.propose()
+    learner.tell([p.x for p in batch], [linear(p.x) for p in batch])
+    (step,) = learner.propose()
+    learner.tell([step.x], [np.full(N, np.nan)])
+    assert learner.radius == 0.25 and "the trial failed" in learner.notes[-1]
+    (again,) = learner.propose()
+    assert np.max(np.abs(again.x - 1)) <= 0.25 + 1e-9
+
+
+# --------------------------------------------------------------------------- bo
+
+W_SMALL = np.array([[3.0, 1.0, 0.0], [0.5, 2.0, 0.3], [0.0, 0.4, 2.5]])
+R_SMALL = np.array([1.2, 0.85, 1.1])
+
+
+def small_linear(r: np.ndarray) -> np.ndarray:
+    return W_SMALL[:r.size, :r.size] @ r
+
+
+def small_bend(r: np.ndarray) -> np.ndarray:
+    return small_linear(r) + 0.1 * (r - 1) ** 2
+
+
+@pytest.mark.parametrize("perf", [small_linear, small_bend], ids=["linear", "bend"])
+def test_bo_reaches_tolerance_on_two_coefficients_within_30_trials(perf) -> None:
+    outcome, asked, _ = reach("bo", perf, budget=30, tolerance=0.1, n=2, r_star=R_SMALL[:2])
+    assert outcome.success, outcome.message
+    assert all(p.role == "current" for p in asked)
+
+
+def test_bo_improves_on_the_start_of_a_three_coefficient_quadratic_cost() -> None:
+    # a cost whose square is quadratic in r, its minimum 30 tolerances from the start; 12
+    # trials (the start, 3 random points, 8 suggestions) keep the test quick
+    outcome, asked, learner = reach("bo", small_linear, budget=12, tolerance=0.01, n=3,
+                                    r_star=R_SMALL)
+    start_cost = learner.problem.cost(small_linear(np.ones(3)))
+    assert learner.best_cost < start_cost / 2
+    np.testing.assert_array_equal(asked[0].x, np.ones(3))  # the first trial is the start
+
+
+def test_bo_is_seeded_stays_in_its_box_and_leaves_global_random_state_alone() -> None:
+    def first_points(seed: int) -> list[np.ndarray]:
+        problem = Problem(start=np.full(3, 2.3), target=np.zeros(3), tolerance=np.ones(3),
+                          seed=seed)
+        learner = make_learner("bo", problem)
+        xs = []
+        for _ in range(6):
+            (point,) = learner.propose()
+            assert point.role == "current"
+            xs.append(point.x)
+            learner.tell([point.x], [small_linear(point.x)])
+        return xs
+
+    state = np.random.get_state()[1].copy()
+    xs = first_points(3)
+    assert np.array_equal(np.random.get_state()[1], state)
+    assert all(np.array_equal(a, b) for a, b in zip(xs, first_points(3), strict=True))
+    assert not np.array_equal(xs[1], first_points(4)[1])
+    # the box: bounds (0.25, 2.5) intersected with start +- max_change (2.3 +- 0.5)
+    assert all(np.all((x >= 1.8) & (x <= 2.5)) for x in xs)
+
+
+def test_bo_registers_a_failed_trial_as_a_large_cost() -> None:
+    learner = make_learner("bo", problem_for(linear, tolerance=1.0))
+    costs = []
+    for k in range(3):
+        (point,) = learner.propose()
+        p = np.full(N, np.nan) if k == 2 else linear(point.x)
+        costs.append(learner.problem.cost(p))
+        learner.tell([point.x], [p])
+    assert "the trial failed" in learner.notes[-1]
+    assert learner.optimizer.space.target[-1] == pytest.approx(-2 * max(costs[:2]))
+
+
+def test_bo_without_its_package_names_the_extra(monkeypatch) -> None:
+    import sys
+
+    monkeypatch.setitem(sys.modules, "bayes_opt", None)
+    with pytest.raises(ImportError, match=r"pip install 'brachi\[bo\]'"):
+        make_learner("bo", problem_for(linear))

@@ -1,0 +1,120 @@
+"""A learner that keeps the Jacobian it measured: the paper's first step, then one trial a step.
+
+The paper's rule spends n trials on every step to measure W again. Near the answer W hardly
+changes, so this learner measures it once and keeps it, as the fixed-Jacobian Newton update
+for robot juggling does (Ploeger and Peters), correcting it from every trial it runs:
+
+- first: the paper's batch around the start (`ProbeBatch`: r and n - 1 probes),
+  W = P R^-1 through the origin;
+- then every step is ONE trial from the best point r (role "current"):
+  dr = `bounded_step(W, e, tolerance, radius)` with e = p* - p(r), the Newton step W^-1 e
+  when it moves no coefficient more than the radius (max_change at first), else the
+  Levenberg-Marquardt step of that size; r + dr kept inside the bounds. After the trial,
+  Broyden's rank-1 update makes W agree with the step taken (`secant.broyden_update`);
+- fallback: a step whose cost (`Problem.cost`) is not below the best point's is a model that
+  no longer holds. The learner measures a fresh W around the best point (a new `ProbeBatch`
+  there) and halves the radius, so that the step from an unchanged point and an unchanged W
+  is not the same miss again. The batch's trial at the best point replaces its earlier
+  measurement: W = P R^-1 fits that trial, and a point that looked best by a lucky tracker
+  reading (or before the robot changed) is judged again. A step that lowers the cost becomes
+  the best point and doubles the radius back, up to max_change.
+
+The best point is the current point (a batch's r or a step) of least cost as last measured;
+probes are measurements around it, not candidates. On a linear map
+p = W r the first step is exact: n + 1 trials. Failed trials: a failed probe is run again with
+half its offset (twice at most, then W = P R^+ from the others); a failed step (no finite
+performance) is taken again from the best point with half the radius, W kept. Every fallback,
+every damped step and every bound that acted is a line of `notes`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from brachi.learning.base import BestSoFar, Point, Problem, step_within
+from brachi.learning.newton import ProbeBatch, bounded_step
+from brachi.learning.secant import MAX_CONDITION, batch_jacobian, broyden_update
+
+
+class JacobianLearner(BestSoFar):
+    """The paper's W measured once and kept (Broyden-updated); one trial a step; a fresh W
+    around the best point when a step fails to lower the cost."""
+
+    name = "jacobian"
+
+    def __init__(self, problem: Problem) -> None:
+        super().__init__(problem)
+        self.best_p: np.ndarray | None = None  # the best point's last measured performance
+        self.W: np.ndarray | None = None
+        self.batch: ProbeBatch | None = ProbeBatch(self.best_x, problem, 1)
+        self.radius = problem.max_change
+        self.steps = 1
+        self.fallbacks = 0
+        self.from_x: np.ndarray | None = None  # the best point the pending step left from
+
+    def propose(self) -> list[Point]:
+        if self.stopped:
+            return []
+        if self.batch is not None:
+            return self.batch.points()
+        self.steps += 1
+        e = self.problem.target - self.best_p
+        dr, lam = bounded_step(self.W, e, self.problem.tolerance, self.radius)
+        if lam is not None:
+            self.notes.append(f"step {self.steps}: W^-1 e would move a coefficient more than "
+                              f"{self.radius:g}; took the damped step that moves none more "
+                              f"(damping {lam:.3g} |W/tol|^2)")
+        x, acted = step_within(self.best_x, dr, self.problem)
+        self.notes.extend(f"step {self.steps}: {line}" for line in acted)
+        if np.array_equal(x, self.best_x):
+            self.stopped = f"step {self.steps}: the bounds leave no step from the best point"
+            return []
+        self.from_x = self.best_x.copy()
+        return [Point(x, "current")]
+
+    def tell(self, points: Sequence[np.ndarray], performances: Sequence[np.ndarray]) -> None:
+        if self.batch is not None:
+            self._tell_batch(performances)
+            return
+        x, p = np.asarray(points[0], float), np.asarray(performances[0], float)
+        if not np.all(np.isfinite(p)):
+            self.radius /= 2
+            self.notes.append(f"step {self.steps}: the trial failed; the next step from the "
+                              f"best point moves a coefficient at most {self.radius:g}")
+            return
+        self.W = broyden_update(self.W, x - self.from_x, p - self.best_p)
+        cost = self.problem.cost(p)
+        if cost < self.best_cost:
+            self.best_x, self.best_cost, self.best_p = x.copy(), cost, p.copy()
+            self.radius = min(self.problem.max_change, 2 * self.radius)
+            return
+        self.fallbacks += 1
+        self.radius /= 2
+        self.notes.append(f"step {self.steps}: the cost {cost:.3g} is not below the best "
+                          f"point's {self.best_cost:.3g}; fallback {self.fallbacks}: a fresh "
+                          f"W around the best point, steps at most {self.radius:g}")
+        self.steps += 1
+        self.batch = ProbeBatch(self.best_x, self.problem, self.steps)
+
+    def _tell_batch(self, performances: Sequence[np.ndarray]) -> None:
+        batch = self.batch
+        batch.tell(performances)
+        self.notes.extend(batch.notes)
+        batch.notes.clear()
+        if batch.current_failed:
+            where = "the start point" if self.best_p is None else "the best point, measured again,"
+            self.stopped = f"step {self.steps}: the trial at {where} failed"
+            return
+        if not batch.complete:
+            return  # failed probes run again first
+        self.batch = None
+        R, P = batch.matrices()
+        cond = np.linalg.cond(R)
+        if not np.isfinite(cond) or cond > MAX_CONDITION:
+            self.stopped = f"step {self.steps}: probes are degenerate (cond {cond:.3g})"
+            return
+        self.W = batch_jacobian(R, P)
+        self.best_p = batch.p0.copy()
+        self.best_cost = self.problem.cost(self.best_p)
