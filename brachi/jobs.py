@@ -126,7 +126,15 @@ def _resume_setup(job: LearnJob) -> _Setup:
         raise JobError("--resume RUN_DIR runs on as RUN_DIR/config.json says: give no "
                        "SCENARIO, --out, --set, --seed, --max-steps, --learner or --max-trials")
     spec, tree, config, recorded = resume_run(job.resume)
+    _check_learner(config.learner or spec.learning.learner)
     return _Setup(Path(job.resume), spec, tree, config.learner, config.max_trials, recorded)
+
+
+def _check_learner(name: str) -> None:
+    """Before any file is written: the learner can run on this machine."""
+    from brachi.learning import require_learners
+
+    require_learners([name])
 
 
 def _new_setup(job: LearnJob) -> _Setup:
@@ -134,6 +142,7 @@ def _new_setup(job: LearnJob) -> _Setup:
         raise JobError("give a SCENARIO file, or --resume RUN_DIR")
     overrides = job.all_overrides()
     spec, tree = load_scenario(job.scenario, overrides)
+    _check_learner(spec.learning.learner)
     run_dir = fresh_folder(job.out, spec.name)
     RunFolder(run_dir).write_config(Path(job.scenario), overrides,
                                     learner=spec.learning.learner, max_trials=job.max_trials)

@@ -61,12 +61,14 @@ def fail(message: str, code: int = 2) -> NoReturn:
 @contextmanager
 def config_errors() -> Iterator[None]:
     """Bad input ends here: its problems on stderr, exit code 2, no traceback. A run folder
-    that cannot serve (brachi.run_folder.RunFolderError, brachi.jobs.JobError) too."""
+    that cannot serve (brachi.run_folder.RunFolderError, brachi.jobs.JobError) and a learner
+    whose optional package is missing (brachi.learning.LearnerUnavailable) too."""
+    from brachi.learning import LearnerUnavailable
     from brachi.run_folder import RunFolderError
 
     try:
         yield
-    except (ConfigError, RunFolderError) as err:
+    except (ConfigError, RunFolderError, LearnerUnavailable) as err:
         fail(str(err))
 
 

@@ -7,10 +7,33 @@ the optional bayesian-optimization package for the baselines).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 from brachi.config.learners import LEARNERS
 from brachi.learning.base import Learner, Point, Problem
 
-__all__ = ["LEARNERS", "Learner", "Point", "Problem", "make_learner"]
+__all__ = ["LEARNERS", "Learner", "Point", "Problem", "LearnerUnavailable", "make_learner",
+           "require_learners"]
+
+
+# learners that need an optional package: name -> (module to import, how to install it)
+OPTIONAL: dict[str, tuple[str, str]] = {"bo": ("bayes_opt", "pip install 'brachi[bo]'")}
+
+
+class LearnerUnavailable(RuntimeError):
+    """A learner whose optional package is not installed here; the message says what to
+    install. Raised before any work, so nothing is written."""
+
+
+def require_learners(names: Sequence[str]) -> None:
+    """Raise LearnerUnavailable for the first of `names` that cannot run on this machine."""
+    import importlib.util
+
+    for name in names:
+        if name in OPTIONAL and importlib.util.find_spec(OPTIONAL[name][0]) is None:
+            module, install = OPTIONAL[name]
+            raise LearnerUnavailable(f"the learner {name!r} needs the {module} package: "
+                                     f"{install}")
 
 
 def make_learner(name: str, problem: Problem) -> Learner:

@@ -29,6 +29,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from brachi.learning import LearnerUnavailable
 from brachi.learning.base import BestSoFar, Point, Problem
 
 INITIAL_RANDOM = 3
@@ -45,8 +46,8 @@ class BOLearner(BestSoFar):
         try:
             from bayes_opt import BayesianOptimization
         except ImportError as err:
-            raise ImportError(f"the learner 'bo' needs the bayesian-optimization package: "
-                              f"{INSTALL}") from err
+            raise LearnerUnavailable(f"the learner 'bo' needs the bayes_opt package: "
+                                     f"{INSTALL}") from err
         super().__init__(problem)
         start = problem.start.astype(float)
         self.low = np.maximum(problem.bounds[0], start - problem.max_change)

@@ -199,9 +199,11 @@ def compare_job(scenario_file: Path, learners: Sequence[str], seeds: int, noise:
     """`compare` on a scenario file, written to OUT (default runs/compare-NAME-TIME, which
     must be empty): compare.json and compare.png. Returns the folder and the document."""
     from brachi.config import load_scenario
+    from brachi.learning import require_learners
     from brachi.run_folder import fresh_folder, write_json
 
     spec, tree = load_scenario(scenario_file, overrides)
+    require_learners(learners)
     folder = fresh_folder(out, spec.name, prefix="compare-")
     folder.mkdir(parents=True, exist_ok=True)
     doc = compare(spec, tree, learners, seeds, noise, budget, workers, on_run=on_run)

@@ -116,6 +116,9 @@ def sweep_job(spec: SweepSpec, base: Path, out: Path, executor: str = "local",
                   list[dict], Path | None]:
     """`run_sweep`, then the success map: the rows, and OUT/success_map.png when drawn (two
     axes or more)."""
+    from brachi.learning import require_learners
+
+    require_learners(spec.learners)
     rows = run_sweep(spec, base, out, executor=executor, address=address, resume=resume,
                      workers=workers, on_cell=on_cell)
     figure = out / "success_map.png"

@@ -7,10 +7,12 @@ affine fit is exact after its n + 1 simplex trials on an affine map.
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
-from brachi.learning import LEARNERS, Learner, Point, Problem, make_learner
+from brachi.learning import LEARNERS, Learner, LearnerUnavailable, Point, Problem, make_learner
 from brachi.learning.loop import drive
 
 N = 6
@@ -413,5 +415,21 @@ def test_bo_without_its_package_names_the_extra(monkeypatch) -> None:
     import sys
 
     monkeypatch.setitem(sys.modules, "bayes_opt", None)
-    with pytest.raises(ImportError, match=r"pip install 'brachi\[bo\]'"):
+    with pytest.raises(LearnerUnavailable, match=r"pip install 'brachi\[bo\]'"):
         make_learner("bo", problem_for(linear))
+
+
+def test_a_missing_optional_learner_stops_the_command_before_any_file(
+        invoke, tmp_path, monkeypatch) -> None:
+    import importlib.util
+
+    real = importlib.util.find_spec
+    monkeypatch.setattr(importlib.util, "find_spec",
+                        lambda name, *a: None if name == "bayes_opt" else real(name, *a))
+    out = tmp_path / "run"
+    scenario = Path(__file__).resolve().parents[2] / "scenarios" / "overhand.yaml"
+    result = invoke("learn", scenario, "--learner", "bo", "--out", str(out))
+    assert result.exit_code == 2
+    assert "the learner 'bo' needs the bayes_opt package: pip install 'brachi[bo]'" in \
+        result.stderr
+    assert "Traceback" not in result.output and not out.exists()
