@@ -15,14 +15,14 @@ from brachi.studies.compare import count, misses
 
 EXAMPLE = "brachi compare scenarios/overhand.yaml --learners newton,broyden,cma --seeds 5"
 
-DEFAULT_LEARNERS = ",".join(LEARNERS)
 
 
 def compare(
     scenario: Annotated[Path, typer.Argument(metavar="SCENARIO", help="Scenario YAML file.",
                                              show_default=False)],
-    learners: Annotated[str, typer.Option(
-        help=f"Comma-separated learners, of: {', '.join(LEARNERS)}.")] = DEFAULT_LEARNERS,
+    learners: Annotated[str | None, typer.Option(
+        help=f"Comma-separated learners, of: {', '.join(LEARNERS)}; default: every one that "
+        "can run here.", show_default=False)] = None,
     seeds: Annotated[int, typer.Option(
         min=1, max=100, help="Runs per learner and noise setting, with seeds 0..K-1.")] = 5,
     noise: Annotated[str, typer.Option(
@@ -49,8 +49,14 @@ def compare(
     catch that missed. Writes compare.json and compare.png (cost against trial) into the
     output folder.
     """
+    from brachi.learning import runnable_learners
     from brachi.studies.compare import NOISE_SETTINGS, compare_job
 
+    if learners is None:  # every learner; one whose optional package is missing is skipped
+        runnable, skipped = runnable_learners()
+        for why in skipped:
+            stderr().print(f"skipping: {why}", markup=False, soft_wrap=True)
+        learners = ",".join(runnable)
     names = [n.strip() for n in learners.split(",") if n.strip()]
     unknown = [n for n in names if n not in LEARNERS]
     if unknown or not names:
@@ -58,7 +64,7 @@ def compare(
                                  f"known: {', '.join(LEARNERS)}", param_hint="--learners")
     if noise not in NOISE_SETTINGS:
         raise typer.BadParameter("must be on, off or both", param_hint="--noise")
-    err = stderr()
+    err = stderr(piped_wrap=False)  # one line a run, whole, in a log file too
 
     def progress(run: dict) -> None:
         err.print(f"{run['learner']:<8} noise {run['noise']:<3} seed {run['seed']:>2}: "

@@ -13,7 +13,7 @@ from brachi.config.learners import LEARNERS
 from brachi.learning.base import Learner, Point, Problem
 
 __all__ = ["LEARNERS", "Learner", "Point", "Problem", "LearnerUnavailable", "make_learner",
-           "require_learners"]
+           "require_learners", "runnable_learners", "unavailable"]
 
 
 # learners that need an optional package: name -> (module to import, how to install it)
@@ -25,15 +25,29 @@ class LearnerUnavailable(RuntimeError):
     install. Raised before any work, so nothing is written."""
 
 
-def require_learners(names: Sequence[str]) -> None:
-    """Raise LearnerUnavailable for the first of `names` that cannot run on this machine."""
+def unavailable(name: str) -> str | None:
+    """Why learner `name` cannot run on this machine (its optional package is missing), or
+    None when it can."""
     import importlib.util
 
+    if name in OPTIONAL and importlib.util.find_spec(OPTIONAL[name][0]) is None:
+        module, install = OPTIONAL[name]
+        return f"the learner {name!r} needs the {module} package: {install}"
+    return None
+
+
+def runnable_learners() -> tuple[list[str], list[str]]:
+    """Every learner that can run on this machine, and why each other one cannot."""
+    names = [n for n in LEARNERS if unavailable(n) is None]
+    return names, [why for n in LEARNERS if (why := unavailable(n)) is not None]
+
+
+def require_learners(names: Sequence[str]) -> None:
+    """Raise LearnerUnavailable for the first of `names` that cannot run on this machine."""
     for name in names:
-        if name in OPTIONAL and importlib.util.find_spec(OPTIONAL[name][0]) is None:
-            module, install = OPTIONAL[name]
-            raise LearnerUnavailable(f"the learner {name!r} needs the {module} package: "
-                                     f"{install}")
+        why = unavailable(name)
+        if why is not None:
+            raise LearnerUnavailable(why)
 
 
 def make_learner(name: str, problem: Problem) -> Learner:

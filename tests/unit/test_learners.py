@@ -433,3 +433,16 @@ def test_a_missing_optional_learner_stops_the_command_before_any_file(
     assert "the learner 'bo' needs the bayes_opt package: pip install 'brachi[bo]'" in \
         result.stderr
     assert "Traceback" not in result.output and not out.exists()
+
+
+def test_the_runnable_learners_leave_out_one_whose_package_is_missing(monkeypatch) -> None:
+    import importlib.util
+
+    from brachi.learning import runnable_learners
+
+    real = importlib.util.find_spec
+    monkeypatch.setattr(importlib.util, "find_spec",
+                        lambda name, *a: None if name == "bayes_opt" else real(name, *a))
+    names, skipped = runnable_learners()
+    assert names == [n for n in LEARNERS if n != "bo"]
+    assert skipped == ["the learner 'bo' needs the bayes_opt package: pip install 'brachi[bo]'"]
