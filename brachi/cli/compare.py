@@ -74,7 +74,7 @@ def compare(
     with config_errors():
         folder, doc = compare_job(scenario, names, seeds, noise, budget, workers, out,
                                   tuple(set_ or ()), on_run=progress)
-    console = stdout()
+    console = stdout(piped_wrap=False)
     console.print(compare_table(doc))
     console.print(f"wrote {folder / 'compare.json'} and {folder / 'compare.png'}",
                   markup=False, soft_wrap=True)

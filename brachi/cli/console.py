@@ -40,8 +40,8 @@ SetOption = Annotated[
 def stdout(piped_wrap: bool = True) -> Console:
     """Results. With `piped_wrap` False, long lines are not wrapped at a fixed width when
     stdout is not a terminal (a pipe or a file gets each line whole)."""
-    if not piped_wrap and not sys.stdout.isatty():
-        return Console(highlight=False, soft_wrap=True)
+    if not piped_wrap and not sys.stdout.isatty():  # tables as wide as they need, up to 160
+        return Console(highlight=False, soft_wrap=True, width=160)
     return Console(highlight=False)
 
 

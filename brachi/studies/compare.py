@@ -274,7 +274,7 @@ def plot_costs(doc: dict, path: Path) -> None:
         ax.grid(alpha=0.3, which="both")
     axes[0].set_ylabel("cost: sqrt(mean of (e / tolerance)²)")
     axes[-1].legend(title="learner: median, 25-75 % shaded", fontsize=8)
-    fig.suptitle(f"{doc['scenario']}: cost against trials, seeds 0..{len(doc['seeds']) - 1} "
+    fig.suptitle(f"{doc['scenario']}: cost against trials, seeds 0..{len(doc['seeds']) - 1}\n"
                  "(over the runs still going; dashed: cost 1)")
     Path(path).write_bytes(png_bytes(fig))
 
