@@ -35,7 +35,7 @@ import numpy as np
 
 from brachi.learning.base import BestSoFar, Point, Problem, step_within
 from brachi.learning.newton import ProbeBatch, bounded_step
-from brachi.learning.secant import MAX_CONDITION, batch_jacobian, broyden_update
+from brachi.learning.secant import CURRENT_FAILED, batch_jacobian, broyden_update, settle_batch
 
 
 class JacobianLearner(BestSoFar):
@@ -100,21 +100,18 @@ class JacobianLearner(BestSoFar):
 
     def _tell_batch(self, performances: Sequence[np.ndarray]) -> None:
         batch = self.batch
-        batch.tell(performances)
-        self.notes.extend(batch.notes)
-        batch.notes.clear()
-        if batch.current_failed:
+        out = settle_batch(batch, performances, self.notes)
+        if out is None:
+            return  # failed probes run again first
+        if out == CURRENT_FAILED:
             where = "the start point" if self.best_p is None else "the best point, measured again,"
             self.stopped = f"step {self.steps}: the trial at {where} failed"
             return
-        if not batch.complete:
-            return  # failed probes run again first
         self.batch = None
-        R, P = batch.matrices()
-        cond = np.linalg.cond(R)
-        if not np.isfinite(cond) or cond > MAX_CONDITION:
-            self.stopped = f"step {self.steps}: probes are degenerate (cond {cond:.3g})"
+        if isinstance(out, str):
+            self.stopped = f"step {self.steps}: {out}"
             return
+        R, P = out
         self.W = batch_jacobian(R, P)
         self.best_p = batch.p0.copy()
         self.best_cost = self.problem.cost(self.best_p)

@@ -83,21 +83,17 @@ class BroydenLearner(BestSoFar):
 
     def _tell_probes(self, points: Sequence[np.ndarray], performances: Sequence[np.ndarray]
                      ) -> None:
-        batch = self.batch
-        batch.tell(performances)
-        self.notes.extend(batch.notes)
-        batch.notes.clear()
-        if batch.current_failed:  # the best point ran before, so only the start can fail
+        out = settle_batch(self.batch, performances, self.notes)
+        if out is None:
+            return  # failed probes run again first
+        if out == CURRENT_FAILED:  # the best point ran before, so only the start can fail
             self.stopped = f"step {self.steps}: the trial at the start point failed"
             return
-        if not batch.complete:
-            return  # failed probes run again first
         self.batch = None
-        R, P = batch.matrices()
-        cond = np.linalg.cond(R)
-        if not np.isfinite(cond) or cond > MAX_CONDITION:
-            self.stopped = f"step {self.steps}: probes are degenerate (cond {cond:.3g})"
+        if isinstance(out, str):
+            self.stopped = f"step {self.steps}: {out}"
             return
+        R, P = out
         for x, p in zip(R.T, P.T, strict=True):
             self._record(x.copy(), p.copy())
         self.W = batch_jacobian(R, P)
@@ -121,6 +117,28 @@ class BroydenLearner(BestSoFar):
             lam = 1e-3 * float(np.linalg.norm(self.W, 2)) ** 2
             n = self.W.shape[1]
             return np.linalg.solve(self.W.T @ self.W + lam * np.eye(n), self.W.T @ e)
+
+
+CURRENT_FAILED = "current failed"
+
+
+def settle_batch(batch: ProbeBatch, performances: Sequence[np.ndarray],
+                 notes: list[str]) -> tuple[np.ndarray, np.ndarray] | str | None:
+    """Give `batch` its performances (its notes go to `notes`). Returns None while failed
+    probes run again; CURRENT_FAILED when its current trial failed; why, when its probes are
+    degenerate; else its R and P."""
+    batch.tell(performances)
+    notes.extend(batch.notes)
+    batch.notes.clear()
+    if batch.current_failed:
+        return CURRENT_FAILED
+    if not batch.complete:
+        return None
+    R, P = batch.matrices()
+    cond = np.linalg.cond(R)
+    if not np.isfinite(cond) or cond > MAX_CONDITION:
+        return f"probes are degenerate (cond {cond:.3g})"
+    return R, P
 
 
 def broyden_update(W: np.ndarray, s: np.ndarray, dp: np.ndarray) -> np.ndarray:
