@@ -274,6 +274,23 @@ def load_any(path: Path | str) -> tuple[Scenario | None, BehaviourTree]:
     return None, load_behaviour(path)
 
 
+def check_file(path: Path | str) -> str:
+    """Validate any of brachi's YAML files and say which kind it is: a sweep file (it has
+    'axes:'; checked with its base scenario), a scenario file ('behaviour:') or a behaviour
+    file. ConfigError with every problem."""
+    from collections.abc import Mapping
+
+    from brachi.config import load_yaml
+    from brachi.config.sweep import load_sweep
+
+    data = load_yaml(path).data
+    if isinstance(data, Mapping) and "axes" in data:
+        load_sweep(path)
+        return "sweep"
+    scenario, _ = load_any(path)
+    return "behaviour" if scenario is None else "scenario"
+
+
 def read_coefficients(path: Path | str, tree: BehaviourTree) -> dict[str, float]:
     """Coefficient name -> value from the ``coefficients:`` mapping of a YAML file (a
     learned.yaml, say); ConfigError naming each bad entry."""

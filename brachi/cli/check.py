@@ -1,4 +1,4 @@
-"""`brachi check FILE...`: validate scenario and behaviour files."""
+"""`brachi check FILE...`: validate scenario, behaviour and sweep files."""
 
 from __future__ import annotations
 
@@ -16,17 +16,19 @@ def check(
     files: Annotated[
         list[Path],
         typer.Argument(metavar="FILE",
-                       help="Scenario or behaviour YAML files (a scenario has 'behaviour:').",
+                       help="Scenario, behaviour or sweep YAML files (a scenario has "
+                       "'behaviour:', a sweep 'axes:').",
                        show_default=False),
     ],
 ) -> None:
-    """Validate scenario and behaviour files: 'ok FILE' for each good one, exit 2 if any is bad."""
-    from brachi.jobs import load_any
+    """Validate scenario, behaviour and sweep files: 'ok FILE' for each good one, exit 2 if any
+    is bad."""
+    from brachi.jobs import check_file
 
     bad = False
     for path in files:
         try:
-            load_any(path)
+            check_file(path)
         except ConfigError as err:
             typer.echo(str(err), err=True)
             bad = True

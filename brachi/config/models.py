@@ -359,8 +359,6 @@ class LearningSpec(Strict):
 class ContinuousSpec(Strict):
     """Continuous locomotion along the ladder (`brachi replay`)."""
 
-    moves: int = Field(default=6, ge=1, le=48,
-                       description="number of moves a replay makes by default")
     secondary_from: Finite | None = Field(
         default=None, ge=0,
         description="s of tree time where the secondary swing starts: the latter part of the "

@@ -18,7 +18,8 @@ import brachi
 
 ROOT = Path(__file__).resolve().parents[2]
 OVERHAND = ROOT / "scenarios" / "overhand.yaml"
-SHIPPED = sorted([*ROOT.glob("behaviours/*.yaml"), *ROOT.glob("scenarios/*.yaml")])
+SHIPPED = sorted([*ROOT.glob("behaviours/*.yaml"), *ROOT.glob("scenarios/*.yaml"),
+                  *ROOT.glob("scenarios/sweeps/*.yaml")])
 LOCOMOTION = ["leg stretch", "body rotation 2", "body lift", "arm reaching"]
 INDICES = ["d_hand", "x_hand", "g_cog", "theta_body", "theta_shld", "x_neck"]
 
@@ -64,6 +65,16 @@ def test_check_accepts_every_shipped_file(invoke) -> None:
     result = invoke("check", *SHIPPED)
     assert result.exit_code == 0, result.output
     assert result.stdout.splitlines() == [f"ok {p}" for p in SHIPPED]
+
+
+def test_check_reads_a_sweep_file_as_a_sweep(invoke, tmp_path: Path) -> None:
+    sweep = tmp_path / "sweep.yaml"
+    sweep.write_text(f"name: x\nscenario: {ROOT / 'scenarios' / 'overhand.yaml'}\naxes:\n"
+                     "  ladder.spacng: [0.3]\n")
+    result = invoke("check", sweep)
+    assert result.exit_code == 2
+    assert result.stderr.startswith(f"{sweep}:4:3: axes.ladder.spacng: no such key 'spacng'")
+    assert "Traceback" not in result.output
 
 
 def test_check_reports_bad_file_at_its_lines_without_traceback(invoke, tmp_path: Path) -> None:
