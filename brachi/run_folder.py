@@ -410,37 +410,6 @@ def open_source(source: Path) -> tuple[RunFolder, Path | None]:
     return RunFolder(source.parent), source
 
 
-# ------------------------------------------------------------------- the functions of old
-
-
-def save_run_config(run_dir: Path, scenario_file: Path, overrides: Sequence[str],
-                    learner: str | None = None, max_trials: int | None = None) -> None:
-    """`RunFolder.write_config`."""
-    RunFolder(run_dir).write_config(scenario_file, overrides, learner, max_trials)
-
-
-def load_run_config(run_dir: Path) -> RunConfig:
-    """`RunFolder.read_config`."""
-    return RunFolder(run_dir).read_config()
-
-
-def check_same_config(run_dir: Path, scenario: Scenario, tree: BehaviourTree) -> None:
-    """`RunFolder.check_same_config`."""
-    RunFolder(run_dir).check_same_config(scenario, tree)
-
-
-def recorded_trials(run_dir: Path) -> list[dict]:
-    """`RunFolder.read_trials`."""
-    return RunFolder(run_dir).read_trials()
-
-
-def load_run(source: Path, overrides: Sequence[str] = ()) -> tuple[
-        Scenario, BehaviourTree, dict[str, float], dict[str, float] | None]:
-    """A run folder (or its learned.yaml): see `RunFolder.load`."""
-    folder, learned = open_source(source)
-    return folder.load(overrides, learned)
-
-
 def resume_run(run_dir: Path) -> tuple[Scenario, BehaviourTree, RunConfig, list[dict]]:
     """What `brachi learn --resume RUN_DIR` continues: the scenario and tree as the run
     loaded them (checked against its resolved_config.json), its config, and the trials its

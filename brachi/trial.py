@@ -108,9 +108,6 @@ class TrialResult:
             errors=summary["error"])
 
 
-trial_coefficients = resolve_coefficients  # the name the learning session imports
-
-
 class TrialRunner:
     """Runs trials of one scenario and behaviour tree on one compiled model."""
 

@@ -35,7 +35,7 @@ import numpy as np
 
 from brachi.learning.base import BestSoFar, Point, Problem, step_within
 from brachi.learning.newton import ProbeBatch, bounded_step
-from brachi.learning.secant import CURRENT_FAILED, batch_jacobian, broyden_update, settle_batch
+from brachi.learning.secant import BatchFailed, batch_jacobian, broyden_update, settle_batch
 
 
 class JacobianLearner(BestSoFar):
@@ -100,17 +100,15 @@ class JacobianLearner(BestSoFar):
 
     def _tell_batch(self, performances: Sequence[np.ndarray]) -> None:
         batch = self.batch
-        out = settle_batch(batch, performances, self.notes)
+        where = "the start point" if self.best_p is None else "the best point, measured again,"
+        try:
+            out = settle_batch(batch, performances, self.notes, where)
+        except BatchFailed as failed:
+            self.stopped = str(failed)
+            return
         if out is None:
             return  # failed probes run again first
-        if out == CURRENT_FAILED:
-            where = "the start point" if self.best_p is None else "the best point, measured again,"
-            self.stopped = f"step {self.steps}: the trial at {where} failed"
-            return
         self.batch = None
-        if isinstance(out, str):
-            self.stopped = f"step {self.steps}: {out}"
-            return
         R, P = out
         self.W = batch_jacobian(R, P)
         self.best_p = batch.p0.copy()

@@ -83,16 +83,14 @@ class BroydenLearner(BestSoFar):
 
     def _tell_probes(self, points: Sequence[np.ndarray], performances: Sequence[np.ndarray]
                      ) -> None:
-        out = settle_batch(self.batch, performances, self.notes)
+        try:  # the best point ran before, so only the start can fail
+            out = settle_batch(self.batch, performances, self.notes, "the start point")
+        except BatchFailed as failed:
+            self.stopped = str(failed)
+            return
         if out is None:
             return  # failed probes run again first
-        if out == CURRENT_FAILED:  # the best point ran before, so only the start can fail
-            self.stopped = f"step {self.steps}: the trial at the start point failed"
-            return
         self.batch = None
-        if isinstance(out, str):
-            self.stopped = f"step {self.steps}: {out}"
-            return
         R, P = out
         for x, p in zip(R.T, P.T, strict=True):
             self._record(x.copy(), p.copy())
@@ -119,25 +117,27 @@ class BroydenLearner(BestSoFar):
             return np.linalg.solve(self.W.T @ self.W + lam * np.eye(n), self.W.T @ e)
 
 
-CURRENT_FAILED = "current failed"
+class BatchFailed(Exception):
+    """A probe batch that cannot give W: its current trial failed, or its probes are
+    degenerate. The message is the learner's stop reason."""
 
 
-def settle_batch(batch: ProbeBatch, performances: Sequence[np.ndarray],
-                 notes: list[str]) -> tuple[np.ndarray, np.ndarray] | str | None:
-    """Give `batch` its performances (its notes go to `notes`). Returns None while failed
-    probes run again; CURRENT_FAILED when its current trial failed; why, when its probes are
-    degenerate; else its R and P."""
+def settle_batch(batch: ProbeBatch, performances: Sequence[np.ndarray], notes: list[str],
+                 where: str) -> tuple[np.ndarray, np.ndarray] | None:
+    """Give `batch` its performances (its notes go to `notes`): its R and P once complete,
+    None while failed probes run again. BatchFailed when it cannot give W; `where` names
+    its current point in that message."""
     batch.tell(performances)
     notes.extend(batch.notes)
     batch.notes.clear()
     if batch.current_failed:
-        return CURRENT_FAILED
+        raise BatchFailed(f"step {batch.step}: the trial at {where} failed")
     if not batch.complete:
         return None
     R, P = batch.matrices()
     cond = np.linalg.cond(R)
     if not np.isfinite(cond) or cond > MAX_CONDITION:
-        return f"probes are degenerate (cond {cond:.3g})"
+        raise BatchFailed(f"step {batch.step}: probes are degenerate (cond {cond:.3g})")
     return R, P
 
 

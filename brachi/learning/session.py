@@ -21,13 +21,14 @@ import numpy as np
 from brachi.config.errors import ConfigError
 from brachi.config.errors import Problem as ConfigProblem
 from brachi.config.models import BehaviourTree, Scenario
+from brachi.control import resolve_coefficients
 from brachi.learning import make_learner
 from brachi.learning.base import Point, Problem
 from brachi.learning.loop import drive
-from brachi.run_folder import TRIALS, RunFolder, recorded_trials
-from brachi.trial import TrialResult, TrialRunner, trial_coefficients
+from brachi.run_folder import TRIALS, RunFolder
+from brachi.trial import TrialResult, TrialRunner
 
-__all__ = ["LearnResult", "OnTrial", "default_budget", "learn", "problem_of", "recorded_trials",
+__all__ = ["LearnResult", "OnTrial", "default_budget", "learn", "problem_of",
            "succeeded", "trial_seed", "write_results"]
 
 OnTrial = Callable[[int, int, TrialResult], None]
@@ -78,7 +79,7 @@ def learn(scenario: Scenario, tree: BehaviourTree, out: Path | None = None,
 
     workers: trial runners at once, this process's included (see `brachi.learning.pool`); a
     given `runner` runs every trial here. resume: the trials a killed run recorded
-    (`recorded_trials`): they are not run again but fed to the learner, each checked against
+    (`RunFolder.read_trials`): they are not run again but fed to the learner, each checked against
     the point the learner proposes (ConfigError on a mismatch); trials.jsonl in `out` keeps
     them and gets the new ones appended.
     """
@@ -86,7 +87,7 @@ def learn(scenario: Scenario, tree: BehaviourTree, out: Path | None = None,
     name = learner or spec.learner
     names = list(spec.coefficients)
     start = (runner.coefficients() if runner is not None
-             else trial_coefficients(scenario, tree))
+             else resolve_coefficients(scenario, tree))
     problem = problem_of(scenario, np.array([start[n] for n in names], float), names)
     agent = make_learner(name, problem)
     budget = default_budget(scenario) if max_trials is None else max_trials
@@ -156,7 +157,7 @@ class _Trials:
                 else f"probe {self.names[point.coefficient]}")
         if index < len(self.recorded):
             entry = self.recorded[index]
-            _check_recorded(entry, index, step, role, trial_coefficients(
+            _check_recorded(entry, index, step, role, resolve_coefficients(
                 self.scenario, self.tree, self.values(point)), self.out)
             res = TrialResult.from_summary(entry)
         else:

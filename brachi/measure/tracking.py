@@ -16,12 +16,12 @@ Units: seconds, metres, kilograms. numpy only.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.signal import butter, filtfilt
 
 __all__ = [
     "COG",
@@ -318,7 +318,17 @@ def low_pass(samples: np.ndarray, cutoff: float, rate: float) -> np.ndarray:
     """`samples` (time along axis 0) through a 2nd-order Butterworth low-pass at `cutoff` Hz,
     run forward and back (no lag, as an offline motion-capture filter). Tracks too short
     for the filter's padding are returned as they are."""
-    b, a = butter(2, cutoff / (rate / 2))
+    from scipy.signal import filtfilt  # scipy.signal costs most of a second to import
+
+    b, a = _butterworth(cutoff, rate)
     if len(samples) <= 3 * max(len(a), len(b)):
         return samples
     return filtfilt(b, a, samples, axis=0)
+
+
+@functools.cache
+def _butterworth(cutoff: float, rate: float) -> tuple[np.ndarray, np.ndarray]:
+    """The 2nd-order low-pass's coefficients, designed once for each cut-off and rate."""
+    from scipy.signal import butter
+
+    return butter(2, cutoff / (rate / 2))

@@ -74,9 +74,9 @@ def test_a_missing_hand_shows_no_catch() -> None:
 
 
 def test_the_catch_is_read_from_the_wrist_sensor(run_dir: Path, monkeypatch) -> None:
-    from brachi.run_folder import load_run
+    from brachi.run_folder import RunFolder
 
-    scenario, tree, learned, _ = load_run(run_dir, ["ladder.count=3"])
+    scenario, tree, learned, _ = RunFolder(run_dir).load(["ladder.count=3"])
     runner = ContinuousRunner(scenario, tree)
     assert runner.run_moves(1, first=learned).moves_completed == 1
     # a dead sensor: the gripper still closes on the bar, but the controller never learns it

@@ -15,8 +15,8 @@ from pathlib import Path
 import pytest
 
 from brachi.config import ConfigError
-from brachi.learning.session import learn, recorded_trials
-from brachi.run_folder import load_run_config, resume_run, save_run_config
+from brachi.learning.session import learn
+from brachi.run_folder import RunFolder, resume_run
 
 ROOT = Path(__file__).resolve().parents[2]
 OVERHAND = ROOT / "scenarios" / "overhand.yaml"
@@ -78,7 +78,7 @@ def short_run(invoke, tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 
 def test_config_json_records_the_learner_and_the_budget(short_run: Path) -> None:
-    config = load_run_config(short_run)
+    config = RunFolder(short_run).read_config()
     assert config.scenario_file == str(OVERHAND) and config.overrides == []
     assert config.learner == "newton" and config.max_trials == 2
 
@@ -114,22 +114,23 @@ def test_a_changed_scenario_is_refused(short_run: Path, tmp_path: Path) -> None:
     run.mkdir()
     for name in ("trials.jsonl", "resolved_config.json"):
         (run / name).write_text((short_run / name).read_text())
-    save_run_config(run, OVERHAND, ["ladder.spacing=0.44"], learner="newton", max_trials=2)
+    RunFolder(run).write_config(OVERHAND, ["ladder.spacing=0.44"], learner="newton",
+                                max_trials=2)
     with pytest.raises(ConfigError, match="the scenario changed since the run started"):
         resume_run(run)
 
 
 def test_recorded_trials_leave_out_a_line_cut_short(tmp_path: Path) -> None:
     (tmp_path / "trials.jsonl").write_text('{"index": 0}\n{"index": 1}\n{"index": 2, "st')
-    assert recorded_trials(tmp_path) == [{"index": 0}, {"index": 1}]
+    assert RunFolder(tmp_path).read_trials() == [{"index": 0}, {"index": 1}]
     (tmp_path / "trials.jsonl").write_text('{"index": 0}\n{"index": 1\n{"index": 2}\n')
     with pytest.raises(ConfigError, match=r"trials.jsonl:2:\d+: not a JSON trial record"):
-        recorded_trials(tmp_path)
+        RunFolder(tmp_path).read_trials()
     (tmp_path / "trials.jsonl").write_text('{"index": 0}\n{"index": 2}\n')
     with pytest.raises(ConfigError, match=r"trials.jsonl:2:1: index: expected the record of "
                                           r"trial 1"):
-        recorded_trials(tmp_path)
-    assert recorded_trials(tmp_path / "nowhere") == []
+        RunFolder(tmp_path).read_trials()
+    assert RunFolder(tmp_path / "nowhere").read_trials() == []
 
 
 def test_resume_takes_no_other_settings(invoke, short_run: Path, tmp_path: Path) -> None:

@@ -13,7 +13,7 @@ import pytest
 import yaml
 
 from brachi.config import load_scenario
-from brachi.run_folder import save_run_config
+from brachi.run_folder import RunFolder
 from brachi.trial import TrialRunner
 from brachi.views import player as cli_view
 from brachi.views.player import Keys, Recording, display_problem, play, record
@@ -165,7 +165,7 @@ def test_view_plays_the_untuned_trial(invoke, monkeypatch: pytest.MonkeyPatch) -
 def test_view_plays_a_runs_learned_trial(invoke, monkeypatch: pytest.MonkeyPatch, tmp_path: Path,
                                          trial_runner: TrialRunner) -> None:
     run = tmp_path / "run"
-    save_run_config(run, OVERHAND, ["ladder.spacing=0.42"])
+    RunFolder(run).write_config(OVERHAND, ["ladder.spacing=0.42"])
     learned = {"r3": 1.1, "r5": 1.2, "t3": 0.95}
     (run / "learned.yaml").write_text(yaml.safe_dump({"coefficients": learned}))
     scenario, tree = load_scenario(OVERHAND, ["ladder.spacing=0.42"])
