@@ -7,8 +7,9 @@
     replay_job(done.run_dir, bars=5)     # bar to bar along a five-bar ladder
 
 A learn job validates its settings, applies the overrides once, creates the run folder,
-writes config.json, learns (`brachi.learning.session.learn`), learns the periodic move when
-the scenario asks for it, and writes the report. Every file it writes is described in
+writes config.json, learns (`brachi.learning.session.learn`), learns the later moves one
+after another when the scenario asks for several (`brachi.learning.moves`), and writes the
+report. Every file it writes is described in
 `brachi.run_folder`; `make_report` and `replay_job` accept any folder it writes, and a folder
 written by `brachi.learning.session.learn(scenario, tree, out)` too.
 """
@@ -25,6 +26,7 @@ from brachi.config import BehaviourTree, Scenario, load_scenario
 from brachi.run_folder import RunFolder, RunFolderError, fresh_folder, open_source
 
 if TYPE_CHECKING:
+    from brachi.learning.moves import MovesResult
     from brachi.learning.session import LearnResult, OnTrial
     from brachi.locomotion import LocomotionResult
     from brachi.report import Report
@@ -79,29 +81,34 @@ class LearnHooks:
     on_start: Callable[[Path, Scenario, int | None, int], None] | None = None
     """(run folder, scenario, trial budget or None, trials recorded) before learning."""
     on_learned: Callable[[LearnResult], None] | None = None
-    on_periodic_start: Callable[[], None] | None = None
-    on_periodic_trial: OnTrial | None = None
-    on_periodic: Callable[[LearnResult], None] | None = None
+    on_moves_start: Callable[[int], None] | None = None
+    """(later moves to learn) before the moves after the first."""
+    on_move_trial: OnTrial | None = None
+    on_move: Callable[[dict], None] | None = None
+    """(a later move's record, `brachi.learning.moves.learn_moves`) after each."""
+    on_moves: Callable[[MovesResult], None] | None = None
     on_report: Callable[[Report], None] | None = None
 
 
 @dataclass
 class LearnJobResult:
-    """What a learn job did: its folder, the learn result, the periodic move's (when learned)
-    and the report (when written)."""
+    """What a learn job did: its folder, the learn result, the later moves' (when the scenario
+    learns several) and the report (when written)."""
 
     run_dir: Path
     scenario: Scenario
     tree: BehaviourTree
     result: LearnResult
-    periodic: LearnResult | None = None
+    moves: MovesResult | None = None
     report: Report | None = None
     resumed: int = 0  # recorded trials fed back to the learner
 
     @property
     def success(self) -> bool:
-        """A held catch (and, when the scenario learns it, the periodic move learned)."""
-        return self.result.success and (self.periodic is None or self.periodic.success)
+        """A held catch (and, when the scenario learns several moves, every one learned)."""
+        wanted = self.scenario.continuous.moves - 1
+        return self.result.success and (wanted == 0 or (
+            self.moves is not None and self.moves.learned == wanted))
 
     @property
     def report_path(self) -> Path | None:
@@ -168,8 +175,8 @@ def learn_job(job: LearnJob, on_trial: OnTrial | None = None,
     if hooks.on_learned is not None:
         hooks.on_learned(result)
     done = LearnJobResult(setup.run_dir, spec, tree, result, resumed=len(setup.recorded))
-    if result.success and spec.continuous.learn_periodic:
-        done.periodic = _periodic(done, hooks)
+    if result.success and spec.continuous.moves > 1:
+        done.moves = _moves(done, hooks)
     if job.report:
         done.report = _learn_report(setup.run_dir, spec, tree)
         if hooks.on_report is not None:
@@ -177,17 +184,18 @@ def learn_job(job: LearnJob, on_trial: OnTrial | None = None,
     return done
 
 
-def _periodic(done: LearnJobResult, hooks: LearnHooks) -> LearnResult:
-    """The periodic move of continuous locomotion, after the first move is learned."""
-    from brachi.learning.periodic import add_periodic
+def _moves(done: LearnJobResult, hooks: LearnHooks) -> MovesResult:
+    """The moves after the first, learned one after another, recorded in the run folder."""
+    from brachi.learning.moves import learn_moves
 
-    if hooks.on_periodic_start is not None:
-        hooks.on_periodic_start()
-    periodic = add_periodic(done.run_dir, done.scenario, done.tree, done.result.coefficients,
-                            hooks.on_periodic_trial)
-    if hooks.on_periodic is not None:
-        hooks.on_periodic(periodic)
-    return periodic
+    if hooks.on_moves_start is not None:
+        hooks.on_moves_start(done.scenario.continuous.moves - 1)
+    moves = learn_moves(done.scenario, done.tree, done.result.coefficients,
+                        hooks.on_move_trial, hooks.on_move)
+    RunFolder(done.run_dir).add_moves(moves.moves)
+    if hooks.on_moves is not None:
+        hooks.on_moves(moves)
+    return moves
 
 
 def _learn_report(run_dir: Path, scenario: Scenario, tree: BehaviourTree) -> Report:
@@ -230,36 +238,81 @@ class ReplayJobResult:
 
 def replay_job(source: Path | str, bars: int | None = None, out: Path | None = None,
                overrides: Sequence[str] = (), video: bool = True,
-               on_start: Callable[[int, int], None] | None = None) -> ReplayJobResult:
-    """Continuous locomotion with a run's learned coefficients: bar to bar until the ladder
-    (`bars` bars, default the scenario's) ends, the robot misses or it falls. `source`: a run
-    folder or its learned.yaml. Writes OUT/replay.json (OUT default RUN_DIR/replay) and, with
-    `video` where offscreen rendering works, replay.gif/mp4 and strobe.png.
-    `on_start(moves, bars)` before the moves. ConfigError for a folder that is not a run's."""
+               on_start: Callable[[int, int], None] | None = None,
+               ladder: Path | str | None = None) -> ReplayJobResult:
+    """Continuous locomotion with a run's learned coefficients, from rest, never reset: bar
+    to bar until the ladder ends, the robot misses or it falls. Move 0 takes the learned
+    coefficients, move k the learned move k (`moves:` of learned.yaml), or on another ladder
+    the learned move of the same hand nearest in gap and rise (`brachi.learning.moves.
+    plan_for`). `source`: a run folder or its learned.yaml; `ladder`: a YAML file whose
+    `ladder:` to cross instead of the run's (no new trials); `bars`: the first `bars` bars
+    (a uniform ladder may also grow). Writes OUT/replay.json (OUT default RUN_DIR/replay)
+    and, with `video` where offscreen rendering works, replay.gif/mp4 and strobe.png.
+    `on_start(moves, bars)` before the moves. ConfigError for a folder that is not a run's
+    or a bad ladder file."""
+    from brachi.config import load_ladder
+    from brachi.learning.moves import plan_for
     from brachi.locomotion import ContinuousRunner
     from brachi.report.locomotion_media import VIDEO_FPS
 
     folder, learned_file = open_source(Path(source))
-    extra = [*overrides, *([f"ladder.count={bars}"] if bars is not None else [])]
-    scenario, tree, learned, periodic = folder.load(extra, learned_file)
+    scenario, tree, learned, moves_learned = folder.load(overrides, learned_file)
+    scenario = _replay_scenario(scenario, load_ladder(ladder) if ladder is not None
+                                else scenario.ladder, bars)
     replay = folder.replay(out)
-    moves = scenario.ladder.count - 1 - scenario.ladder.start
+    spec = scenario.ladder
+    moves = spec.count - 1 - spec.start
+    plan, source_moves = plan_for(spec.axes, spec.start, learned, moves_learned,
+                                  scenario.robot.free_hand)
     runner = ContinuousRunner(scenario, tree)
     if on_start is not None:
-        on_start(moves, scenario.ladder.count)
-    result = runner.run_moves(moves, first=learned, periodic=periodic,
-                              frame_rate=VIDEO_FPS if video else 0.0, seed=scenario.seed)
-    doc = {"scenario": scenario.name, **result.summary()}
+        on_start(moves, spec.count)
+    result = runner.run_moves(moves, plan=plan, frame_rate=VIDEO_FPS if video else 0.0,
+                              seed=scenario.seed)
+    doc = {"scenario": scenario.name, **({"ladder": str(ladder)} if ladder else {}),
+           **result.summary(), **traverse_summary(result, spec, source_moves)}
     replay.write_doc(doc)
     done = ReplayJobResult(replay.path, doc, result, moves)
     if video and result.frames is not None:
         from brachi.report.locomotion_media import write_media
 
         done.media, done.note = write_media(replay, runner.model, result.frames,
-                                            result.frame_times,
-                                            (scenario.ladder.count - 1) * scenario.ladder.spacing,
-                                            scenario.ladder.height)
+                                            result.frame_times, spec.axes)
     return done
+
+
+def _replay_scenario(scenario: Scenario, ladder, bars: int | None) -> Scenario:
+    """The scenario on `ladder` (its first `bars` bars), the target the bar after the start."""
+    from pydantic import ValidationError
+
+    if bars is not None:
+        if ladder.bars is not None and bars > ladder.count:
+            raise JobError(f"--bars {bars}: the ladder has {ladder.count} bars")
+        try:
+            ladder = ladder.first(bars)
+        except ValidationError as err:
+            raise JobError(f"--bars {bars}: {err.errors()[0]['msg']}") from None
+    if ladder.start + 1 >= ladder.count:
+        raise JobError(f"the ladder has no bar after its start bar {ladder.start}")
+    return scenario.model_copy(update={"ladder": ladder.model_copy(
+        update={"target": ladder.start + 1})})
+
+
+def traverse_summary(result: LocomotionResult, ladder, sources: Sequence[int]) -> dict:
+    """replay.json's moves with their geometry (bar caught, gap and rise: m) and the learned
+    move whose coefficients each took, and the mean speed along y (m/s) from move 0's
+    release to the last catch (None without a catch)."""
+    moves = [{**summary, "bar": move.to_bar, "gap": ladder.gap(move.to_bar),
+              "rise": ladder.rise(move.to_bar),
+              "coefficients_from": int(sources[min(move.index, len(sources) - 1)])}
+             for move, summary in zip(result.moves, result.summary()["moves"], strict=True)]
+    caught = [m for m in result.moves if m.caught]
+    speed = None
+    if caught:
+        first, last = result.moves[0], caught[-1]
+        speed = (ladder.axes[last.to_bar][0] - ladder.axes[first.from_bar][0]) / (
+            last.catch_time - first.release_time)
+    return {"moves": moves, "mean_speed_y": speed}
 
 
 def load_any(path: Path | str) -> tuple[Scenario | None, BehaviourTree]:

@@ -2,7 +2,7 @@
 
 Move 0 is the behaviour tree as a single trial runs it. When the catching arm's wrist
 force/torque sensor reads the body's load (not the simulator's contact state), the controller
-freezes its set-points, lets the rear hand go `grip.release_delay` later, and starts the next
+freezes its set-points, lets the rear hand go `continuous.release_delay` later, and starts the next
 move: the latter half of the preliminary swing serves as the secondary swing (the tree from
 `continuous.secondary_from` on), then locomotion, with left and right joints swapped. Each
 move blends from the frozen set-points into the tree's over `continuous.blend` seconds.
@@ -10,18 +10,21 @@ move blends from the frozen set-points into the tree's over `continuous.blend` s
 
 from __future__ import annotations
 
+import copy
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
+import mujoco
 import numpy as np
 
 from brachi.config.models import BehaviourTree, IndexSpec, Scenario
 from brachi.control import desired_trajectories
 from brachi.measure.tracking import Record, sample
 from brachi.sim.cog_model import cog_model
-from brachi.sim.grip import NO_BAR
+from brachi.sim.grip import NO_BAR, GripState
 from brachi.sim.stepper import LoadSense, Stepper
-from brachi.sim.task import PREFIX
+from brachi.sim.task import PREFIX, GripCheck
 from brachi.trial import TrialRunner, approach_performance
 
 OTHER = {"l": "r", "r": "l"}
@@ -48,6 +51,8 @@ class Move:
     catch_time: float | None = None
     caught: bool = False
     performance: dict[str, float] = field(default_factory=dict)
+    closest_approach: float | None = None  # m, the free grip site to the bar's axis (yz)
+    approach_speed: float | None = None  # m/s, the grip site's speed there
 
     @property
     def bar_to_bar(self) -> float | None:
@@ -59,7 +64,8 @@ class Move:
                 "free_hand": {"l": "left", "r": "right"}[self.free_hand],
                 "release_time": self.release_time, "locomotion_time": self.locomotion_time,
                 "catch_time": self.catch_time, "bar_to_bar": self.bar_to_bar,
-                "caught": self.caught, "performance": self.performance}
+                "caught": self.caught, "closest_approach": self.closest_approach,
+                "approach_speed": self.approach_speed, "performance": self.performance}
 
 
 @dataclass
@@ -75,6 +81,7 @@ class LocomotionResult:
     frame_times: np.ndarray | None = None
     failure: str | None = None
     warnings: list[str] = field(default_factory=list)
+    starts: list[MoveStart] = field(default_factory=list)  # after each caught move
 
     @property
     def moves_completed(self) -> int:
@@ -92,6 +99,31 @@ class LocomotionResult:
         return doc
 
 
+@dataclass
+class MoveStart:
+    """Where a move starts: the rear hand has just let go of the bar behind. The simulator's
+    whole integration state, the grips' anchors and state, and the set-points frozen at the
+    catch (the next move blends from them). Running a move from it gives, bit for bit, what
+    the run it was taken from did next."""
+
+    index: int  # the move that starts here
+    free_hand: str  # 'l'/'r': the hand that moves next
+    from_bar: int
+    step: int  # physics steps since the run began at rest
+    time: float  # s since the run began
+    held: np.ndarray  # the set-points frozen at the catch
+    hand_offset: float  # m along x, support hand to free hand, at the first move's hang
+    lanes: dict[str, float]  # m: each hand's x on the bars (see ContinuousRunner)
+    state: np.ndarray = field(repr=False, default_factory=lambda: np.zeros(0))
+    eq_data: np.ndarray = field(repr=False, default_factory=lambda: np.zeros(0))
+    site_xpos: np.ndarray = field(repr=False, default_factory=lambda: np.zeros(0))
+    subtree_com: np.ndarray = field(repr=False, default_factory=lambda: np.zeros(0))
+    grips: GripState = field(repr=False, default_factory=GripState)
+
+
+STATE = mujoco.mjtState.mjSTATE_INTEGRATION
+
+
 class ContinuousRunner(TrialRunner):
     """Runs several moves in a row on one compiled model (the ladder must be long enough)."""
 
@@ -105,7 +137,13 @@ class ContinuousRunner(TrialRunner):
         self._all_sites = {n: self.model.site(f"{PREFIX}{n}").id for n in
                            sorted({*self.markers, *(mirrored(m) for m in self.markers)})}
         other = {"left": "right", "right": "left"}[scenario.robot.free_hand]
+        self.hand_offset = 0.0  # m along x from the support hand to the free one, at the hang
+        # m: the x each hand holds the bars at: the support hand's at the hang, the free
+        # hand's where move 0 caught. A later move aims the free hand at its lane, not at
+        # where the other hand happens to be, so a small error per move does not add up.
+        self.lanes: dict[str, float] = {}
         self.cog_mirror = cog_model(self.model, other, prefix=PREFIX)
+        self._eq = np.array([i for side in sorted(self.grips.eq) for i in self.grips.eq[side]])
 
     def _move_desired(self, coeffs: dict[str, float], tau0: float, side: str) -> np.ndarray:
         """Set-points (steps x actuators) from tree time tau0 to the end, for free hand side."""
@@ -114,26 +152,50 @@ class ContinuousRunner(TrialRunner):
         desired = desired_trajectories(self.tree, self.joints, coeffs, tau)
         return desired if side == self.free else desired[:, self.mirror]
 
-    def run_moves(self, moves: int, first: dict[str, float] | None = None,
-                  periodic: dict[str, float] | None = None, frame_rate: float = 0.0,
-                  seed: int = 0) -> LocomotionResult:
+    def plan_coefficients(self, plan: Sequence[dict[str, float] | None]) -> list[dict]:
+        """Every coefficient of each move of `plan` (move k takes plan[k], the last entry for
+        the moves after it; names a later entry leaves out come from the first)."""
+        plan = list(plan) or [None]
+        first = self.coefficients(plan[0])
+        return [first, *(self.coefficients(first, values) for values in plan[1:])]
+
+    def run_moves(self, moves: int, plan: Sequence[dict[str, float] | None] = (),
+                  frame_rate: float = 0.0, seed: int = 0,
+                  start: MoveStart | None = None) -> LocomotionResult:
         """Run up to `moves` moves; stop at a miss, a fall or a divergence (a MuJoCo warning,
         a non-finite or absurd velocity). frame_rate > 0 keeps qpos.
 
-        first: coefficients of move 1; periodic: of the later moves (default: first's).
+        plan: the coefficients of each move (see `plan_coefficients`; default all the
+        scenario's). start: begin at that move's start (`MoveStart`, taken by an earlier
+        run of the same scenario) instead of hanging at rest; plan[0] is then that move's.
+        Every caught move's start, and the start of the move after the last, are in
+        `LocomotionResult.starts`.
         """
         ladder = self.scenario.ladder
-        moves = min(moves, ladder.count - 1 - ladder.start)
-        desired = self._move_desired(self.coefficients(first), 0.0, self.free)
+        first_bar = ladder.start if start is None else start.from_bar
+        moves = min(moves, ladder.count - 1 - first_bar)
+        coeffs = self.plan_coefficients(plan)
         with Stepper(self.model, self.data, self.grips) as stepper:
-            stepper.hang(self.scenario, dict(zip(self.joints, desired[0], strict=True)),
-                         armed={})
-            schedule = _MoveSchedule(self, stepper, moves, desired,
-                                     self.coefficients(first, periodic), frame_rate)
+            if start is None:
+                desired = self._move_desired(coeffs[0], 0.0, self.free)
+                stepper.hang(self.scenario, dict(zip(self.joints, desired[0], strict=True)),
+                             armed={})
+                x = self.data.site_xpos[[self._all_sites[f"hand_{s}"]
+                                         for s in (self.free, self.support)], 0]
+                self.hand_offset = float(x[0] - x[1])
+                self.lanes = {self.support: float(x[1])}
+                schedule = _MoveSchedule(self, stepper, moves, coeffs, frame_rate)
+                schedule.begin_first(desired)
+            else:
+                self._restore(stepper, start)
+                schedule = _MoveSchedule(self, stepper, moves, coeffs, frame_rate,
+                                         base=start.step)
+                schedule.begin(start.index, start.free_hand, start.from_bar, start.step,
+                               start.time, start.held)
             last = stepper.run(schedule.limit, schedule)
         self.last_events = list(stepper.state.events)
         self._measure_moves(schedule.log, schedule.sites[:last + 1], schedule.com[:last + 1],
-                            list(self._all_sites), seed)
+                            list(self._all_sites), seed, schedule.base)
         frames, every = schedule.frames, schedule.frame_every
         return LocomotionResult(
             moves=schedule.log, fell=schedule.fell,
@@ -141,12 +203,39 @@ class ContinuousRunner(TrialRunner):
             duration=float(self.data.time),
             frames=np.array(frames) if frames else None,
             frame_times=np.arange(len(frames)) * every * self.dt if frames else None,
-            failure=stepper.failure, warnings=list(stepper.warnings))
+            failure=stepper.failure, warnings=list(stepper.warnings), starts=schedule.starts)
+
+    def snapshot(self, state: GripState, index: int, side: str, from_bar: int, step: int,
+                 time: float, held: np.ndarray) -> MoveStart:
+        """The `MoveStart` of the simulator as it is now (after a step and its grip check)."""
+        model, data = self.model, self.data
+        full = np.empty(mujoco.mj_stateSize(model, STATE))
+        mujoco.mj_getState(model, data, full, STATE)
+        return MoveStart(index=index, free_hand=side, from_bar=from_bar, step=step, time=time,
+                         held=held.copy(), hand_offset=self.hand_offset,
+                         lanes=dict(self.lanes), state=full,
+                         eq_data=model.eq_data[self._eq].copy(),
+                         site_xpos=data.site_xpos.copy(), subtree_com=data.subtree_com.copy(),
+                         grips=copy.deepcopy(state))
+
+    def _restore(self, stepper: Stepper, start: MoveStart) -> None:
+        """The simulator as `start` found it. The kinematics the next record reads are the
+        saved ones (after a step MuJoCo's hold the state before it), not recomputed."""
+        model, data = self.model, self.data
+        mujoco.mj_resetData(model, data)
+        mujoco.mj_setState(model, data, start.state, STATE)
+        model.eq_data[self._eq] = start.eq_data
+        data.site_xpos[:] = start.site_xpos
+        data.subtree_com[:] = start.subtree_com
+        self.hand_offset, self.lanes = start.hand_offset, dict(start.lanes)
+        stepper.state = copy.deepcopy(start.grips)
+        stepper.check = GripCheck(model, data, self.grips, stepper.state, armed={})
 
     def _measure_moves(self, log: list[Move], sites: np.ndarray, com: np.ndarray,
-                       names: list[str], seed: int) -> None:
-        """Each move's performance indices, with marker names mirrored for right-hand moves."""
-        time = np.arange(len(sites)) * self.dt
+                       names: list[str], seed: int, base: int = 0) -> None:
+        """Each move's performance indices, with marker names mirrored for right-hand moves.
+        base: the physics step of the first record (a run from a `MoveStart`)."""
+        time = (base + np.arange(len(sites))) * self.dt
         record = Record(time=time, sites=dict(zip(names, sites.transpose(1, 0, 2),
                                                   strict=True)), com=com)
         ladder = self.scenario.ladder
@@ -160,7 +249,7 @@ class ContinuousRunner(TrialRunner):
             track = sample(record, markers, rate=self.scenario.tracker.rate,
                            noise=self.scenario.tracker.noise, rng=rng, cog_model=cog,
                            cutoff=self.scenario.tracker.filter)
-            bar = (move.to_bar * ladder.spacing, ladder.height)
+            bar = ladder.axes[move.to_bar]
             # a trial's rule: the approach ends at the catch, or without one at the moment
             # the free hand came nearest the bar within the locomotion coordinators' span
             span = (move.locomotion_time,
@@ -168,8 +257,12 @@ class ContinuousRunner(TrialRunner):
             if span[1] <= span[0]:
                 continue
             hand = f"hand_{move.free_hand}"
-            k0 = int(round(move.release_time / self.dt))
-            free_x = float(sites[min(k0, len(sites) - 1), names.index(hand), 0])
+            k0 = min(max(int(round(move.release_time / self.dt)) - base, 0), len(sites) - 1)
+            # the target point's x: where the free hand stood off the support hand at the
+            # first move's hang (mirrored for the other hand), the support hand in its lane
+            free_x = float(sites[k0, names.index(hand), 0]) if move.index == 0 else \
+                self.lanes[OTHER[move.free_hand]] + (
+                    -self.hand_offset if mirror else self.hand_offset)
             move.performance = approach_performance(specs, track, hand, span, bar,
                                                     move.catch_time, free_x)
 
@@ -177,34 +270,57 @@ class ContinuousRunner(TrialRunner):
 class _MoveSchedule:
     """Continuous locomotion's side of the step loop: which set-points each step takes (the
     move's table, blended from the frozen ones; frozen from the sensed catch on), when each
-    hand lets go, when a move starts, misses or the run ends."""
+    hand lets go, when a move starts, misses or the run ends. Steps are counted from the run
+    at rest (`base` + the loop's step), so a run from a `MoveStart` times everything as the
+    run it came from."""
 
     def __init__(self, runner: ContinuousRunner, stepper: Stepper, moves: int,
-                 desired: np.ndarray, periodic: dict[str, float], frame_rate: float) -> None:
+                 coeffs: list[dict[str, float]], frame_rate: float, base: int = 0) -> None:
         scenario, dt = runner.scenario, runner.dt
-        self.runner, self.stepper, self.moves = runner, stepper, moves
-        self.data, self.state, self.periodic = runner.data, stepper.state, periodic
+        self.runner, self.stepper, self.moves, self.base = runner, stepper, moves, base
+        self.data, self.state, self.coeffs = runner.data, stepper.state, coeffs
         self.sense = LoadSense(runner.model, runner.grips)
-        self.delay_steps = int(round(scenario.grip.release_delay / dt))
+        delay = scenario.continuous.release_delay
+        self.delay_steps = int(round((scenario.grip.release_delay if delay is None
+                                      else delay) / dt))
         self.hold_steps = int(round(scenario.trial.hold / dt))
         self.blend_steps = max(1, int(round(runner.blend / dt)))
-        ladder = scenario.ladder
-        self.move = Move(0, runner.free, ladder.start, ladder.start + 1,
-                         release_time=runner.locomotion_start,
-                         locomotion_time=runner.locomotion_start)
-        self.log = [self.move]
-        self.side, self.tau0, self.desired, self.start = runner.free, 0.0, desired, 0
+        self.log: list[Move] = []
+        self.starts: list[MoveStart] = []
         self.held: np.ndarray | None = None
-        self.blend_from = desired[0].copy()
         self.rear_release: int | None = None
         self.fell, self.reason = False, ""
         self.ids = list(runner._all_sites.values())
-        per_move = runner.tree.end - runner.secondary_from + scenario.grip.release_delay + 0.5
-        self.limit = int(math.ceil((runner.tree.end + moves * per_move + 1.0) / dt))
+        per_move = runner.tree.end - runner.secondary_from + self.delay_steps * dt + 0.5
+        self.limit = int(math.ceil(((runner.tree.end if base == 0 else 0.0)
+                                    + moves * per_move + 1.0) / dt))
         self.sites = np.empty((self.limit + 1, len(self.ids), 3))
         self.com = np.empty((self.limit + 1, 3))
         self.frame_every = int(round(1.0 / (frame_rate * dt))) if frame_rate > 0 else 0
         self.frames: list[np.ndarray] = []
+
+    def begin_first(self, desired: np.ndarray) -> None:
+        """Move 0: the behaviour tree from t = 0, as a trial runs it."""
+        runner = self.runner
+        self.move = Move(0, runner.free, runner.scenario.ladder.start,
+                         runner.scenario.ladder.start + 1, release_time=runner.locomotion_start,
+                         locomotion_time=runner.locomotion_start)
+        self.log.append(self.move)
+        self.side, self.tau0, self.desired, self.start = runner.free, 0.0, desired, 0
+        self.blend_from = desired[0].copy()
+
+    def begin(self, index: int, side: str, from_bar: int, step: int, t: float,
+              held: np.ndarray) -> None:
+        """Move `index` from step `step` (s `t`): the secondary swing, blended from `held`."""
+        runner = self.runner
+        self.side, self.tau0 = side, runner.secondary_from
+        values = self.coeffs[min(len(self.log), len(self.coeffs) - 1)]
+        self.desired = runner._move_desired(values, self.tau0, side)
+        self.start, self.blend_from, self.held = step, held, None
+        self.sense.reset()
+        self.move = Move(index, side, from_bar, from_bar + 1, release_time=t,
+                         locomotion_time=t + runner.locomotion_start - self.tau0)
+        self.log.append(self.move)
 
     def record(self, i: int) -> None:
         data = self.data
@@ -215,7 +331,7 @@ class _MoveSchedule:
 
     def controls(self, i: int) -> np.ndarray:
         runner, move, side = self.runner, self.move, self.side
-        k = i - self.start  # steps into this move's set-point table
+        k = self.base + i - self.start  # steps into this move's set-point table
         locomotion = k >= int(round((runner.locomotion_start - self.tau0) / runner.dt))
         if move.index == 0 and locomotion and \
                 self.state.holding[side] == runner.scenario.ladder.start:
@@ -224,45 +340,59 @@ class _MoveSchedule:
             else {}
         if self.held is not None:
             return self.held
+        if locomotion:
+            self._approach(side, move)
         w = min(1.0, k / self.blend_steps) if move.index > 0 else 1.0
         w = w * w * (3 - 2 * w)  # smoothstep from the held set-points
         desired = self.desired
         return (1 - w) * self.blend_from + w * desired[min(k, len(desired) - 1)]
 
+    def _approach(self, side: str, move: Move) -> None:
+        """The free grip site's least distance to the bar it reaches for, and its speed."""
+        grips = self.runner.grips
+        site = self.data.site_xpos[grips.site[side]]
+        y, z = grips.bars[move.to_bar]
+        gap = math.hypot(site[1] - y, site[2] - z)
+        if move.closest_approach is None or gap < move.closest_approach:
+            move.closest_approach = gap
+            move.approach_speed = grips.speed(self.runner.model, self.data, side)
+
     def after_step(self, i: int, caught: str | None) -> None:
         runner, move, side, stepper = self.runner, self.move, self.side, self.stepper
-        t = (i + 1) * runner.dt
+        a = self.base + i  # the step since the run began at rest
+        t = (a + 1) * runner.dt
         if self.held is None and self.state.holding[side] == move.to_bar and \
                 self.sense(self.data, side):  # the catching arm's sensor: it carries the body
             move.catch_time, move.caught = t, True
             self.held = self.data.ctrl.copy()
-            self.rear_release = i + 1 + self.delay_steps
+            if move.index == 0:
+                runner.lanes[side] = float(self.data.site_xpos[runner._all_sites[
+                    f"hand_{side}"]][0])
+            self.rear_release = a + 1 + self.delay_steps
         if stepper.none_held:
             self.fell, self.reason, stepper.stop = True, f"fell at t={t:.2f} s", i + 1
         elif self.held is None and \
-                self.tau0 + (i - self.start) * runner.dt > runner.tree.end + 0.1:
-            self.reason = f"move {move.index + 1} missed bar {move.to_bar}"
+                self.tau0 + (a - self.start) * runner.dt > runner.tree.end + 0.1:
+            self.reason = f"move {move.index} missed bar {move.to_bar}"
             stepper.stop = i + 1
-        elif i + 1 == self.rear_release:
+        elif a + 1 == self.rear_release:
             self._next_move(i, t)
 
     def _next_move(self, i: int, t: float) -> None:
-        """The rear hand lets go; the next move starts, or the run hangs on a hold and ends."""
+        """The rear hand lets go; the next move starts, or the run hangs on a hold and ends.
+        Either way the next move's start is kept."""
         runner, move, stepper = self.runner, self.move, self.stepper
         self.rear_release = None
         other = OTHER[self.side]
         if self.state.holding[other] != NO_BAR:
             stepper.open(other)
+        a = self.base + i + 1
+        self.starts.append(runner.snapshot(self.state, move.index + 1, other, move.to_bar, a,
+                                           t, self.held))
         if len(self.log) == self.moves:  # hang on from the last bar to show it holds
             stepper.stop, self.reason = i + 1 + self.hold_steps, f"{self.moves} moves done"
             return
-        self.side, self.tau0 = other, runner.secondary_from
-        self.desired = runner._move_desired(self.periodic, self.tau0, other)
-        self.start, self.blend_from, self.held = i + 1, self.held, None
-        self.sense.reset()
-        self.move = Move(len(self.log), other, move.to_bar, move.to_bar + 1, release_time=t,
-                         locomotion_time=t + runner.locomotion_start - self.tau0)
-        self.log.append(self.move)
+        self.begin(move.index + 1, other, move.to_bar, a, t, self.held)
 
 
 def mirror_flips(spec: IndexSpec) -> bool:
@@ -284,5 +414,5 @@ def mirror_spec(spec: IndexSpec) -> IndexSpec:
     return spec.model_copy(update=update)
 
 
-__all__ = ["ContinuousRunner", "Move", "LocomotionResult", "mirror_flips", "mirror_spec",
-           "mirrored"]
+__all__ = ["ContinuousRunner", "Move", "MoveStart", "LocomotionResult", "mirror_flips",
+           "mirror_spec", "mirrored"]

@@ -5,8 +5,8 @@ A learn run writes into its folder::
     config.json            how the run was started (scenario file, overrides, learner, budget)
     resolved_config.json   the scenario and behaviour tree as the run used them
     trials.jsonl           a line per trial, flushed as it ends
-    result.json            the run's outcome and every trial (``periodic`` when learned)
-    learned.yaml           the learned coefficients (``periodic:`` when learned)
+    result.json            the run's outcome and every trial (``moves``: the later moves')
+    learned.yaml           the learned coefficients (``moves:``: each later move's)
     states/                the first and final trial re-run for the report (states.json, *.npz)
     figures/, report.html, report.md   the report
     replay/                continuous locomotion with the learned coefficients: replay.json,
@@ -133,6 +133,10 @@ def _valid_config(doc: Any) -> bool:
             and all(isinstance(o, str) for o in doc["overrides"])
             and (doc.get("learner") is None or isinstance(doc["learner"], str))
             and (doc.get("max_trials") is None or type(doc["max_trials"]) is int))
+
+
+LEARNED_MOVE_KEYS = ("move", "from_bar", "to_bar", "free_hand", "gap", "rise", "success",
+                     "coefficients")
 
 
 def _numbers(mapping: dict) -> dict[str, float]:
@@ -273,26 +277,23 @@ class RunFolder:
     def write_learned(self, doc: dict[str, Any]) -> None:
         write_atomic(self / LEARNED, yaml.safe_dump(doc, sort_keys=False))
 
-    def add_periodic(self, success: bool, message: str, steps: int, n_trials: int,
-                     coefficients: dict[str, float], trials: list[dict],
-                     notes: Sequence[str] = ()) -> None:
-        """The periodic move: `periodic:` in learned.yaml, `periodic` in result.json (its
-        safety rails' `notes` and their count `rail_events` too, as the run's own)."""
+    def add_moves(self, moves: Sequence[dict[str, Any]]) -> None:
+        """The moves after the first, as `brachi.learning.moves` learned them: `moves` in
+        result.json (each move's record, its safety rails' `notes` and `rail_events` too) and
+        `moves:` in learned.yaml (each move's bars, hand and coefficients, learned or not)."""
         learned = yaml.safe_load((self / LEARNED).read_text(encoding="utf-8"))
-        learned["periodic"] = coefficients
-        learned["periodic_success"] = success
+        learned["moves"] = [{k: m[k] for k in LEARNED_MOVE_KEYS} for m in moves]
         self.write_learned(learned)
         doc = self.read_result()
-        doc["periodic"] = {"success": success, "message": message, "steps": steps,
-                           "n_trials": n_trials, "coefficients": coefficients,
-                           "notes": list(notes), "rail_events": len(notes), "trials": trials}
+        doc["moves"] = list(moves)
         self.write_result(doc)
 
     def load(self, overrides: Sequence[str] = (), learned_file: Path | None = None) -> tuple[
-            Scenario, BehaviourTree, dict[str, float], dict[str, float] | None]:
+            Scenario, BehaviourTree, dict[str, float], list[dict[str, Any]]]:
         """The scenario as the run had it plus `overrides`, the learned coefficients, and the
-        periodic move's coefficients when they were learned. `learned_file`: a learned.yaml
-        to read instead of the folder's own."""
+        later moves learned (`moves:` of learned.yaml; each with `coefficients`, `success`,
+        `gap`, `rise`, `free_hand`). `learned_file`: a learned.yaml to read instead of the
+        folder's own."""
         learned_path = learned_file or self / LEARNED
         config_path = self / CONFIG
         if not config_path.is_file() and (self / CONFIG_FILE).is_file():
@@ -312,9 +313,14 @@ class RunFolder:
         if not isinstance(coefficients, dict):
             raise ConfigError([Problem(str(learned_path), 1, 1, "coefficients",
                                        "a learned.yaml needs a `coefficients:` mapping")])
-        periodic = learned.get("periodic")
-        return scenario, tree, _numbers(coefficients), (
-            _numbers(periodic) if isinstance(periodic, dict) else None)
+        moves = learned.get("moves") or []
+        if not isinstance(moves, list) or not all(
+                isinstance(m, dict) and isinstance(m.get("coefficients"), dict) for m in moves):
+            raise ConfigError([Problem(str(learned_path), 1, 1, "moves",
+                                       "`moves:` must be a list of moves, each with a "
+                                       "`coefficients:` mapping")])
+        return scenario, tree, _numbers(coefficients), [
+            {**m, "coefficients": _numbers(m["coefficients"])} for m in moves]
 
     # ---------------------------------------------------------------- states/
 

@@ -13,7 +13,7 @@ robot:
 ladder:
   spacing: 0.40             # m between bar axes
   height: 2.0               # m, bar axes above the floor
-  count: 9                  # 8 moves for `brachi replay`
+  count: 8                  # 7 moves
   radius: 0.015             # m
   start: 0
   target: 1
@@ -76,10 +76,19 @@ learning:
   max_steps: 5
   success: catch_and_tolerance  # a held catch with every index within its tolerance
 
-# after each catch the rear hand lets go; the tree from secondary_from (s) to locomotion is
-# the secondary swing (the latter part of the preliminary swing: its last 1.18 s, about
-# three quarters of a swing period); then locomotion again with the arms' roles swapped
+# Continuous locomotion: after each sensed catch the robot hangs from both bars for
+# release_delay (its swing settles), the rear hand lets go, and the tree from secondary_from
+# (s) on is the secondary swing (the latter part of the preliminary swing: its last 1.18 s,
+# about three quarters of a swing period); then locomotion again with the arms' roles
+# swapped. `brachi learn` learns the moves one after another, each from the state the move
+# before it left (docs/design.md, "Continuous locomotion").
 continuous:
   secondary_from: 3.7
   blend: 0.3
-  learn_periodic: false     # the first move's coefficients carry the periodic move
+  release_delay: 1.0
+  moves: 7                  # bar 0 -> 1 as scenarios/overhand.yaml, then 1 -> 2, ..., 6 -> 7
+  # a later move starts swinging: the leg swing's amplitude r1 is its energy, learned in
+  # place of the second body rotation's timing t4
+  coefficients: [r1, r3, r4, r5, r6, t3]
+  learner: jacobian         # one move's Jacobian serves the next: one trial a step
+  max_steps: 12

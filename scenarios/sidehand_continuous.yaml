@@ -80,4 +80,4 @@ learning:
 continuous:
   secondary_from: 3.5
   blend: 0.3
-  learn_periodic: false     # the first move's coefficients carry the periodic move
+  moves: 1                  # learn the first move only; `brachi replay` repeats it

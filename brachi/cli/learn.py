@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import statistics
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated
 
@@ -22,6 +23,7 @@ from brachi.cli.console import (
 if TYPE_CHECKING:
     from brachi.config import Scenario
     from brachi.jobs import LearnHooks
+    from brachi.learning.moves import MovesResult
     from brachi.learning.session import LearnResult
     from brachi.trial import TrialResult
 
@@ -88,25 +90,38 @@ def _hooks(progress: _TrialProgress) -> LearnHooks:
     from brachi.jobs import LearnHooks
 
     return LearnHooks(on_start=progress.start, on_learned=progress.learned,
-                      on_periodic_start=_periodic_start, on_periodic_trial=_periodic_trial,
-                      on_periodic=_periodic_done, on_report=say_report)
+                      on_moves_start=_moves_start, on_move_trial=_move_trial,
+                      on_move=_move_done, on_moves=_moves_done, on_report=say_report)
 
 
-def _periodic_start() -> None:
-    stderr().print("learning the periodic move (two-move trials) ...")
+def _moves_start(count: int) -> None:
+    stderr().print(f"learning {count} more moves, each from where the one before left the "
+                   "robot ...")
 
 
-def _periodic_trial(step: int, index: int, res: TrialResult) -> None:
-    stderr().print(f"periodic step {step} trial {index:3d} {catch_state(res)}", markup=False)
+def _move_trial(step: int, index: int, res: TrialResult) -> None:
+    stderr().print(f"  step {step} trial {index:3d} {catch_state(res)}", markup=False)
 
 
-def _periodic_done(periodic: LearnResult) -> None:
-    stdout().print(f"periodic move: {'learned' if periodic.success else 'not learned'} "
-                   f"({periodic.message}), steps {periodic.steps}, trials "
-                   f"{periodic.n_trials}, safety rails acted {len(periodic.notes)} times",
-                   soft_wrap=True)
-    for line in periodic.notes:
-        stderr().print(f"periodic {line}", markup=False, soft_wrap=True)
+def _move_done(move: dict) -> None:
+    costs = ", ".join(f"{c:.2f}" for c in move["cost"])
+    how = (f"caught at once with move {move['start_from']}'s coefficients" if move["reused"]
+           else f"from move {move['start_from']}'s coefficients")
+    tries = f", {move['attempts']} attempts" if move["attempts"] > 1 else ""
+    stdout().print(
+        f"move {move['move']} (bar {move['from_bar']} -> {move['to_bar']}, {move['free_hand']} "
+        f"hand, gap {move['gap']:.3f} m, rise {move['rise']:+.3f} m): "
+        f"{'learned' if move['success'] else 'not learned'} in {move['n_trials']} trials, "
+        f"{move['steps']} steps{tries} ({how}, {move['start_why']}); cost {costs}; safety "
+        f"rails acted {move['rail_events']} times", soft_wrap=True)
+    for line in move["notes"]:
+        stderr().print(f"  move {move['move']} {line}", markup=False, soft_wrap=True)
+
+
+def _moves_done(moves: MovesResult) -> None:
+    later = [m["n_trials"] for m in moves.moves]
+    median = f", median {statistics.median(later):g} trials a move" if later else ""
+    stdout().print(f"later moves: {moves.message}{median}", soft_wrap=True)
 
 
 class _TrialProgress:

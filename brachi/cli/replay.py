@@ -19,8 +19,12 @@ def replay(
         metavar="RUN_DIR_or_learned.yaml", help="A run folder of `brachi learn`, or its "
         "learned.yaml.", show_default=False)],
     bars: Annotated[int | None, typer.Option(
-        min=3, max=50, help="Bars on the ladder (moves = bars - 1); default the scenario's.",
-        show_default=False)] = None,
+        min=2, max=64, help="The ladder's first BARS bars (a uniform ladder may also grow); "
+        "moves = bars - 1 - start. Default: all of them.", show_default=False)] = None,
+    ladder: Annotated[Path | None, typer.Option(
+        help="Cross this file's `ladder:` (a scenario file, or one with only that key) "
+        "instead of the run's, with the learned moves picked by hand, gap and rise: no new "
+        "trials.", show_default=False)] = None,
     out: Annotated[Path | None, typer.Option(
         "--out", "-o", help="Output folder; default RUN_DIR/replay.", show_default=False)] = None,
     set_: Annotated[list[str] | None, typer.Option(
@@ -44,12 +48,14 @@ def replay(
 
     with config_errors():
         done = replay_job(source, bars=bars, out=out, overrides=tuple(set_ or ()), video=video,
-                          on_start=starting)
+                          on_start=starting, ladder=ladder)
     console = Console()
     console.print(_moves_table(done.doc))
+    speed = done.doc.get("mean_speed_y")
     console.print(f"moves completed {done.result.moves_completed} of {done.moves}, "
                   f"fell: {'yes' if done.result.fell else 'no'} ({done.result.stop_reason}); "
-                  f"{done.out}", soft_wrap=True)
+                  + (f"mean speed along the ladder {speed:.3f} m/s; " if speed else "")
+                  + f"{done.out}", soft_wrap=True)
     if done.media:
         console.print("wrote " + ", ".join(done.media))
     if done.note:
@@ -59,11 +65,13 @@ def replay(
 
 def _moves_table(doc: dict) -> Table:
     table = Table(title="moves")
-    for col in ("move", "bars", "hand", "release (s)", "catch (s)", "bar to bar (s)"):
+    for col in ("move", "bars", "hand", "gap (m)", "rise (m)", "coefficients of", "release (s)",
+                "catch (s)", "bar to bar (s)"):
         table.add_column(col, justify="right")
-    for i, m in enumerate(doc["moves"], 1):
+    for i, m in enumerate(doc["moves"]):
         catch = "missed" if m["catch_time"] is None else f"{m['catch_time']:.2f}"
         b2b = "-" if m["bar_to_bar"] is None else f"{m['bar_to_bar']:.2f}"
         table.add_row(str(i), f"{m['from_bar']} -> {m['to_bar']}", m["free_hand"],
+                      f"{m['gap']:.3f}", f"{m['rise']:+.3f}", f"move {m['coefficients_from']}",
                       f"{m['release_time']:.2f}", catch, b2b)
     return table

@@ -18,12 +18,12 @@ from collections.abc import Iterable, Sequence
 from dataclasses import replace
 from typing import Any
 
-from pydantic import BaseModel, ValidationError
+from pydantic import BaseModel, ConfigDict, ValidationError
 
 from brachi.assets import joint_ranges, marker_names
 from brachi.config.errors import ConfigError, Problem
 from brachi.config.extends import Origin, merge, origins_of, parent_of
-from brachi.config.models import BehaviourTree, Scenario
+from brachi.config.models import BehaviourTree, LadderSpec, Scenario
 from brachi.config.yamldoc import (
     MAX_ALIASES,
     MAX_BYTES,
@@ -266,8 +266,16 @@ def check_scenario(
         elif marker in followed[:i]:
             problems.append(doc.problem(f"tracker.markers.{i}",
                                         f"marker '{marker}' is listed twice"))
-    for name, index in scenario.indices.items():
-        path = f"indices.{name}.of"
+    later = scenario.continuous.indices
+    for name, spec in later.items():
+        if spec == "same" and name not in scenario.indices:
+            problems.append(doc.problem(f"continuous.indices.{name}", f"`same`: no index "
+                                        f"'{name}' in `indices`" + _hint(name,
+                                                                         list(scenario.indices))))
+    for path_of, index in [*((f"indices.{n}.of", s) for n, s in scenario.indices.items()),
+                           *((f"continuous.indices.{n}.of", s) for n, s in later.items()
+                             if s != "same")]:
+        path = path_of
         if isinstance(index.of, str):
             found = [_check_marker(doc, path, index.of, followed, markers, ("cog", "com"))]
         else:
@@ -289,15 +297,25 @@ def check_scenario(
                                     f"coefficient '{learned_timing[0]}' is learned (Eq. 2 needs "
                                     f"t > 0), got {low:g}"))
     known = tree.coefficient_names()
-    seen: set[str] = set()
-    for i, name in enumerate(scenario.learning.coefficients):
-        path = f"learning.coefficients.{i}"
-        if name not in known:
-            problems.append(doc.problem(path, f"no behaviour names coefficient '{name}'"
-                                        + _hint(name, known)))
-        elif name in seen:
-            problems.append(doc.problem(path, f"coefficient '{name}' is listed twice"))
-        seen.add(name)
+    for section in ("learning", "continuous"):
+        seen: set[str] = set()
+        for i, name in enumerate(getattr(scenario, section).coefficients):
+            path = f"{section}.coefficients.{i}"
+            if name not in known:
+                problems.append(doc.problem(path, f"no behaviour names coefficient '{name}'"
+                                            + _hint(name, known)))
+            elif name in seen:
+                problems.append(doc.problem(path, f"coefficient '{name}' is listed twice"))
+            seen.add(name)
+    ladder, moves = scenario.ladder, scenario.continuous.moves
+    if moves > 1 and ladder.start + moves > ladder.count - 1:
+        problems.append(doc.problem("continuous.moves", f"{moves} moves from bar {ladder.start} "
+                                    f"need {ladder.start + moves + 1} bars; the ladder has "
+                                    f"{ladder.count}"))
+    if moves > 1 and ladder.target != ladder.start + 1:
+        problems.append(doc.problem("ladder.target", f"moves learned one after another start "
+                                    f"with the move to the next bar, {ladder.start + 1}; got "
+                                    f"{ladder.target}"))
     for name in scenario.coefficients:
         if name not in known:
             problems.append(doc.problem(f"coefficients.{name}", f"no behaviour names coefficient "
@@ -479,3 +497,16 @@ def load_scenario(
     _raise([*check_scenario(scenario, doc, tree), *problems])
     assert tree is not None
     return scenario, tree
+
+
+class _LadderFile(BaseModel):
+    """A file read for its `ladder:` alone (a scenario file, or one with only that key)."""
+
+    model_config = ConfigDict(extra="ignore", frozen=True)
+    ladder: LadderSpec
+
+
+def load_ladder(path: str | os.PathLike[str]) -> LadderSpec:
+    """The `ladder:` of a YAML file (a scenario file's, or a file with that key alone),
+    validated as a scenario's; ConfigError at its file:line:col otherwise."""
+    return _validate(_LadderFile, load_yaml(path)).ladder

@@ -9,9 +9,10 @@ from __future__ import annotations
 import math
 from typing import Annotated, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import BaseModel, ConfigDict, Field, model_serializer, model_validator
 
 __all__ = [
+    "BarSpec",
     "Behaviour",
     "BehaviourTree",
     "Coordinator",
@@ -195,17 +196,57 @@ class RobotSpec(Strict):
     )
 
 
+class BarSpec(Strict):
+    """One bar of a ladder given bar by bar: its axis, parallel to x."""
+
+    y: Finite = Field(ge=-50.0, le=50.0, description="m along the ladder (the travel direction)")
+    z: Finite = Field(gt=1.2, le=10.0, description="m, the bar's axis above the floor (the "
+                      "robot, about 1 m tall, hangs clear of it)")
+
+
+UNIFORM = ("spacing", "height", "count")
+GAP_RANGE = (0.2, 1.0)  # m between neighbouring bar axes along y: what the ~1 m robot can span
+
+
 class LadderSpec(Strict):
-    spacing: Finite = Field(default=0.40, gt=0.05, le=2.0, description="m between bar axes along y")
+    """The ladder: uniform (`spacing`, `height`, `count`) or bar by bar (`bars`). The uniform
+    form means the same as its expansion, bar i at y = i * spacing, z = height."""
+
+    spacing: Finite = Field(default=0.40, ge=GAP_RANGE[0], le=GAP_RANGE[1],
+                            description="m between bar axes along y")
     height: Finite = Field(default=2.0, gt=1.2, le=10.0, description="m, bar axes above the floor")
-    count: Int = Field(default=3, ge=2, le=50, description="number of bars")
+    count: Int = Field(default=3, ge=2, le=64, description="number of bars")
+    bars: list[BarSpec] | None = Field(
+        default=None, min_length=2, max_length=64,
+        description="the bar axes in travel order (y increasing, gaps 0.2-1.0 m), instead of "
+        "spacing, height and count")
     radius: Finite = Field(default=0.015, gt=0.005, le=0.02, description="m, bar radius")
     length: Finite = Field(default=1.2, gt=0.2, le=5.0, description="m, bar length along x")
     start: Int = Field(default=0, ge=0, description="index of the bar the robot hangs from")
     target: Int = Field(default=1, ge=0, description="index of the bar to catch")
 
+    @model_validator(mode="before")
+    @classmethod
+    def _one_form(cls, data: object) -> object:
+        if isinstance(data, dict) and data.get("bars") is not None:
+            given = [k for k in UNIFORM if k in data]
+            if given:
+                raise ValueError(f"{given[0]}: a ladder is uniform (spacing, height, count) or "
+                                 "a list of bars, not both")
+            if isinstance(data["bars"], list):
+                data = {**data, "count": len(data["bars"])}
+        return data
+
     @model_validator(mode="after")
     def _bars_exist(self) -> LadderSpec:
+        for i, (b, a) in enumerate(zip(self.bars or [], (self.bars or [])[1:], strict=False), start=1):
+            gap = a.y - b.y
+            if gap <= 0:
+                raise ValueError(f"bars[{i}].y: y must increase along the ladder (travel order), "
+                                 f"got {a.y:g} after {b.y:g}")
+            if not GAP_RANGE[0] <= gap <= GAP_RANGE[1]:
+                raise ValueError(f"bars[{i}].y: the gap from bar {i - 1} is {gap:.3g} m, outside "
+                                 f"{GAP_RANGE[0]:g}-{GAP_RANGE[1]:g} m")
         for key in ("start", "target"):
             if getattr(self, key) >= self.count:
                 raise ValueError(
@@ -214,6 +255,41 @@ class LadderSpec(Strict):
         if self.start == self.target:
             raise ValueError("target: must differ from start")
         return self
+
+    @model_serializer(mode="wrap")
+    def _dump(self, handler):  # one form only, so a dump validates again
+        data = handler(self)
+        for key in UNIFORM if self.bars is not None else ("bars",):
+            data.pop(key, None)
+        return data
+
+    @property
+    def axes(self) -> list[tuple[float, float]]:
+        """(y, z) of each bar's axis, m, in travel order."""
+        if self.bars is not None:
+            return [(b.y, b.z) for b in self.bars]
+        return [(i * self.spacing, self.height) for i in range(self.count)]
+
+    def gap(self, bar: int) -> float:
+        """m along y from bar `bar - 1` to bar `bar`."""
+        return self.axes[bar][0] - self.axes[bar - 1][0]
+
+    def rise(self, bar: int) -> float:
+        """m up from bar `bar - 1` to bar `bar` (negative: a drop)."""
+        return self.axes[bar][1] - self.axes[bar - 1][1]
+
+    def expanded(self) -> LadderSpec:
+        """The same ladder bar by bar."""
+        data = {k: v for k, v in self.model_dump().items() if k not in UNIFORM}
+        return LadderSpec.model_validate({
+            **data, "bars": [{"y": y, "z": z} for y, z in self.axes]})
+
+    def first(self, count: int) -> LadderSpec:
+        """The ladder of its first `count` bars (a uniform ladder may also grow)."""
+        if self.bars is None:
+            return LadderSpec.model_validate({**self.model_dump(), "count": count})
+        return LadderSpec.model_validate({**self.model_dump(), "bars": [
+            b.model_dump() for b in self.bars[:count]]})
 
 
 class GripSpec(Strict):
@@ -277,13 +353,15 @@ class IndexSpec(Strict):
       min_distance: min over the approach window of |P - Q| restricted to `axes`;
       angle: signed angle at the catch moment between the axis `of` (two markers) and
              `reference`, measured in the plane `axes`;
-      deviation: signed (P - Q) along the single axis `axes` at the catch moment.
+      deviation: signed (P - Q) along the single axis `axes` at the catch moment;
+      speed: |dP/dt| (m/s) of the components `axes` at the catch moment.
     P is a marker (`of: marker_name`), the tracker's centre of gravity (`of: cog`) or the
     true centre of mass (`of: com`); Q is `to`: target_bar (its axis) or target_point.
     """
 
-    kind: Literal["min_distance", "angle", "deviation"] = Field(
-        description="min_distance (m), angle (rad) or deviation (m): see the class description"
+    kind: Literal["min_distance", "angle", "deviation", "speed"] = Field(
+        description="min_distance (m), angle (rad), deviation (m) or speed (m/s): see the "
+        "class description"
     )
     of: Name | list[Name] = Field(description="marker name, 'cog', 'com', or [marker, marker]")
     to: Literal["target_bar", "target_point"] = Field(
@@ -324,9 +402,11 @@ class IndexSpec(Strict):
         return self
 
 
+Learner = Literal["newton", "broyden", "jacobian", "affine", "damped", "cma", "fdls", "bo"]
+
+
 class LearningSpec(Strict):
-    learner: Literal["newton", "broyden", "jacobian", "affine", "damped", "cma", "fdls",
-                     "bo"] = Field(
+    learner: Learner = Field(
         default="newton", description="the learning rule: newton is the paper's"
     )
     coefficients: list[Name] = Field(min_length=1, description="coefficients learned, in order")
@@ -365,15 +445,40 @@ class ContinuousSpec(Strict):
         "preliminary swing; default half-way to locomotion")
     blend: Finite = Field(default=0.3, gt=0, le=2.0,
                           description="s to blend from the held set-points into the next move")
-    learn_periodic: bool = Field(
-        default=False, description="learn the periodic move's coefficients after the first")
-    learn_moves: int = Field(
-        default=3, ge=2, le=8,
-        description="number of moves in one trial of the periodic learning; the last one is "
-        "judged")
-    periodic_coefficients: list[Name] = Field(
+    release_delay: Finite | None = Field(
+        default=None, ge=0, le=5,
+        description="s from a sensed catch to the rear hand letting go, in continuous "
+        "locomotion: the robot hangs from both bars meanwhile and its swing settles (default: "
+        "grip.release_delay)")
+    moves: Int = Field(
+        default=1, ge=1, le=63,
+        description="number of moves `brachi learn` learns, one after another from bar "
+        "`ladder.start`: move k from where move k - 1's learned catch left the robot (1: the "
+        "first alone)")
+    learner: Learner | None = Field(
+        default=None, description="the learning rule of the moves after the first (default: "
+        "learning.learner); jacobian keeps the Jacobian of one move for the next")
+    coefficients: list[Name] = Field(
         default_factory=list,
-        description="coefficients learned for the periodic move (default: learning's)")
+        description="coefficients learned for the moves after the first (default: learning's)")
+    max_steps: Int | None = Field(
+        default=None, ge=1, le=100,
+        description="number of learning steps at most per later move (default: "
+        "learning.max_steps)")
+    success: Literal["catch", "catch_and_tolerance"] = Field(
+        default="catch", description="what ends a later move's learning: a held catch, or "
+        "also every index within tolerance")
+    attempts: Int = Field(
+        default=3, ge=1, le=4,
+        description="number of starts a later move's learning may take: from the move "
+        "before's coefficients, then (when that ends without a held catch) from other "
+        "learned moves', each with a fresh W")
+    indices: dict[Name, IndexSpec | Literal["same"]] = Field(
+        default_factory=dict,
+        description="the indices the moves after the first are learned to, each a new index "
+        "or `same` (the one of that name in `indices`); default: `indices`. A move that starts "
+        "swinging reaches the bar in another posture than the first move's target motion, and "
+        "its jaw closes only if the hand arrives slow")
 
 
 class Scenario(Strict):

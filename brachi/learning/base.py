@@ -25,7 +25,9 @@ class Problem:
     tolerance: per index, the error scale (m or rad) that makes the indices comparable;
     alpha: probe perturbation; bounds: every coefficient stays in [low, high]; max_change:
     largest change of a coefficient in one step; seed: for learners that draw random numbers;
-    names: the coefficients' names, for notes (optional).
+    names: the coefficients' names, for notes (optional); jacobian: W (indices x
+    coefficients) measured before, on a problem like this one, for learners that keep one
+    (optional; the others ignore it).
     """
 
     start: np.ndarray
@@ -36,6 +38,7 @@ class Problem:
     max_change: float = 0.5
     seed: int = 0
     names: tuple[str, ...] = ()
+    jacobian: np.ndarray | None = None
 
     @property
     def n(self) -> int:

@@ -5,7 +5,8 @@ changes, so this learner measures it once and keeps it, as the fixed-Jacobian Ne
 for robot juggling does (Ploeger and Peters), correcting it from every trial it runs:
 
 - first: the paper's batch around the start (`ProbeBatch`: r and n - 1 probes),
-  W = P R^-1 through the origin;
+  W = P R^-1 through the origin; or, given `Problem.jacobian` (another move's W), the start
+  point alone, W kept;
 - then every step is ONE trial from the best point r (role "current"):
   dr = `bounded_step(W, e, tolerance, radius)` with e = p* - p(r), the Newton step W^-1 e
   when it moves no coefficient more than the radius (max_change at first), else the
@@ -49,6 +50,8 @@ class JacobianLearner(BestSoFar):
         self.best_p: np.ndarray | None = None  # the best point's last measured performance
         self.W: np.ndarray | None = None
         self.batch: ProbeBatch | None = ProbeBatch(self.best_x, problem, 1)
+        if problem.jacobian is not None:  # the start point is measured alone first
+            self.W, self.batch = np.array(problem.jacobian, float), None
         self.radius = problem.max_change
         self.steps = 1
         self.fallbacks = 0
@@ -59,6 +62,8 @@ class JacobianLearner(BestSoFar):
             return []
         if self.batch is not None:
             return self.batch.points()
+        if self.best_p is None:  # a W given: the start point first, as step 1
+            return [Point(self.best_x.copy(), "current")]
         self.steps += 1
         e = self.problem.target - self.best_p
         dr, lam = bounded_step(self.W, e, self.problem.tolerance, self.radius)
@@ -79,6 +84,12 @@ class JacobianLearner(BestSoFar):
             self._tell_batch(performances)
             return
         x, p = np.asarray(points[0], float), np.asarray(performances[0], float)
+        if self.best_p is None:
+            if not np.all(np.isfinite(p)):
+                self.stopped = "step 1: the trial at the start point failed"
+                return
+            self.best_p, self.best_cost = p.copy(), self.problem.cost(p)
+            return
         if not np.all(np.isfinite(p)):
             self.radius /= 2
             self.notes.append(f"step {self.steps}: the trial failed; the next step from the "

@@ -48,8 +48,9 @@ class Outcome:
 
 
 def drive(learner: Learner, evaluate: Evaluate, budget: int,
-          prefetch: Prefetch | None = None) -> Outcome:
+          prefetch: Prefetch | None = None, any_role: bool = False) -> Outcome:
     """Ask, evaluate and tell until success, budget (trials) or the learner stops.
+    any_role: a probe that succeeds ends the run too (its point is then the estimate).
 
     The batch is told back when its points ran (all of them, or up to a failed current point
     whose probes are skipped), so a run that ends inside a batch leaves the learner one batch
@@ -89,7 +90,7 @@ def drive(learner: Learner, evaluate: Evaluate, budget: int,
             if ok and first is None:
                 first = index
             index += 1
-            if ok and point.role == "current":
+            if ok and (point.role == "current" or any_role):
                 return Outcome(True, steps, index, f"caught and held at step {steps}",
                                point.x.copy(), first, index - 1, wall)
             told.append(point.x)

@@ -48,6 +48,7 @@ class LearnResult:
     first_success: int | None = None  # index of the first trial of any role that succeeded
     trial_wall: list[float] = field(default_factory=list)  # s since the start, per trial
     best: TrialResult | None = None  # the last trial of role "current"
+    jacobian: np.ndarray | None = None  # W as the learner last had it, if it keeps one
 
 
 def trial_seed(seed: int, index: int) -> int:
@@ -68,7 +69,8 @@ def learn(scenario: Scenario, tree: BehaviourTree, out: Path | None = None,
           on_trial: OnTrial | None = None, runner: TrialRunner | None = None,
           learner: str | None = None, max_trials: int | None = None,
           meta: dict | None = None, workers: int = 1,
-          resume: Sequence[dict] | None = None) -> LearnResult:
+          resume: Sequence[dict] | None = None,
+          jacobian: np.ndarray | None = None, any_role: bool = False) -> LearnResult:
     """Learn the scenario's coefficients with `learner` (default: learning.learner).
 
     The run ends at the first held catch of a point the learner puts forward as its estimate
@@ -81,14 +83,16 @@ def learn(scenario: Scenario, tree: BehaviourTree, out: Path | None = None,
     given `runner` runs every trial here. resume: the trials a killed run recorded
     (`RunFolder.read_trials`): they are not run again but fed to the learner, each checked against
     the point the learner proposes (ConfigError on a mismatch); trials.jsonl in `out` keeps
-    them and gets the new ones appended.
+    them and gets the new ones appended. jacobian: a W measured before (`Problem.jacobian`).
+    any_role: the first held catch of any trial (a probe's too) ends the run.
     """
     spec = scenario.learning
     name = learner or spec.learner
     names = list(spec.coefficients)
     start = (runner.coefficients() if runner is not None
              else resolve_coefficients(scenario, tree))
-    problem = problem_of(scenario, np.array([start[n] for n in names], float), names)
+    problem = problem_of(scenario, np.array([start[n] for n in names], float), names,
+                         jacobian)
     agent = make_learner(name, problem)
     budget = default_budget(scenario) if max_trials is None else max_trials
     t_start = time.perf_counter()
@@ -96,7 +100,7 @@ def learn(scenario: Scenario, tree: BehaviourTree, out: Path | None = None,
     trials.start(runner, workers)
     try:
         outcome = drive(agent, trials.evaluate, budget,
-                        trials.prefetch if trials.pool is not None else None)
+                        trials.prefetch if trials.pool is not None else None, any_role)
     finally:
         trials.close()
     trials.check_all_replayed()
@@ -106,7 +110,7 @@ def learn(scenario: Scenario, tree: BehaviourTree, out: Path | None = None,
         trials=trials.trials, message=outcome.message, notes=list(agent.notes),
         wall_time=time.perf_counter() - t_start, learner=name,
         first_success=outcome.first_success, trial_wall=outcome.wall,
-        best=trials.last_current)
+        best=trials.last_current, jacobian=getattr(agent, "W", None))
     if out is not None:
         write_results(out, scenario, result, meta)
     return result
@@ -190,7 +194,8 @@ def default_budget(scenario: Scenario) -> int:
     return (scenario.learning.max_steps - 1) * len(scenario.learning.coefficients) + 1
 
 
-def problem_of(scenario: Scenario, start: np.ndarray, names: Sequence[str] = ()) -> Problem:
+def problem_of(scenario: Scenario, start: np.ndarray, names: Sequence[str] = (),
+               jacobian: np.ndarray | None = None) -> Problem:
     """The learner's view of a scenario: p*, tolerances, alpha, bounds, max change, seed."""
     spec = scenario.learning
     return Problem(
@@ -198,7 +203,7 @@ def problem_of(scenario: Scenario, start: np.ndarray, names: Sequence[str] = ())
         target=np.array([s.target for s in scenario.indices.values()], float),
         tolerance=np.array([s.tolerance for s in scenario.indices.values()], float),
         alpha=spec.alpha, bounds=(float(spec.bounds[0]), float(spec.bounds[1])),
-        max_change=spec.max_change, seed=scenario.seed, names=tuple(names))
+        max_change=spec.max_change, seed=scenario.seed, names=tuple(names), jacobian=jacobian)
 
 
 def _check_recorded(entry: dict, index: int, step: int, role: str,

@@ -7,7 +7,10 @@ Each index is an `IndexSpec` from a small vocabulary:
   between the samples around it: a catch ends the window between two samples);
 - ``angle``: at the grasp moment (the track interpolated between the samples around it), the
   signed angle in the plane `axes` from `reference` to the axis from point of[0] to of[1];
-- ``deviation``: at the grasp moment, (P - Q) along the one axis.
+- ``deviation``: at the grasp moment, (P - Q) along the one axis;
+- ``speed``: at the grasp moment, |dP/dt| (m/s) of the components named by `axes`: the
+  central difference of the track one tracker sample either side (the bars stand still, so
+  this is the speed relative to the bar; a jaw closes only below `grip.max_speed`).
 
 Reading the track between samples keeps every index a continuous function of the motion: a
 trial whose catch moves by a few ms does not jump by a sample.
@@ -111,6 +114,10 @@ def _index(
     if spec.kind == "deviation":
         q = _target(spec.to, target_bar, target_point)
         return float(track.at(spec.of, grasp_time)[comps[0]] - q[comps[0]])
+    if spec.kind == "speed":
+        h = float(np.median(np.diff(track.time))) if track.time.size > 1 else 1.0
+        ahead, behind = track.at(spec.of, grasp_time + h), track.at(spec.of, grasp_time - h)
+        return float(np.linalg.norm((ahead - behind)[comps]) / (2 * h))
     raise ValueError(f"kind: unknown index kind {spec.kind!r}")
 
 

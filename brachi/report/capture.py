@@ -165,11 +165,11 @@ def render_strobe(runner: TrialRunner, scenario: Scenario, times: np.ndarray,
     for name in ("rail_l", "rail_r"):  # the near rail would hide the bars from the side
         model.geom_rgba[model.geom(name).id, 3] = 0.0
     ladder = scenario.ladder
-    lo, hi = sorted((ladder.start, ladder.target))
+    (y0, z0), (y1, z1) = ladder.axes[ladder.start], ladder.axes[ladder.target]
     extent = 1.7  # m of height in view
     distance = 10.0  # m: far and narrow, nearly an orthographic side view
     model.vis.global_.fovy = math.degrees(2 * math.atan(extent / 2 / distance))
-    lookat = (0.0, 0.5 * (lo + hi) * ladder.spacing, ladder.height - 0.62)
+    lookat = (0.0, 0.5 * (y0 + y1), 0.5 * (z0 + z1) - 0.62)
     frames, background = render.render_frames(model, qpos[pick],
                                               render.side_camera(lookat, distance))
     for image in (*frames, background):

@@ -14,14 +14,16 @@ STROBE_FRAMES = 9
 
 
 def write_media(out: ReplayFolder, model, frames: np.ndarray, times: np.ndarray,
-                ladder_length: float, height: float) -> tuple[list[str], str | None]:
+                axes: list[tuple[float, float]]) -> tuple[list[str], str | None]:
     """replay.gif (always), replay.mp4 (when an encoder is installed), strobe.png and
     strobe_times.txt, written by `out`.
 
     Returns (files written, a note of what was skipped and why, or None). Raises nothing
     when rendering is unavailable: that is reported in the note.
     """
-    camera = side_camera((0.0, ladder_length / 2, height - 0.55), 1.2 + 1.1 * ladder_length)
+    (y0, _), (y1, _) = axes[0], axes[-1]  # the whole ladder (axes: its bars' (y, z), m)
+    length, top = y1 - y0, max(z for _, z in axes)
+    camera = side_camera((0.0, (y0 + y1) / 2, top - 0.55), 1.2 + 1.1 * length)
     try:
         images, background = render_frames(model, frames, camera, width=480, height=320)
     except RenderUnavailable as err:

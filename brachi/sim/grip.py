@@ -36,8 +36,7 @@ CATCH_WINDOW = 0.1  # s from the jaw's trigger while the hand settles: catch wor
 
 def bar_axes(ladder: LadderSpec) -> np.ndarray:
     """(count, 2): each bar axis's (y, z), m, in bar order."""
-    return np.column_stack([np.arange(ladder.count) * ladder.spacing,
-                            np.full(ladder.count, ladder.height)])
+    return np.array(ladder.axes, dtype=float)
 
 
 @dataclass

@@ -96,7 +96,7 @@ def hang(model: mujoco.MjModel, data: mujoco.MjData, grips: Grips, scenario: Sce
     mujoco.mj_kinematics(model, data)
     grip_mid = 0.5 * (data.site_xpos[grips.site["l"]] + data.site_xpos[grips.site["r"]])
     bar = scenario.ladder.start
-    target = np.array([0.0, bar * scenario.ladder.spacing, scenario.ladder.height])
+    target = np.array([0.0, *scenario.ladder.axes[bar]])
     root = model.jnt_qposadr[int(np.flatnonzero(model.jnt_type == mujoco.mjtJoint.mjJNT_FREE)[0])]
     data.qpos[root:root + 3] += target - grip_mid
     mujoco.mj_forward(model, data)

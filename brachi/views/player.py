@@ -189,9 +189,9 @@ def side_view(handle: Any, scenario: Any) -> None:
     with handle.lock():
         cam = handle.cam
         cam.type = mujoco.mjtCamera.mjCAMERA_FREE
-        cam.lookat[:] = (0.0, 0.5 * (ladder.start + ladder.target) * ladder.spacing,
-                         ladder.height - 0.6)
-        cam.distance = 2.2 + 1.5 * abs(ladder.target - ladder.start) * ladder.spacing
+        (y0, z0), (y1, z1) = ladder.axes[ladder.start], ladder.axes[ladder.target]
+        cam.lookat[:] = (0.0, 0.5 * (y0 + y1), 0.5 * (z0 + z1) - 0.6)
+        cam.distance = 2.2 + 1.5 * abs(y1 - y0)
         cam.azimuth, cam.elevation = 180.0, -8.0
 
 

@@ -1,9 +1,10 @@
-"""Continuous locomotion: learned coefficients carried move after move along the ladder."""
+"""Continuous locomotion: moves learned one after another, then replayed from rest."""
 
 import json
 from pathlib import Path
 
 import pytest
+import yaml
 from typer.testing import CliRunner
 
 from brachi.cli import app
@@ -56,17 +57,36 @@ def test_replay_takes_learned_yaml_too(run_dir: Path, tmp_path: Path) -> None:
     assert from_yaml["moves"] == from_folder["moves"]
 
 
-@pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="issue 13: the first move's coefficients carry 1 move of "
-                   "7 on 8 bars (the second misses by about 13 cm)")
-def test_continuous_locomotion_makes_six_moves_on_eight_bars(run_dir: Path,
-                                                              tmp_path: Path) -> None:
-    _, doc = replay_doc(run_dir, tmp_path, bars=8)
-    assert doc["moves_completed"] >= 6 and not doc["fell"]
+def test_every_later_move_is_learned_and_recorded(run_dir: Path) -> None:
+    doc = json.loads((run_dir / "result.json").read_text())
+    moves = doc["moves"]
+    assert [m["move"] for m in moves] == list(range(1, 7))
+    assert all(m["success"] for m in moves)
+    assert [m["free_hand"] for m in moves] == ["right", "left"] * 3
+    for m in moves:
+        assert m["gap"] == pytest.approx(0.4) and m["rise"] == pytest.approx(0.0)
+        assert m["n_trials"] == len(m["trials"]) and m["rail_events"] == len(m["notes"])
+        assert m["trials"][-1]["held"]
+    learned = yaml.safe_load((run_dir / "learned.yaml").read_text())
+    assert [m["coefficients"] for m in learned["moves"]] == [m["coefficients"] for m in moves]
+
+
+def test_the_replay_crosses_the_eight_bars_as_the_moves_were_learned(
+        run_dir: Path, tmp_path: Path) -> None:
+    code, doc = replay_doc(run_dir, tmp_path, bars=8)
+    assert code == 0 and doc["moves_completed"] == 7 and not doc["fell"]
+    assert doc["mean_speed_y"] > 0
+    learned = json.loads((run_dir / "result.json").read_text())["moves"]
+    dt = 0.002
+    for move, record in zip(doc["moves"][1:], learned, strict=True):
+        # every trial of move k started from the state move k - 1's learned trial reached:
+        # from rest, the replay is the same simulation
+        assert move["coefficients_from"] == record["move"]
+        assert abs(move["catch_time"] - record["catch_time"]) <= dt
 
 
 def test_a_missing_hand_shows_no_catch() -> None:
-    scenario, tree = load_scenario(CONTINUOUS, ["ladder.count=3"])
+    scenario, tree = load_scenario(CONTINUOUS, ["ladder.count=3", "continuous.moves=1"])
     runner = ContinuousRunner(scenario, tree)
     result = runner.run_moves(2)  # untuned: all coefficients 1, the free hand misses bar 1
     assert result.moves_completed == 0
@@ -76,12 +96,13 @@ def test_a_missing_hand_shows_no_catch() -> None:
 def test_the_catch_is_read_from_the_wrist_sensor(run_dir: Path, monkeypatch) -> None:
     from brachi.run_folder import RunFolder
 
-    scenario, tree, learned, _ = RunFolder(run_dir).load(["ladder.count=3"])
+    scenario, tree, learned, _ = RunFolder(run_dir).load(["ladder.count=3",
+                                                          "continuous.moves=1"])
     runner = ContinuousRunner(scenario, tree)
-    assert runner.run_moves(1, first=learned).moves_completed == 1
+    assert runner.run_moves(1, plan=[learned]).moves_completed == 1
     # a dead sensor: the gripper still closes on the bar, but the controller never learns it
     monkeypatch.setattr(runner.grips, "load", lambda data, side: 0.0)
-    result = runner.run_moves(1, first=learned)
+    result = runner.run_moves(1, plan=[learned])
     assert result.moves_completed == 0
     assert any(e[1] == "close" and e[3] == 1 for e in runner.last_events)
 
@@ -90,31 +111,6 @@ def test_mirrored_names() -> None:
     assert mirrored("hand_l") == "hand_r"
     assert mirrored("shoulder_pitch_r") == "shoulder_pitch_l"
     assert mirrored("neck") == "neck"
-
-
-@pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="issue 13: periodic learning's cost falls (6.6 -> about "
-                   "1.9) but not into tolerance in 5 steps; the periodic move is not learned")
-def test_the_periodic_move_is_learned_where_the_first_does_not_carry(tmp_path: Path) -> None:
-    # a shorter secondary swing: the first move's coefficients miss the second bar
-    sets = ["--set", "continuous.secondary_from=3.15", "--set", "ladder.count=8"]
-    runner = CliRunner()
-    out = tmp_path / "run"
-    plain = runner.invoke(app, ["learn", str(CONTINUOUS), "--out", str(out), "--no-report",
-                                *sets])
-    assert plain.exit_code == 0, plain.output
-    replay = runner.invoke(app, ["replay", str(out), "--no-video"])
-    assert json.loads((out / "replay" / "replay.json").read_text())["moves_completed"] < 2
-    assert replay.exit_code == 1
-    out2 = tmp_path / "periodic"
-    learned = runner.invoke(app, ["learn", str(CONTINUOUS), "--out", str(out2), "--no-report",
-                                  *sets, "--set", "continuous.learn_periodic=true"])
-    assert learned.exit_code == 0, learned.output
-    doc = json.loads((out2 / "result.json").read_text())
-    assert doc["periodic"]["success"]
-    replay = runner.invoke(app, ["replay", str(out2), "--no-video"])
-    assert replay.exit_code == 0, replay.output
-    assert json.loads((out2 / "replay" / "replay.json").read_text())["moves_completed"] == 7
 
 
 @pytest.mark.slow

@@ -117,8 +117,9 @@ def test_diverging_continuous_locomotion_stops_with_its_reason(
     monkeypatch.chdir(tmp_path)
     # grips that never slip: the stiffened servos would tear both hands off the bar first,
     # and the run would end at that fall
-    runner = ContinuousRunner(*load_scenario(ROOT / "scenarios" / "continuous.yaml",
-                                             ["ladder.count=3", "grip.hold_force=1e300"]))
+    runner = ContinuousRunner(*load_scenario(
+        ROOT / "scenarios" / "continuous.yaml",
+        ["ladder.count=3", "continuous.moves=1", "grip.hold_force=1e300"]))
     stiffened(runner, factor)
     result = runner.run_moves(2)
     assert result.failure is not None and result.failure.startswith("simulation diverged at t=")

@@ -363,7 +363,7 @@ def test_override_bad_type(files: tuple[Path, Path]) -> None:
         "--set:2:16: ladder.spacing: must be a number, got 'wide'"
     ]
     assert set_problems(files, "ladder.spacing=3.0") == [
-        "--set:1:16: ladder.spacing: must be less than or equal to 2, got 3.0"
+        "--set:1:16: ladder.spacing: must be less than or equal to 1, got 3.0"
     ]
     assert set_problems(files, "ladder.target=9") == [
         "--set:1:15: ladder.target: bar 9 does not exist (count 3)"

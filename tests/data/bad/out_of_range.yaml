@@ -1,4 +1,4 @@
-# expect: 8:19: ladder.spacing: must be less than or equal to 2, got 3.0
+# expect: 8:19: ladder.spacing: must be less than or equal to 1, got 3.0
 name: out_of_range
 behaviour: ../../../behaviours/overhand.yaml
 indices:

@@ -1,0 +1,242 @@
+"""Learning a ladder's moves one after another, each from where the one before left the robot.
+
+`brachi learn` on a scenario with `continuous.moves` > 1 learns move 0 (bar start to
+start + 1, from rest) as any scenario's first move. Then for k = 1, 2, ...: move k's trials all
+start from the simulator state that move k - 1's learned trial reached when its rear hand let
+go (`brachi.locomotion.MoveStart`: swinging from the bar just caught). A trial runs the
+secondary swing and locomotion with the arms' roles swapped, to bar k + 1, and ends
+`trial.hold` after its own rear hand let go. Its performance is the move's indices in the
+first move's frame (a right-handed move is measured on the mirrored markers, x-signed indices
+flipped back), so one p* serves every move.
+
+Move k starts from the coefficients of the last learned move with the same hand, gap and
+rise (within `SAME_GEOMETRY`: "reused" when they catch at once), else from move k - 1's; a
+learner that keeps a Jacobian (jacobian) starts from the last move's W instead of measuring
+one. A move is learned at its first held catch, probe or not (the robot caught bar k + 1 and
+hung on; that trial's coefficients are the move's). A move not learned within its budget is
+learned again from the next start `_starts` offers, with a fresh W, up to
+`continuous.attempts` times (each retry a safety rail: a note); learning stops at the first
+move still not learned. Because every trial of move k starts from the exact state of move
+k - 1's learned trial, `brachi replay` from rest reproduces the learned moves, catch for
+catch.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from brachi.config.models import BehaviourTree, Scenario
+from brachi.learning.session import LearnResult, OnTrial, default_budget, learn
+from brachi.locomotion import ContinuousRunner, MoveStart, mirror_flips
+from brachi.measure import indices
+from brachi.trial import TrialResult
+
+__all__ = ["MoveTrials", "MovesResult", "learn_moves", "move_scenario", "SAME_GEOMETRY"]
+
+SAME_GEOMETRY = 1e-3  # m: moves whose gap and rise differ less are the same move
+SIDE = {"l": "left", "r": "right"}
+
+
+class MoveTrials:
+    """Trials of one move from its `MoveStart`, shaped like `TrialRunner` for `learn`."""
+
+    def __init__(self, runner: ContinuousRunner, start: MoveStart,
+                 initial: dict[str, float]) -> None:
+        self.runner, self.start, self.initial = runner, start, dict(initial)
+        specs = runner.scenario.indices
+        self.specs = dict(specs)
+        self.flip = {n: mirror_flips(s) for n, s in specs.items()}
+        self.after: dict[tuple, MoveStart] = {}  # coefficients -> where the next move starts
+
+    def coefficients(self, values: dict[str, float] | None = None) -> dict[str, float]:
+        return self.runner.coefficients(self.initial, values)
+
+    def run(self, values: dict[str, float] | None = None, seed: int = 0,
+            keep: bool = False) -> TrialResult:
+        coeffs = self.coefficients(values)
+        result = self.runner.run_moves(1, plan=[coeffs], start=self.start, seed=seed)
+        move = result.moves[0]
+        sign = -1.0 if move.free_hand != self.runner.free else 1.0
+        perf = {n: move.performance.get(n, math.nan) * (sign if self.flip[n] else 1.0)
+                for n in self.specs}
+        held = bool(move.caught and not result.fell and result.failure is None
+                    and result.stop_reason.endswith("moves done"))
+        if held:
+            self.after[_key(coeffs)] = result.starts[-1]
+        return TrialResult(
+            coefficients=coeffs, caught=move.caught, held=held, catch_time=move.catch_time,
+            release_time=move.locomotion_time, bar_to_bar=move.bar_to_bar,
+            performance=perf, errors=indices.errors(self.specs, perf),
+            within_tolerance=indices.within_tolerance(self.specs, perf),
+            cost=indices.cost(self.specs, perf), peak_torque={},
+            closest_approach=move.closest_approach, approach_speed=move.approach_speed,
+            failure=result.failure or (result.stop_reason if result.fell else None),
+            warnings=list(result.warnings))
+
+    def start_after(self, coefficients: dict[str, float]) -> MoveStart | None:
+        """Where the next move starts after the held trial with these coefficients."""
+        return self.after.get(_key(self.coefficients(coefficients)))
+
+
+def _key(coeffs: dict[str, float]) -> tuple:
+    return tuple(sorted(coeffs.items()))
+
+
+def move_scenario(scenario: Scenario) -> Scenario:
+    """The scenario as a later move's learning sees it: `continuous`'s learner, coefficients,
+    steps and success rule in place of `learning`'s, and `continuous.indices` (when given) in
+    place of `indices`."""
+    spec, learning = scenario.continuous, scenario.learning
+    later = {n: scenario.indices[n] if s == "same" else s for n, s in spec.indices.items()}
+    return scenario.model_copy(update={"indices": later or scenario.indices,
+                                       "learning": learning.model_copy(update={
+        "learner": spec.learner or learning.learner,
+        "coefficients": list(spec.coefficients or learning.coefficients),
+        "max_steps": spec.max_steps or learning.max_steps,
+        "success": spec.success})})
+
+
+@dataclass
+class MovesResult:
+    """The moves after the first: one record each (see `learn_moves`), and why it stopped."""
+
+    moves: list[dict] = field(default_factory=list)
+    message: str = ""
+
+    @property
+    def learned(self) -> int:
+        return sum(1 for m in self.moves if m["success"])
+
+
+def learn_moves(scenario: Scenario, tree: BehaviourTree, first: dict[str, float],
+                on_trial: OnTrial | None = None,
+                on_move: Callable[[dict], None] | None = None) -> MovesResult:
+    """Learn moves 1 .. continuous.moves - 1 after move 0 was learned with `first`.
+
+    Each record: move, from_bar, to_bar, free_hand, gap and rise (m), success, message,
+    start_from (the move whose coefficients it started from), reused (held at its first
+    trial), steps, n_trials, coefficients (learned), cost (each current trial's), catch_time,
+    bar_to_bar (s), notes, rail_events and trials. `on_move(record)` after each move.
+    """
+    ladder, spec = scenario.ladder, move_scenario(scenario)
+    runner = ContinuousRunner(spec, tree)  # measures the move's indices
+    warm = runner.run_moves(1, plan=[first], seed=scenario.seed)
+    out = MovesResult()
+    if not warm.moves[0].caught or not warm.starts:
+        out.message = (f"move 0's learned coefficients do not catch bar {ladder.start + 1} in "
+                       f"continuous locomotion ({warm.stop_reason}): no later move to learn")
+        return out
+    start, previous = warm.starts[0], dict(runner.coefficients(first))
+    jacobian, first_all = None, dict(previous)
+    for k in range(1, scenario.continuous.moves):
+        bar = ladder.start + k
+        gap, rise = ladder.gap(bar + 1), ladder.rise(bar + 1)
+        starts = _starts(out.moves, k, start.free_hand, gap, rise, previous, first_all)
+        attempts: list[tuple[int, str, LearnResult]] = []
+        for origin, why, initial in starts[:scenario.continuous.attempts]:
+            trials = MoveTrials(runner, start, initial)
+            result = learn(spec, tree, None, on_trial, runner=trials,
+                           max_trials=default_budget(spec),
+                           jacobian=jacobian if not attempts else None, any_role=True)
+            attempts.append((origin, why, result))
+            if result.success:
+                break
+        record = _record(k, start, bar, gap, rise, attempts)
+        out.moves.append(record)
+        if on_move is not None:
+            on_move(record)
+        after = trials.start_after(result.coefficients) if result.success else None
+        if after is None:
+            out.message = f"move {k} not learned: {result.message}"
+            return out
+        start, previous = after, trials.coefficients(result.coefficients)
+        if result.jacobian is not None:
+            jacobian = result.jacobian
+    out.message = f"{out.learned} later moves learned"
+    return out
+
+
+def _starts(done: list[dict], k: int, side: str, gap: float, rise: float,
+            previous: dict[str, float], first: dict[str, float]
+            ) -> list[tuple[int, str, dict[str, float]]]:
+    """Where move k's learning may start, in order: the last learned move with the same hand,
+    gap and rise; the move before; the learned move with the same hand nearest in gap and
+    rise; the first move. (move, why, its coefficients), each move once."""
+    learned = [r for r in done if r["success"]]
+    same_hand = [r for r in learned if r["free_hand"] == SIDE[side]]
+    out: list[tuple[int, str, dict[str, float]]] = []
+    same = [r for r in same_hand if abs(r["gap"] - gap) < SAME_GEOMETRY
+            and abs(r["rise"] - rise) < SAME_GEOMETRY]
+    if same:
+        out.append((same[-1]["move"], "the same hand, gap and rise",
+                    {**previous, **same[-1]["coefficients"]}))
+    out.append((k - 1, "the move before", previous))
+    if same_hand:
+        near = min(reversed(same_hand), key=lambda r: math.hypot(r["gap"] - gap,
+                                                                 r["rise"] - rise))
+        out.append((near["move"], "the same hand's nearest in gap and rise",
+                    {**previous, **near["coefficients"]}))
+    out.append((0, "the first move", first))
+    seen: set[int] = set()
+    return [s for s in out if not (s[0] in seen or seen.add(s[0]))]
+
+
+def _record(k: int, start: MoveStart, bar: int, gap: float, rise: float,
+            attempts: list[tuple[int, str, LearnResult]]) -> dict:
+    """A later move's record: its attempts' trials in one list (indices running on), their
+    notes, and a note for each attempt after the first (a safety rail)."""
+    trials: list[dict] = []
+    notes: list[str] = []
+    for n, (origin, why, result) in enumerate(attempts, start=1):
+        if n > 1:
+            notes.append(f"attempt {n}: from move {origin}'s coefficients ({why}), a fresh "
+                         f"W, after attempt {n - 1} ended: {attempts[n - 2][2].message}")
+        notes.extend(f"attempt {n}: {line}" if len(attempts) > 1 else line
+                     for line in result.notes)
+        trials.extend({**t, "index": len(trials) + i, "attempt": n}
+                      for i, t in enumerate(result.trials))
+    origin, why, result = attempts[-1]
+    last = trials[-1] if trials else {}
+    return {
+        "move": k, "from_bar": bar, "to_bar": bar + 1, "free_hand": SIDE[start.free_hand],
+        "gap": gap, "rise": rise, "success": result.success, "message": result.message,
+        "start_from": origin, "start_why": why, "attempts": len(attempts),
+        "reused": bool(result.success and result.n_trials == 1),
+        "learner": result.learner, "steps": sum(a[2].steps for a in attempts),
+        "n_trials": len(trials), "coefficients": result.coefficients,
+        "cost": [t["cost"] for t in trials if t["role"] == "current"],
+        "catch_time": last.get("catch_time"), "bar_to_bar": last.get("bar_to_bar"),
+        "notes": notes, "rail_events": len(notes), "trials": trials,
+    }
+
+
+def plan_for(ladder_axes: list[tuple[float, float]], start_bar: int, first: dict[str, float],
+             moves: list[dict], free_hand: str) -> tuple[list[dict[str, float]], list[int]]:
+    """Coefficients for every move along a ladder (axes: (y, z) of each bar) from `start_bar`:
+    move 0 the first move's; move k the learned move k when there is one, else the learned
+    later move with the same hand nearest in (gap, rise) (move 0's when none). Also which
+    learned move each one took (0 for the first's)."""
+    learned = [m for m in moves if m.get("success", True)]
+    side0 = free_hand
+    plan, source = [first], [0]
+    for k in range(1, len(ladder_axes) - 1 - start_bar):
+        bar = start_bar + k
+        gap = ladder_axes[bar + 1][0] - ladder_axes[bar][0]
+        rise = ladder_axes[bar + 1][1] - ladder_axes[bar][1]
+        hand = side0 if k % 2 == 0 else {"left": "right", "right": "left"}[side0]
+        same = [m for m in learned if m["move"] == k and abs(m["gap"] - gap) < SAME_GEOMETRY
+                and abs(m["rise"] - rise) < SAME_GEOMETRY]
+        pool = same or [m for m in learned if m["free_hand"] == hand] or learned
+        if not pool:
+            plan.append(first)
+            source.append(0)
+            continue
+        best = min(pool, key=lambda m: (np.hypot(m["gap"] - gap, m["rise"] - rise),
+                                        abs(m["move"] - k)))
+        plan.append({**first, **best["coefficients"]})
+        source.append(int(best["move"]))
+    return plan, source

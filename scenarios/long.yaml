@@ -1,0 +1,96 @@
+# yaml-language-server: $schema=../schemas/scenario.schema.json
+# Over-hand brachiation along a long uniform ladder: 31 bars 0.40 m apart, 30 moves learned
+# one after another (a move that starts where an earlier one did reuses its coefficients),
+# then `brachi replay RUN_DIR` crosses it in one simulation. Lengths in m, angles in rad,
+# times in s.
+name: long
+description: Gorilla Robot II learns 30 over-hand moves along a 31-bar ladder.
+behaviour: ../behaviours/overhand.yaml
+seed: 0
+
+robot:
+  mass_scale: 1.0           # multiplies every body mass
+  free_hand: left
+
+ladder:
+  spacing: 0.40             # m between bar axes
+  height: 2.0               # m, bar axes above the floor
+  count: 31
+  radius: 0.015             # m
+  start: 0
+  target: 1
+
+tracker:
+  rate: 60.0                # Hz
+  noise: 0.0                # m, std of marker noise
+  filter: 6.0               # Hz, zero-phase low-pass on each marker's track
+
+# p(s) = (d_hand, x_hand, g_cog, theta_body, theta_shld, x_neck). Targets p*: the indices of
+# the designed target motion (docs/design.md); tolerances: how close counts as achieved.
+indices:
+  d_hand:       # minimum distance in the yz plane between the free hand (its grip point) and
+    kind: min_distance  # the target bar's axis, up to the grasping moment: at a catch, how far
+    of: hand_l          # from the jaw's centre the bar stopped (the jaw's radius is 0.025 m)
+    to: target_bar
+    axes: yz
+    target: 0.019
+    tolerance: 0.005           # keeps the band inside the jaw's 0.025 m: a catch with margin
+  x_hand:       # the free hand's x deviation from the target point at the grasping moment
+    kind: deviation
+    of: hand_l
+    to: target_point
+    axes: x
+    target: 0.147
+    tolerance: 0.03
+  g_cog:        # minimum distance between the centre of gravity and the target bar
+    kind: min_distance
+    of: cog
+    to: target_bar
+    axes: yz
+    target: 0.648
+    tolerance: 0.03
+  theta_body:   # tilt of the body (ankles -> neck) from vertical at the grasping moment
+    kind: angle
+    of: [ankle_l, neck]
+    reference: [0, 0, 1]
+    axes: yz
+    target: 0.541
+    tolerance: 0.1
+  theta_shld:   # rotation of the shoulder line from the bars' direction at the grasping moment
+    kind: angle
+    of: [shoulder_l, shoulder_r]
+    reference: [1, 0, 0]
+    axes: xy
+    target: -0.311
+    tolerance: 0.1
+  x_neck:       # deviation of the neck along x from the target point at the grasping moment
+    kind: deviation
+    of: neck
+    to: target_point
+    axes: x
+    target: 0.221
+    tolerance: 0.03
+
+learning:
+  learner: newton
+  coefficients: [r3, r4, r5, r6, t3, t4]
+  alpha: 0.05
+  max_steps: 5
+  success: catch_and_tolerance  # a held catch with every index within its tolerance
+
+# Continuous locomotion: after each sensed catch the robot hangs from both bars for
+# release_delay (its swing settles), the rear hand lets go, and the tree from secondary_from
+# (s) on is the secondary swing (the latter part of the preliminary swing: its last 1.18 s,
+# about three quarters of a swing period); then locomotion again with the arms' roles
+# swapped. `brachi learn` learns the moves one after another, each from the state the move
+# before it left (docs/design.md, "Continuous locomotion").
+continuous:
+  secondary_from: 3.7
+  blend: 0.3
+  release_delay: 1.0
+  moves: 30                 # bar 0 -> 1 as scenarios/overhand.yaml, then 1 -> 2, ..., 29 -> 30
+  # a later move starts swinging: the leg swing's amplitude r1 is its energy, learned in
+  # place of the second body rotation's timing t4
+  coefficients: [r1, r3, r4, r5, r6, t3]
+  learner: jacobian         # one move's Jacobian serves the next: one trial a step
+  max_steps: 12
