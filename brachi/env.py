@@ -4,6 +4,7 @@
     env = brachi.load("scenarios/overhand.yaml")
     timestep = env.reset()            # hanging from the start bar by both hands
     timestep = env.step(env.physics.data.ctrl.copy())   # 20 servo set-points, rad
+    timestep.observation["gorilla_ii/joints_pos"]       # see env.observation_spec()
 
 Also the compiled model's facts the CLI prints (`brachi model`).
 """
@@ -21,6 +22,7 @@ from dm_control import composer, mjcf
 
 from brachi.config import BehaviourTree, Scenario, load_scenario
 from brachi.control import desired_trajectories, resolve_coefficients
+from brachi.episode import TrialTask
 from brachi.sim.task import PREFIX, Brachiation
 
 __all__ = [
@@ -53,12 +55,12 @@ def build_task(
     scenario: Scenario,
     tree: BehaviourTree,
     coefficients: Mapping[str, float] | None = None,
-) -> Brachiation:
+) -> TrialTask:
     """The Composer task of ``scenario``, its servos set to the tree's posture at t = 0 s."""
     # The robot's actuator list gives the joint order without compiling the model.
     probe = Brachiation(scenario)
     joints = [_joint_name(a.joint) for a in probe.robot.actuators]
-    return Brachiation(scenario, initial_posture(scenario, tree, joints, coefficients))
+    return TrialTask(scenario, tree, initial_posture(scenario, tree, joints, coefficients))
 
 
 def load(
@@ -67,18 +69,21 @@ def load(
     *,
     coefficients: Mapping[str, float] | None = None,
 ) -> composer.Environment:
-    """A Composer environment of the scenario file, ``KEY=VALUE`` overrides applied.
+    """A Composer environment of the scenario file, ``KEY=VALUE`` overrides applied: one trial
+    whose set-points the agent gives, one physics step per action (`brachi.episode`).
 
-    Actions are the 20 servo set-points (rad, actuator order); ``reset()`` hangs the robot from
-    the start bar by both hands in the behaviour tree's posture at t = 0 s. The environment's
-    random state is seeded with the scenario's ``seed``.
+    Actions are the 20 servo set-points (rad, actuator order, within the joint ranges);
+    ``reset()`` hangs the robot from the start bar by both hands in the behaviour tree's
+    posture at t = 0 s (with ``coefficients``). The environment's random state is seeded with
+    the scenario's ``seed``.
 
     Raises:
         brachi.config.ConfigError: the scenario or its behaviour file is invalid.
     """
     scenario, tree = load_scenario(scenario_path, overrides)
     task = build_task(scenario, tree, coefficients)
-    return composer.Environment(task, random_state=scenario.seed,
+    # legacy_step=False: each step is one mj_step, as a trial steps
+    return composer.Environment(task, random_state=scenario.seed, legacy_step=False,
                                 strip_singleton_obs_buffer_dim=True)
 
 

@@ -109,13 +109,16 @@ class TrialResult:
 
 
 class TrialRunner:
-    """Runs trials of one scenario and behaviour tree on one compiled model."""
+    """Runs trials of one scenario and behaviour tree on one compiled model: its own, or a
+    Composer environment's `task` and `physics` (`brachi.episode` steps a trial that way)."""
 
-    def __init__(self, scenario: Scenario, tree: BehaviourTree) -> None:
+    def __init__(self, scenario: Scenario, tree: BehaviourTree, task: Brachiation | None = None,
+                 physics: mjcf.Physics | None = None) -> None:
         self.scenario = scenario
         self.tree = tree
-        self.task = Brachiation(scenario)
-        self.physics = mjcf.Physics.from_mjcf_model(self.task.root_entity.mjcf_model)
+        self.task = Brachiation(scenario) if task is None else task
+        self.physics = (mjcf.Physics.from_mjcf_model(self.task.root_entity.mjcf_model)
+                        if physics is None else physics)
         self.model: mujoco.MjModel = self.physics.model.ptr
         self.data: mujoco.MjData = self.physics.data.ptr
         self.grips = self.task.grips(self.physics)
@@ -166,16 +169,18 @@ class TrialRunner:
         desired = desired_trajectories(self.tree, self.joints, coeffs, self.times)
         with Stepper(self.model, self.data, self.grips) as stepper:
             state = stepper.hang(self.scenario, dict(zip(self.joints, desired[0], strict=True)))
-            schedule = _TrialSchedule(self, stepper, desired, keep)
+            schedule = TrialSchedule(self, stepper, desired, keep)
             last = stepper.run(self.n_steps, schedule)  # a failure ends it early: its
             # samples are then not used
-        result = self._result(coeffs, desired, schedule, state, stepper.failure, seed, keep,
+        result = self.measure(coeffs, desired, schedule, state, stepper.failure, seed, keep,
                               last)
         result.warnings = list(stepper.warnings)
         return result
 
-    def _result(self, coeffs, desired, schedule: _TrialSchedule, state: GripState, failure,
+    def measure(self, coeffs, desired, schedule: TrialSchedule, state: GripState, failure,
                 seed, keep, last) -> TrialResult:
+        """The trial's result from its schedule after step `last` (recorded) with
+        set-points `desired`; seed drives the tracker noise."""
         time = self.times[:last + 1]
         target = self.scenario.ladder.target
         catch_step = schedule.catch_step
@@ -231,7 +236,7 @@ class TrialRunner:
             (self.window[0], min(self.window[1], end)), self.target_bar, catch_time, free_x)
 
 
-class _TrialSchedule:
+class TrialSchedule:
     """A trial's side of the step loop: the free hand lets go at the locomotion start; a
     catch by the free hand's jaw freezes the set-points, the rear hand lets go
     `grip.release_delay` later and the trial stops `trial.hold` after that; without a catch

@@ -28,6 +28,7 @@ __all__ = [
     "COM",
     "DERIVED_POINTS",
     "CogModel",
+    "LiveTracker",
     "Mirror",
     "Record",
     "Segment",
@@ -258,6 +259,37 @@ def sample_times(t_start: float, t_end: float, rate: float) -> np.ndarray:
     k0 = math.ceil(t_start * rate - eps)
     k1 = math.floor(t_end * rate + eps)
     return np.arange(k0, k1 + 1, dtype=float) / rate
+
+
+class LiveTracker:
+    """The tracker beside a running simulation: each sample k / rate (s) is the markers'
+    positions (m) interpolated between the two physics states around it plus the noise (m,
+    std) `sample` adds, held until the next sample. Without `sample`'s zero-phase filter,
+    which needs the samples to come."""
+
+    def __init__(self, markers: int, rate: float, noise: float) -> None:
+        self.rate, self.noise = rate, noise
+        self.latest = np.zeros((markers, 3))
+        self._rng: np.random.Generator | None = None
+        self._time, self._positions, self._next = 0.0, self.latest.copy(), 0
+
+    def reset(self, time: float, positions: np.ndarray, rng: np.random.Generator) -> None:
+        """Start at `time` (s); the sample there, if any, is taken now."""
+        self._rng, self._time, self._positions = rng, time, np.array(positions, float)
+        self._next = math.ceil(time * self.rate - 1e-9)
+        self.update(time, positions)
+
+    def update(self, time: float, positions: np.ndarray) -> None:
+        """The physics state at `time` (s, not before the last): the samples up to it."""
+        previous, span = self._positions, time - self._time
+        while self._next / self.rate <= time + 1e-9:  # `sample_times`' rounding
+            at = self._next / self.rate - self._time
+            pos = previous + (at / span if span > 0 else 1.0) * (positions - previous)
+            if self.noise > 0:
+                pos = pos + self._rng.normal(0.0, self.noise, size=pos.shape)
+            self.latest = pos
+            self._next += 1
+        self._time, self._positions = time, np.array(positions, float)
 
 
 def _interp(time: np.ndarray, t: np.ndarray, values: np.ndarray) -> np.ndarray:

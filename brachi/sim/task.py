@@ -29,6 +29,7 @@ class Brachiation(composer.Task):
         self._arena = Ladder(scenario.ladder)
         self._arena.mjcf_model.option.timestep = scenario.trial.timestep
         self._arena.add_free_entity(self._robot)
+        self._robot.observables.enable_all()
         add_grip_constraints(self._arena.mjcf_model, self._robot)
         self._posture = dict(posture or {})
         self.set_timesteps(control_timestep=scenario.trial.timestep,

@@ -7,7 +7,16 @@ import numpy as np
 import pytest
 
 import brachi.assets
-from brachi.measure.tracking import CogModel, Mirror, Record, Segment, Track, sample, sample_times
+from brachi.measure.tracking import (
+    CogModel,
+    LiveTracker,
+    Mirror,
+    Record,
+    Segment,
+    Track,
+    sample,
+    sample_times,
+)
 from brachi.sim.cog_model import cog_model, robot_com
 
 PHYS_DT = 0.002  # s: 500 Hz physics
@@ -104,6 +113,22 @@ def test_samples_are_linear_interpolation_between_physics_steps():
     assert track.points["a"][1, 2] == pytest.approx(0.016**2 + (1 / 60 - 0.016) * 0.034)
     np.testing.assert_allclose(track.points["b"] - track.points["a"], [[1.0, 0, 0]] * 121)
     np.testing.assert_allclose(track.points["com"][:, 1], t, atol=1e-12)
+
+
+def test_the_live_tracker_takes_the_samples_the_offline_one_takes():
+    """Fed the record step by step, it holds sample() 's last sample at each step."""
+    record = make_record(0.5)
+    offline = sample(record, ["a", "b"])
+    live = LiveTracker(2, 60.0, 0.0)
+    positions = np.stack([record.sites["a"], record.sites["b"]], axis=1)
+    live.reset(0.0, positions[0], np.random.default_rng(0))
+    held = [live.latest.copy()]
+    for t, p in zip(record.time[1:], positions[1:], strict=True):
+        live.update(float(t), p)
+        held.append(live.latest.copy())
+    last = np.searchsorted(offline.time, record.time + 1e-9, side="right") - 1
+    want = np.stack([offline.points["a"][last], offline.points["b"][last]], axis=1)
+    np.testing.assert_allclose(np.array(held), want, atol=1e-12)
 
 
 def test_other_rates():
