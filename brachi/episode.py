@@ -9,7 +9,8 @@ set-points stay the agent's after the catch (a trial freezes them).
 
 Reward, in the scenario's own terms:
     each step from the free hand's release to the catch: how much nearer (m) the free hand's
-    grip site came to the target bar's axis (yz plane), over `ladder.spacing`;
+    grip site came to the target bar's axis (yz plane), over the gap (m along y) from the
+    start bar to the target bar;
     at the last step: 1 for a held catch (`brachi trial`'s caught and held), minus the
     scenario's cost (its indices' errors over their tolerances, as `brachi trial` computes it
     from the tracker, the noise drawn from the episode's random state; at most COST_CAP).
@@ -108,6 +109,8 @@ class TrialTask(Brachiation):
         self._noise_seed = int(rng.integers(2**32))  # the judged trial's tracker noise
         self._tracker.reset(0.0, self._markers(), rng)
         self._gap = self._free_gap()
+        ladder = self.scenario.ladder
+        self._span = abs(ladder.axes[ladder.target][0] - ladder.axes[ladder.start][0])
 
     def before_step(self, physics, action, random_state) -> None:
         i = self._step
@@ -128,7 +131,7 @@ class TrialTask(Brachiation):
         self._tracker.update(float(runner.data.time), self._markers())
         gap, self._reward = self._free_gap(), 0.0
         if approaching:
-            self._reward = (self._gap - gap) / self.scenario.ladder.spacing
+            self._reward = (self._gap - gap) / self._span
         self._gap = gap
         if i >= stepper.stop:
             self.result = self._judge(i)
