@@ -329,17 +329,22 @@ def load_any(path: Path | str) -> tuple[Scenario | None, BehaviourTree]:
 
 def check_file(path: Path | str) -> str:
     """Validate any of brachi's YAML files and say which kind it is: a sweep file (it has
-    'axes:'; checked with its base scenario), a scenario file ('behaviour:') or a behaviour
-    file. ConfigError with every problem."""
+    'axes:'; checked with its base scenario), a ladder file ('ladder:' alone, for `brachi
+    replay --ladder`), a scenario file ('behaviour:') or a behaviour file. ConfigError with
+    every problem."""
     from collections.abc import Mapping
 
-    from brachi.config import load_yaml
+    from brachi.config import load_ladder, load_yaml
     from brachi.config.sweep import load_sweep
 
     data = load_yaml(path).data
     if isinstance(data, Mapping) and "axes" in data:
         load_sweep(path)
         return "sweep"
+    if isinstance(data, Mapping) and set(data) <= {"ladder", "$schema", "description"} \
+            and "ladder" in data:
+        load_ladder(path)
+        return "ladder"
     scenario, _ = load_any(path)
     return "behaviour" if scenario is None else "scenario"
 

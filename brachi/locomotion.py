@@ -22,7 +22,7 @@ from brachi.config.models import BehaviourTree, IndexSpec, Scenario
 from brachi.control import desired_trajectories
 from brachi.measure.tracking import Record, sample
 from brachi.sim.cog_model import cog_model
-from brachi.sim.grip import NO_BAR, GripState
+from brachi.sim.grip import NO_BAR, CatchMeter, GripState
 from brachi.sim.stepper import LoadSense, Stepper
 from brachi.sim.task import PREFIX, GripCheck
 from brachi.trial import TrialRunner, approach_performance
@@ -53,6 +53,8 @@ class Move:
     performance: dict[str, float] = field(default_factory=dict)
     closest_approach: float | None = None  # m, the free grip site to the bar's axis (yz)
     approach_speed: float | None = None  # m/s, the grip site's speed there
+    catch_work: float | None = None  # J, the catching grip's constraint work (CatchMeter)
+    catch_peak_force: float | None = None  # N, the largest raw wrist force in that window
 
     @property
     def bar_to_bar(self) -> float | None:
@@ -65,7 +67,8 @@ class Move:
                 "release_time": self.release_time, "locomotion_time": self.locomotion_time,
                 "catch_time": self.catch_time, "bar_to_bar": self.bar_to_bar,
                 "caught": self.caught, "closest_approach": self.closest_approach,
-                "approach_speed": self.approach_speed, "performance": self.performance}
+                "approach_speed": self.approach_speed, "catch_work": self.catch_work,
+                "catch_peak_force": self.catch_peak_force, "performance": self.performance}
 
 
 @dataclass
@@ -308,6 +311,7 @@ class _MoveSchedule:
         self.log.append(self.move)
         self.side, self.tau0, self.desired, self.start = runner.free, 0.0, desired, 0
         self.blend_from = desired[0].copy()
+        self.meter: CatchMeter | None = None
 
     def begin(self, index: int, side: str, from_bar: int, step: int, t: float,
               held: np.ndarray) -> None:
@@ -318,6 +322,7 @@ class _MoveSchedule:
         self.desired = runner._move_desired(values, self.tau0, side)
         self.start, self.blend_from, self.held = step, held, None
         self.sense.reset()
+        self.meter = None
         self.move = Move(index, side, from_bar, from_bar + 1, release_time=t,
                          locomotion_time=t + runner.locomotion_start - self.tau0)
         self.log.append(self.move)
@@ -361,6 +366,11 @@ class _MoveSchedule:
         runner, move, side, stepper = self.runner, self.move, self.side, self.stepper
         a = self.base + i  # the step since the run began at rest
         t = (a + 1) * runner.dt
+        if caught == side and self.meter is None:  # the jaw closed: what the catch does
+            self.meter = CatchMeter(runner.model, runner.grips, side)
+        elif self.meter is not None and not self.meter.done:
+            self.meter.step(self.data)
+            move.catch_work, move.catch_peak_force = self.meter.work, self.meter.peak_force
         if self.held is None and self.state.holding[side] == move.to_bar and \
                 self.sense(self.data, side):  # the catching arm's sensor: it carries the body
             move.catch_time, move.caught = t, True

@@ -97,8 +97,21 @@ continuous:
   blend: 0.3
   release_delay: 1.0
   moves: 9                  # bar 0 -> 1 as scenarios/overhand.yaml, then 1 -> 2, ..., 8 -> 9
-  # a later move starts swinging: the leg swing's amplitude r1 is its energy, learned in
+  # a later move starts swinging: the leg swing's amplitude r1 (its energy) is learned in
   # place of the second body rotation's timing t4
   coefficients: [r1, r3, r4, r5, r6, t3]
+  # ... and reaches the bar in its own posture: it is learned to where the hand and the
+  # centre of gravity arrive, and to the hand arriving slowly (a jaw closes below
+  # grip.max_speed, 0.5 m/s), not to the first move's posture at the catch
+  indices:
+    d_hand: same
+    x_hand: same
+    g_cog: same
+    v_hand:     # the free hand's speed at the grasping moment (tracker, central difference)
+      kind: speed
+      of: hand_l
+      axes: xyz
+      target: 0.1
+      tolerance: 0.15
   learner: jacobian         # one move's Jacobian serves the next: one trial a step
-  max_steps: 12
+  max_steps: 12             # a later move's budget: 67 trials (then up to 2 more attempts)

@@ -239,7 +239,8 @@ class LadderSpec(Strict):
 
     @model_validator(mode="after")
     def _bars_exist(self) -> LadderSpec:
-        for i, (b, a) in enumerate(zip(self.bars or [], (self.bars or [])[1:], strict=False), start=1):
+        bars = self.bars or []
+        for i, (b, a) in enumerate(zip(bars, bars[1:], strict=False), start=1):
             gap = a.y - b.y
             if gap <= 0:
                 raise ValueError(f"bars[{i}].y: y must increase along the ladder (travel order), "
@@ -271,12 +272,12 @@ class LadderSpec(Strict):
         return [(i * self.spacing, self.height) for i in range(self.count)]
 
     def gap(self, bar: int) -> float:
-        """m along y from bar `bar - 1` to bar `bar`."""
-        return self.axes[bar][0] - self.axes[bar - 1][0]
+        """m along y from bar `bar - 1` to bar `bar` (to the nm: 0.4, not 0.4000000000000001)."""
+        return round(self.axes[bar][0] - self.axes[bar - 1][0], 9)
 
     def rise(self, bar: int) -> float:
-        """m up from bar `bar - 1` to bar `bar` (negative: a drop)."""
-        return self.axes[bar][1] - self.axes[bar - 1][1]
+        """m up from bar `bar - 1` to bar `bar` (negative: a drop; to the nm)."""
+        return round(self.axes[bar][1] - self.axes[bar - 1][1], 9)
 
     def expanded(self) -> LadderSpec:
         """The same ladder bar by bar."""
@@ -468,6 +469,10 @@ class ContinuousSpec(Strict):
     success: Literal["catch", "catch_and_tolerance"] = Field(
         default="catch", description="what ends a later move's learning: a held catch, or "
         "also every index within tolerance")
+    max_change: Finite | None = Field(
+        default=None, gt=0,
+        description="largest |dr| per coefficient per step of a later move's learning "
+        "(dimensionless; default: learning.max_change)")
     attempts: Int = Field(
         default=3, ge=1, le=4,
         description="number of starts a later move's learning may take: from the move "

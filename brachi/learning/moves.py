@@ -74,6 +74,7 @@ class MoveTrials:
             within_tolerance=indices.within_tolerance(self.specs, perf),
             cost=indices.cost(self.specs, perf), peak_torque={},
             closest_approach=move.closest_approach, approach_speed=move.approach_speed,
+            catch_work=move.catch_work, catch_peak_force=move.catch_peak_force,
             failure=result.failure or (result.stop_reason if result.fell else None),
             warnings=list(result.warnings))
 
@@ -97,6 +98,7 @@ def move_scenario(scenario: Scenario) -> Scenario:
         "learner": spec.learner or learning.learner,
         "coefficients": list(spec.coefficients or learning.coefficients),
         "max_steps": spec.max_steps or learning.max_steps,
+        "max_change": spec.max_change or learning.max_change,
         "success": spec.success})})
 
 

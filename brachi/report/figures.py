@@ -282,17 +282,54 @@ def frames(run: Run) -> Figure:
     return fig
 
 
+def moves(run: Run) -> Figure:
+    """Top left: trials each move took to a held catch (move 0 as the paper's rule learned
+    it; a later move starts from an earlier move's coefficients: one trial when they catch at
+    once). The other panels: each coefficient learned for the later moves against the gap to
+    the bar caught (m), coloured by the rise (m; a drop is negative), circles left-handed
+    moves, triangles right-handed."""
+    records = run.result["moves"]
+    names = list(records[0]["coefficients"]) if records else []
+    fig = _figure(11, 3.0 * math.ceil((len(names) + 1) / 3))
+    axes = _grid(fig, len(names) + 1)
+    trials = [run.result["n_trials"], *(m["n_trials"] for m in records)]
+    colours = [GOOD, *(GOOD if m["success"] else BAD for m in records)]
+    axes[0].bar(range(len(trials)), trials, color=colours)
+    axes[0].set(xlabel="move", ylabel="trials", title="trials per move (red: not learned)")
+    rises = np.array([m["rise"] for m in records], float)
+    span = max(0.01, float(np.max(np.abs(rises)))) if rises.size else 0.01
+    for ax, name in zip(axes[1:], names, strict=True):
+        for hand, marker in (("left", "o"), ("right", "^")):
+            mine = [m for m in records if m["free_hand"] == hand and m["success"]]
+            if mine:
+                points = ax.scatter([m["gap"] for m in mine],
+                                    [m["coefficients"][name] for m in mine],
+                                    c=[m["rise"] for m in mine], cmap="coolwarm",
+                                    vmin=-span, vmax=span, marker=marker,
+                                    edgecolors="k", linewidths=0.4)
+        gaps = [m["gap"] for m in records]
+        ax.set_xlim(min(gaps) - 0.03, max(gaps) + 0.03)
+        ax.ticklabel_format(axis="x", useOffset=False)
+        ax.set(xlabel="gap (m)", ylabel=name, title=f"{name} per move")
+    if names and any(m["success"] for m in records):
+        fig.colorbar(points, ax=axes[1:], label="rise (m)", shrink=0.8)
+    return fig
+
+
 @dataclass(frozen=True)
 class FigureSpec:
     name: str  # file stem under figures/
     title: str
-    needs: str  # a key of Run.missing ("states", "track", "strobe"), or "result": always
+    needs: str  # a key of Run.missing ("states", "track", "strobe"), "result" (always) or
+    # "moves" (a run that learned later moves; no figure, and no skip, for a run of one)
     draw: Callable[[Run], Figure]
 
 
 FIGURES: tuple[FigureSpec, ...] = (
     FigureSpec("errors", "Error of each index per learning step", "result", errors),
     FigureSpec("coefficients", "Coefficients per learning step", "result", coefficients),
+    FigureSpec("moves", "Moves learned one after another: trials and coefficients", "moves",
+               moves),
     FigureSpec("trajectory", "Free-hand trajectory, first and final trial", "track",
                trajectory),
     FigureSpec("strobe", "Stroboscopic view of the final trial", "strobe", strobe),

@@ -43,6 +43,9 @@ def build_report(folder: Path) -> Report:
     built: list[BuiltFigure] = []
     skipped: dict[str, str] = {}
     for spec in FIGURES:
+        if spec.needs == "moves" and not run.result.get("moves"):
+            files.remove_figure(spec.name)  # a run of one move: the figure does not apply
+            continue
         reason = run.missing.get(spec.needs)
         if reason is not None:
             skipped[spec.name] = reason
@@ -128,6 +131,16 @@ class _Page:
                          "yes" if t["held"] else "no", *cells])
         return head, rows
 
+    def moves_table(self) -> tuple[list[str], list[list[str]]]:
+        head = ["move", "bars", "hand", "gap (m)", "rise (m)", "learned", "trials", "steps",
+                "started from", "rails", "bar to bar (s)"]
+        rows = [[str(m["move"]), f"{m['from_bar']} -> {m['to_bar']}", m["free_hand"],
+                 f"{m['gap']:.3f}", f"{m['rise']:+.3f}", "yes" if m["success"] else "no",
+                 str(m["n_trials"]), str(m["steps"]),
+                 f"move {m['start_from']} ({m['start_why']})", str(m["rail_events"]),
+                 _num(m["bar_to_bar"], ".3f")] for m in self.run.result.get("moves", [])]
+        return head, rows
+
     def indices_table(self) -> tuple[list[str], list[list[str]]]:
         head = ["index", "kind", "of", "target p*", "tolerance"]
         rows = [[n, s["kind"], str(s["of"]), _num(s["target"]), _num(s["tolerance"], ".3f")]
@@ -150,6 +163,9 @@ class _Page:
                   "<p>p: performance index (m or rad) of the step's first trial; e = p* - p; "
                   "✗: outside its tolerance.</p>",
                   _html_table(*self.steps_table()), _html_table(*self.indices_table())]
+        if self.run.result.get("moves"):
+            parts += ["<h2>Later moves</h2>", f"<p>{e(MOVES_TEXT)}</p>",
+                      _html_table(*self.moves_table())]
         if self.skipped:
             parts.append('<h2>Skipped figures</h2><ul class="skipped">')
             parts += [f"<li><b>{e(self.titles[n])}</b> ({e(n)}.png): {e(why)}</li>"
@@ -174,6 +190,8 @@ class _Page:
                   "p: performance index (m or rad) of the step's first trial; e = p* - p; "
                   "✗: outside its tolerance.", "", *_md_table(*self.steps_table()), "",
                   *_md_table(*self.indices_table()), ""]
+        if self.run.result.get("moves"):
+            lines += ["## Later moves", "", MOVES_TEXT, "", *_md_table(*self.moves_table()), ""]
         if self.skipped:
             lines += ["## Skipped figures", ""]
             lines += [f"- **{self.titles[n]}** ({n}.png): {why}" for n, why in
@@ -184,6 +202,10 @@ class _Page:
             lines += [f"### {fig.title}", "", f"![{fig.title}]({fig.file})", "", fig.caption, ""]
         return "\n".join(lines)
 
+
+MOVES_TEXT = ("Each later move learned from the state the move before left the robot in "
+              "(the rear hand just let go), until a held catch; its notes are in result.json's "
+              "moves.")
 
 _CSS = ("body{font-family:system-ui,sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;"
         "color:#222}table{border-collapse:collapse;margin:1em 0;font-size:0.9em}"

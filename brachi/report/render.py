@@ -37,9 +37,11 @@ def side_camera(lookat: Sequence[float], distance: float) -> mujoco.MjvCamera:
     return cam
 
 
-def render_frames(model: mujoco.MjModel, qpos: np.ndarray, camera: mujoco.MjvCamera,
+def render_frames(model: mujoco.MjModel, qpos: np.ndarray,
+                  camera: mujoco.MjvCamera | Sequence[mujoco.MjvCamera],
                   width: int = WIDTH, height: int = HEIGHT) -> tuple[np.ndarray, np.ndarray]:
-    """RGB frames of the states `qpos` (F, nq), and one of the scene without the robot.
+    """RGB frames of the states `qpos` (F, nq), and one of the scene without the robot (seen
+    by the first camera). `camera`: one for every frame, or one per frame.
 
     Returns (frames (F, height, width, 3) uint8, background (height, width, 3) uint8).
     Raises RenderUnavailable when no GL context can be made.
@@ -54,14 +56,16 @@ def render_frames(model: mujoco.MjModel, qpos: np.ndarray, camera: mujoco.MjvCam
                                 f"{type(err).__name__}: {err}); {GL_HINT}") from err
     data = mujoco.MjData(model)
     try:
+        cameras = [camera] * len(qpos) if isinstance(camera, mujoco.MjvCamera) else camera
         frames = np.empty((len(qpos), height, width, 3), np.uint8)
         for i, q in enumerate(qpos):
-            frames[i] = _render(renderer, model, data, q, camera)
+            frames[i] = _render(renderer, model, data, q, cameras[i])
         empty = np.array(qpos[0], float)
         free = np.flatnonzero(model.jnt_type == mujoco.mjtJoint.mjJNT_FREE)
         if free.size:
             empty[model.jnt_qposadr[free[0]]] += AWAY
-        background = _render(renderer, model, data, empty, camera)
+        background = _render(renderer, model, data, empty, cameras[0] if len(cameras) else
+                             camera)
     finally:
         renderer.close()
     return frames, background

@@ -26,11 +26,12 @@ class Ladder(composer.Arena):
                        height=512, rgb1=(0.2, 0.3, 0.4), rgb2=(0.1, 0.2, 0.3))
         root.asset.add("material", name="grid", texture="grid", texrepeat=(8, 8),
                        reflectance=0.1)
-        root.worldbody.add("geom", name="floor", type="plane", size=(6, 6, 0.1),
-                           material="grid", contype=1, conaffinity=1)
         axes = spec.axes
         ys, zs = [y for y, _ in axes], [z for _, z in axes]
         mid_y, top = (ys[0] + ys[-1]) / 2, max(zs)
+        root.worldbody.add("geom", name="floor", type="plane", pos=(0, mid_y, 0),
+                           size=(6, max(6.0, (ys[-1] - ys[0]) / 2 + 3), 0.1),
+                           material="grid", contype=1, conaffinity=1)
         root.worldbody.add("light", name="sun", pos=(1.5, ys[0] + 0.4, 5.0),
                            dir=(-0.3, 0, -1), directional=True)
         half = spec.length / 2

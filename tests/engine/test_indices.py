@@ -312,3 +312,12 @@ def test_grasp_moment_is_the_closest_approach_in_the_window():
     assert grasp_moment(tr, "hand_l", (0.0, 0.5), BAR) == pytest.approx(0.5)
     with pytest.raises(ValueError, match="window"):
         grasp_moment(tr, "hand_l", (3.0, 4.0), BAR)
+
+
+def test_speed_at_the_grasp_is_the_tracks_central_difference():
+    tr = track(hand_l=hand_on_a_line(speed=0.8))
+    # the line's speed in yz is 0.8 m/s; x drifts at 0.1 m/s
+    yz = run({"v": spec(kind="speed", of="hand_l", axes="yz")}, tr)["v"]
+    xyz = run({"v": spec(kind="speed", of="hand_l", axes="xyz")}, tr)["v"]
+    assert yz == pytest.approx(0.8, rel=1e-9)
+    assert xyz == pytest.approx(math.hypot(0.8, 0.1), rel=1e-9)

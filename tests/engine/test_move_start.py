@@ -41,3 +41,13 @@ def test_a_move_start_holds_the_whole_integration_state() -> None:
     start = runner.run_moves(1, plan=[first]).starts[0]
     assert start.time == start.step * runner.dt
     assert np.all(np.isfinite(start.state)) and start.grips.holding == {"l": 1, "r": -1}
+
+
+def test_a_uniform_ladder_and_its_expansion_run_the_same_trial() -> None:
+    from brachi.trial import TrialRunner
+
+    scenario, tree = load_scenario(ROOT / "scenarios" / "overhand.yaml")
+    bar_by_bar = scenario.model_copy(update={"ladder": scenario.ladder.expanded()})
+    values = {"r5": 1.4, "r6": 1.45}
+    assert TrialRunner(scenario, tree).run(values).summary() == \
+        TrialRunner(bar_by_bar, tree).run(values).summary()

@@ -446,3 +446,33 @@ def test_the_runnable_learners_leave_out_one_whose_package_is_missing(monkeypatc
     names, skipped = runnable_learners()
     assert names == [n for n in LEARNERS if n != "bo"]
     assert skipped == ["the learner 'bo' needs the bayes_opt package: pip install 'brachi[bo]'"]
+
+
+def test_jacobian_given_a_w_measures_the_start_alone_then_steps() -> None:
+    # another move's W: the start point is measured by itself, then one trial a step
+    problem = problem_for(linear)
+    given = Problem(**{**problem.__dict__, "jacobian": W_TRUE})
+    learner = make_learner("jacobian", given)
+    asked: list[Point] = []
+
+    def evaluate(index: int, step: int, point: Point) -> tuple[np.ndarray, bool]:
+        asked.append(point)
+        return linear(point.x), bool(np.max(np.abs(point.x - R_STAR)) < 1e-7)
+
+    outcome = drive(learner, evaluate, 20)
+    assert outcome.success and outcome.n_trials == 2
+    assert [p.role for p in asked] == ["current", "current"]
+    np.testing.assert_array_equal(asked[0].x, np.ones(N))
+
+
+def test_the_loop_ends_at_a_probe_that_succeeds_when_any_role_counts() -> None:
+    problem = problem_for(linear)
+
+    def probe_one_catches(index: int, step: int, point: Point) -> tuple[np.ndarray, bool]:
+        return linear(point.x), index == 1  # the first probe
+
+    plain = drive(make_learner("newton", problem), probe_one_catches, 20)
+    assert plain.first_success == 1 and plain.n_trials > 2
+    anyrole = drive(make_learner("newton", problem), probe_one_catches, 20, any_role=True)
+    assert anyrole.success and anyrole.n_trials == 2 and anyrole.success_index == 1
+    assert not np.array_equal(anyrole.estimate, np.ones(N))  # the probe's point
