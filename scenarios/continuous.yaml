@@ -103,5 +103,5 @@ continuous:
       axes: xyz
       target: 0.1
       tolerance: 0.15
-  learner: jacobian         # one move's Jacobian serves the next: one trial a step
+  learner: damped           # Levenberg-Marquardt on an affine fit of all its trials
   max_steps: 12             # a later move's budget: 67 trials (then up to 2 more attempts)

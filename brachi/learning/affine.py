@@ -25,7 +25,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from brachi.learning.base import Point, Problem, step_within
+from brachi.learning.base import Point, Problem, solve_step, step_within
 from brachi.learning.secant import MAX_CONDITION
 
 
@@ -104,7 +104,7 @@ class AffineLearner:
     def _newton_step(self, W: np.ndarray, e: np.ndarray) -> np.ndarray:
         cond = np.linalg.cond(W)
         if np.isfinite(cond) and cond <= MAX_CONDITION:
-            return np.linalg.solve(W, e)
+            return solve_step(W, e)
         self.notes.append(f"step {self.steps}: W is ill-conditioned (cond {cond:.3g}); "
                           "took a damped least-squares step")
         lam = 1e-3 * float(np.linalg.norm(W, 2)) ** 2

@@ -135,3 +135,11 @@ class BestSoFar:
     @property
     def estimate(self) -> np.ndarray:
         return self.best_x.copy()
+
+
+def solve_step(W: np.ndarray, e: np.ndarray) -> np.ndarray:
+    """dr with W dr = e: W^-1 e (the paper's) when W is square; with fewer or more indices
+    than coefficients, the least-squares (and least-norm) step W^+ e, which is the same there."""
+    if W.shape[0] == W.shape[1]:
+        return np.linalg.solve(W, e)
+    return np.linalg.lstsq(W, e, rcond=None)[0]

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from brachi.learning.base import Point, Problem, step_within
+from brachi.learning.base import Point, Problem, solve_step, step_within
 
 Evaluate = Callable[[np.ndarray], np.ndarray]
 
@@ -61,7 +61,7 @@ def newton_step(R: np.ndarray, P: np.ndarray, target: np.ndarray,
     if not np.isfinite(cond_w) or cond_w > max_condition:
         raise SingularStep(f"W is ill-conditioned (cond {cond_w:.3g})")
     e = target - P[:, 0]
-    dr = np.linalg.solve(W, e)
+    dr = solve_step(W, e)
     return NewtonStep(R=R, P=P, W=W, dr=dr, condition=float(cond_w))
 
 

@@ -21,7 +21,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from brachi.learning.base import BestSoFar, Point, Problem, step_within
+from brachi.learning.base import BestSoFar, Point, Problem, solve_step, step_within
 from brachi.learning.newton import ProbeBatch, SingularStep
 
 MAX_CONDITION = 1e8
@@ -157,4 +157,4 @@ def _solve(W: np.ndarray, e: np.ndarray) -> np.ndarray:
     cond = np.linalg.cond(W)
     if not np.isfinite(cond) or cond > MAX_CONDITION:
         raise SingularStep(f"W is ill-conditioned (cond {cond:.3g})")
-    return np.linalg.solve(W, e)
+    return solve_step(W, e)

@@ -476,3 +476,19 @@ def test_the_loop_ends_at_a_probe_that_succeeds_when_any_role_counts() -> None:
     anyrole = drive(make_learner("newton", problem), probe_one_catches, 20, any_role=True)
     assert anyrole.success and anyrole.n_trials == 2 and anyrole.success_index == 1
     assert not np.array_equal(anyrole.estimate, np.ones(N))  # the probe's point
+
+
+@pytest.mark.parametrize("name", ["newton", "broyden", "affine", "damped", "jacobian"])
+def test_a_learner_with_fewer_indices_than_coefficients_reaches_them(name: str) -> None:
+    # 3 indices, 6 coefficients: W is 3 x 6; a step solves W dr = e in least squares
+    W3 = W_TRUE[:3]
+    problem = Problem(start=np.ones(N), target=W3 @ R_STAR, tolerance=np.full(3, 1e-3),
+                      alpha=0.05, bounds=(0.25, 2.5), max_change=0.5)
+    learner = make_learner(name, problem)
+
+    def evaluate(index: int, step: int, point: Point) -> tuple[np.ndarray, bool]:
+        p = W3 @ point.x
+        return p, bool(np.all(np.abs(p - problem.target) < problem.tolerance))
+
+    outcome = drive(learner, evaluate, 40)
+    assert outcome.success, outcome.message
