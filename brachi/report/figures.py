@@ -16,6 +16,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle
 
+from brachi.config.models import LadderSpec
 from brachi.report.run import Run, TrialData
 
 FIRST, FINAL = "#8c8c8c", "#1f77b4"
@@ -115,15 +116,18 @@ def coefficients(run: Run) -> Figure:
 
 
 def _bars(ax, run: Run, view: str) -> None:
+    """The bars next to the move (the start bar's neighbours to the target's)."""
     ladder = run.scenario["ladder"]
+    spec = LadderSpec.model_validate(ladder)
     reach = float(run.scenario["grip"]["reach"])
-    for i in range(int(ladder["count"])):
-        y = i * float(ladder["spacing"])
+    lo, hi = sorted((spec.start, spec.target))
+    for i in range(max(0, lo - 1), min(spec.count, hi + 2)):
+        y, z = spec.axes[i]
         colour = TARGET_BAR if i == ladder["target"] else OTHER_BAR
         if view == "yz":
-            ax.add_patch(Circle((y, ladder["height"]), ladder["radius"], color=colour, zorder=4))
+            ax.add_patch(Circle((y, z), ladder["radius"], color=colour, zorder=4))
             if i == ladder["target"]:
-                ax.add_patch(Circle((y, ladder["height"]), reach, fill=False, ls="--",
+                ax.add_patch(Circle((y, z), reach, fill=False, ls="--",
                                     color=colour, lw=0.8, label=f"grip reach {reach:g} m"))
         else:
             ax.axvline(y, color=colour, lw=2.5 if i == ladder["target"] else 1.2, zorder=1)

@@ -181,6 +181,25 @@ def test_report_rebuilds_from_a_copied_folder_without_simulating(invoke,
     assert (copy / "report.md").read_bytes() == (run / "report.md").read_bytes()
 
 
+def test_the_report_draws_a_ladder_given_bar_by_bar(invoke, run: Path, tmp_path: Path) -> None:
+    # the same run, its resolved config's ladder written bar by bar (the same bars): the
+    # same figures, drawn from the bars' own axes
+    from brachi.config.models import LadderSpec
+
+    copy = tmp_path / "copy"
+    shutil.copytree(run, copy)
+    config = json.loads((copy / "resolved_config.json").read_text(encoding="utf-8"))
+    ladder = LadderSpec.model_validate(config["scenario"]["ladder"])
+    config["scenario"]["ladder"] = ladder.expanded().model_dump(mode="json")
+    assert "bars" in config["scenario"]["ladder"]
+    (copy / "resolved_config.json").write_text(json.dumps(config), encoding="utf-8")
+    result = invoke("report", copy)
+    assert result.exit_code == 0, result.output
+    assert figure_files(copy) == figure_files(run)
+    assert (copy / "figures" / "trajectory.png").read_bytes() == \
+        (run / "figures" / "trajectory.png").read_bytes()
+
+
 @pytest.mark.slow
 def test_without_gl_the_learn_succeeds_and_the_report_says_what_it_skipped(
         tmp_path: Path) -> None:
