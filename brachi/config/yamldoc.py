@@ -3,8 +3,9 @@
 The dialect is PyYAML's safe subset with YAML 1.2 scalars: ``true``/``false`` are the only
 booleans (an unquoted ``yes``, ``no``, ``on`` or ``off`` is an error; ``y`` and ``n`` are
 text), ``1e3`` and ``.5e2`` are floats, ``010`` is ten, dates stay text, and non-finite
-numbers, duplicate keys, tags other than the core ones, more than ``MAX_ALIASES`` aliases and
-files over ``MAX_BYTES`` are errors. Nothing in a file is evaluated.
+numbers, integers beyond ``MAX_INT``, duplicate keys, tags other than the core ones, more than
+``MAX_ALIASES`` aliases, nesting deeper than ``MAX_DEPTH`` and files over ``MAX_BYTES`` are
+errors. Nothing in a file is evaluated.
 """
 
 from __future__ import annotations
@@ -15,18 +16,20 @@ import os
 import re
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any, ClassVar, NamedTuple
 
 import yaml
 
 from brachi.config.errors import ConfigError, Problem
 
-__all__ = ["MAX_ALIASES", "MAX_BYTES", "Document", "Mark", "load_yaml", "parse_yaml"]
+__all__ = ["MAX_ALIASES", "MAX_BYTES", "MAX_DEPTH", "MAX_INT", "Document", "Mark", "load_yaml",
+           "parse_yaml", "read_bounded"]
 
 MAX_BYTES = 1_000_000  # a document over 1 MB is refused
 MAX_ALIASES = 100  # more aliases than this is refused
 MAX_EXPANDED = 100_000  # values reached a second time through aliases
+MAX_DEPTH = 50  # lists and mappings nested deeper than this are refused
+MAX_INT = 2**63 - 1  # a larger integer would overflow a float or an int64 downstream
 
 # --------------------------------------------------------------------------- positions
 
@@ -85,12 +88,16 @@ def _hint(name: str, options: Sequence[str]) -> str:
 
 
 def _show(value: object) -> str:
-    """A scalar as it would be written in YAML."""
+    """A scalar as it would be written in YAML (a long one cut short)."""
     if value is None:
         return "null"
     if isinstance(value, bool):
         return "true" if value else "false"
-    return repr(value)
+    return _short(repr(value))
+
+
+def _short(text: str, size: int = 40) -> str:
+    return text if len(text) <= size else f"{text[:size - 13]}... ({len(text)} chars)"
 
 
 # --------------------------------------------------------------------------- safe YAML
@@ -110,9 +117,19 @@ class SafeLoader(yaml.SafeLoader):
 
     def __init__(self, stream: str) -> None:
         super().__init__(stream)
-        self.aliases = 0
+        self.aliases = self.depth = 0
 
     def compose_node(self, parent: Any, index: Any) -> Any:
+        if self.check_event(yaml.SequenceStartEvent, yaml.MappingStartEvent):
+            self.depth += 1
+            if self.depth > MAX_DEPTH:
+                raise yaml.composer.ComposerError(
+                    None, None, f"nested more than {MAX_DEPTH} levels deep",
+                    self.peek_event().start_mark)
+            try:
+                return super().compose_node(parent, index)
+            finally:
+                self.depth -= 1
         if self.check_event(yaml.AliasEvent):
             self.aliases += 1
             if self.aliases > MAX_ALIASES:
@@ -173,6 +190,10 @@ class _Builder:
         self.doc.values[path] = self.mark(node.start_mark)
         if isinstance(node, yaml.ScalarNode):
             return self.scalar(node, path)
+        if len(self.open) >= MAX_DEPTH:  # aliases inside aliases nest deeper than the text
+            self.fail(node.start_mark, path, f"nested more than {MAX_DEPTH} levels deep "
+                      "(through aliases)")
+            raise ConfigError(self.problems)
         self.open.add(id(node))
         try:
             if isinstance(node, yaml.SequenceNode) and node.tag == SEQ:
@@ -194,6 +215,10 @@ class _Builder:
             if tag == BOOL and text.lower() in ("true", "false"):
                 return text.lower() == "true"
             if tag == INT:
+                if len(text.lstrip("+-0")) > len(str(MAX_INT)) or abs(int(text)) > MAX_INT:
+                    self.fail(node.start_mark, path, f"integer {_short(text)} is too large "
+                              "(beyond 2**63 - 1)")
+                    return _BAD
                 return int(text)
             if tag == FLOAT:
                 value = float(text.lower().replace(".inf", "inf").replace(".nan", "nan"))
@@ -209,7 +234,7 @@ class _Builder:
                 f"or quote it (\"{text}\") if you mean text"
             )
         elif tag in (BOOL, INT, FLOAT):
-            message = f"'{text}' is not a valid {tag.removeprefix(_T)}"
+            message = f"'{_short(text)}' is not a valid {tag.removeprefix(_T)}"
         else:
             message = f"unsupported tag '{tag.replace(_T, '!!')}'"
         self.fail(node.start_mark, path, message)
@@ -316,15 +341,24 @@ def parse_yaml(text: str, file: str = "<string>", *, line: int = 1, col: int = 1
     return doc
 
 
+def read_bounded(file: str, limit: int, shown: str) -> bytes:
+    """The bytes of ``file``, read no further than ``limit`` + 1: ConfigError when it cannot be
+    read or holds more than ``limit`` bytes (``shown``, e.g. "1 MB")."""
+    try:
+        with open(file, "rb") as handle:
+            raw = handle.read(limit + 1)
+            size = max(os.fstat(handle.fileno()).st_size, len(raw))
+    except OSError as exc:
+        raise ConfigError([Problem(file, 1, 1, "", f"cannot read file: {exc.strerror}")]) from None
+    if len(raw) > limit:
+        raise ConfigError([Problem(file, 1, 1, "", f"file is over {shown} ({size} bytes)")])
+    return raw
+
+
 def load_yaml(path: str | os.PathLike[str]) -> Document:
     """Read and parse one YAML file (UTF-8, at most 1 MB)."""
     file = os.fspath(path)
-    try:
-        raw = Path(file).read_bytes()
-    except OSError as exc:
-        raise ConfigError([Problem(file, 1, 1, "", f"cannot read file: {exc.strerror}")]) from None
-    if len(raw) > MAX_BYTES:
-        raise ConfigError([Problem(file, 1, 1, "", f"file is over 1 MB ({len(raw)} bytes)")])
+    raw = read_bounded(file, MAX_BYTES, "1 MB")
     try:
         text = raw.decode("utf-8-sig")
     except UnicodeDecodeError as exc:

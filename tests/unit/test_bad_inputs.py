@@ -86,6 +86,45 @@ def test_oversized_document(invoke, tmp_path: Path) -> None:
     assert result.stderr == f"{path}:1:1: file is over 1 MB (1000024 bytes)\n"
 
 
+def test_the_size_limit_answers_before_the_file_is_read_whole(tmp_path: Path,
+                                                              monkeypatch) -> None:
+    import builtins
+
+    from brachi.config.yamldoc import MAX_BYTES
+
+    path = tmp_path / "huge.yaml"
+    with open(path, "wb") as handle:  # sparse: 50 MB of nothing, cheap to make
+        handle.truncate(50 * MAX_BYTES)
+    sizes: list[int] = []
+    real_open = builtins.open
+
+    class Watched:
+        def __init__(self, handle) -> None:
+            self.handle = handle
+
+        def __enter__(self):
+            return self
+
+        def __exit__(self, *exc) -> None:
+            self.handle.close()
+
+        def __getattr__(self, name: str):
+            return getattr(self.handle, name)
+
+        def read(self, n: int = -1) -> bytes:
+            sizes.append(n)
+            return self.handle.read(n)
+
+    def watched(*args, **kwargs):
+        handle = real_open(*args, **kwargs)
+        return Watched(handle) if str(args[0]) == str(path) else handle
+
+    monkeypatch.setattr(builtins, "open", watched)
+    with pytest.raises(ConfigError, match=r"huge.yaml:1:1: file is over 1 MB \(50000000 bytes"):
+        load_yaml(path)
+    assert sizes == [MAX_BYTES + 1]
+
+
 def test_trial_and_learn_report_bad_files_alike(invoke, tmp_path: Path) -> None:
     path = BAD / "bool_as_number.yaml"
     for command in ("learn", "trial", "model"):
