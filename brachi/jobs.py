@@ -133,8 +133,23 @@ def _resume_setup(job: LearnJob) -> _Setup:
         raise JobError("--resume RUN_DIR runs on as RUN_DIR/config.json says: give no "
                        "SCENARIO, --out, --set, --seed, --max-steps, --learner or --max-trials")
     spec, tree, config, recorded = resume_run(job.resume)
+    _check_finished(RunFolder(job.resume), recorded)
     _check_learner(config.learner or spec.learning.learner)
     return _Setup(Path(job.resume), spec, tree, config.learner, config.max_trials, recorded)
+
+
+def _check_finished(folder: RunFolder, recorded: list[dict]) -> None:
+    """A run whose result.json holds every recorded trial ended: resuming it would only
+    write its result again."""
+    from brachi.run_folder import RESULT
+
+    if not (folder / RESULT).is_file():
+        return
+    result = folder.read_result(finished=True)
+    if result["n_trials"] == len(recorded) == len(result["trials"]):
+        raise JobError(f"{folder / RESULT}:1:1: the run finished ({len(recorded)} trials, "
+                       f"success: {'yes' if result['success'] else 'no'}): nothing to resume; "
+                       "start a new run with `brachi learn`")
 
 
 def _check_learner(name: str) -> None:
@@ -203,7 +218,7 @@ def _learn_report(run_dir: Path, scenario: Scenario, tree: BehaviourTree) -> Rep
     (figures that cannot be made are listed as skipped, with what to install)."""
     from brachi.report.capture import capture
 
-    trials = RunFolder(run_dir).read_result()["trials"]
+    trials = RunFolder(run_dir).read_result(finished=True)["trials"]
     if trials:
         capture(run_dir, scenario, tree, trials)
     return make_report(run_dir)
@@ -211,11 +226,21 @@ def _learn_report(run_dir: Path, scenario: Scenario, tree: BehaviourTree) -> Rep
 
 def make_report(run_dir: Path | str) -> Report:
     """Write report.html and report.md of a run folder from its saved results alone (no
-    trial is run); raises brachi.report.ReportError when the folder has none. The trial
-    figures need states/, which a learn job with its report writes."""
+    trial is run); ConfigError when it is no folder or a file of it is missing or bad,
+    before anything is written. The trial figures need states/, which a learn job with its
+    report writes."""
+    from brachi.config import ConfigError, Problem
     from brachi.report import build_report
 
-    return build_report(Path(run_dir))
+    folder = RunFolder(run_dir)
+    if not folder.path.is_dir():
+        raise ConfigError([Problem(str(folder.path), 1, 1, "", "not a folder: give a run "
+                                   "folder written by `brachi learn`")])
+    folder.read_result(finished=True)  # each file as every command reads it, before any write
+    folder.read_resolved_config()
+    if folder.states_file.exists():
+        folder.read_states()
+    return build_report(folder.path)
 
 
 @dataclass
@@ -351,26 +376,11 @@ def check_file(path: Path | str) -> str:
 
 def read_coefficients(path: Path | str, tree: BehaviourTree) -> dict[str, float]:
     """Coefficient name -> value from the ``coefficients:`` mapping of a YAML file (a
-    learned.yaml, say); ConfigError naming each bad entry."""
-    from brachi.config import ConfigError, Problem, load_yaml
+    learned.yaml, say), read as every command reads a learned.yaml
+    (`brachi.run_files.load_learned`); ConfigError naming each bad entry."""
+    from brachi.run_files import load_learned
 
-    doc = load_yaml(path)
-    data = doc.data.get("coefficients") if isinstance(doc.data, dict) else None
-    if not isinstance(data, dict):
-        raise ConfigError([doc.problem("coefficients", "need a mapping 'coefficients:' of "
-                                       "coefficient name -> value")])
-    known = tree.coefficient_names()
-    problems: list[Problem] = []
-    for name, value in data.items():
-        where = f"coefficients.{name}"
-        if name not in known:
-            problems.append(doc.problem(where, f"no behaviour names coefficient '{name}'",
-                                        key=True))
-        elif isinstance(value, bool) or not isinstance(value, int | float):
-            problems.append(doc.problem(where, f"must be a number, got {value!r}"))
-    if problems:
-        raise ConfigError(problems)
-    return {name: float(value) for name, value in data.items()}
+    return load_learned(path, tree).coefficients
 
 
 def trial_job(scenario: Path | str, overrides: Sequence[str] = (),

@@ -25,7 +25,7 @@ import io
 import json
 import os
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from datetime import datetime
 from pathlib import Path
 from typing import IO, Any
@@ -33,6 +33,20 @@ from typing import IO, Any
 import yaml
 
 from brachi.config import BehaviourTree, ConfigError, Problem, Scenario, load_scenario
+from brachi.config.yamldoc import read_bounded
+from brachi.run_files import (
+    MAX_JSON_BYTES,
+    ConfigFile,
+    ResolvedFile,
+    ResultFile,
+    StatesFile,
+    TrialRecord,
+    load_learned,
+    parse_json,
+    read_json,
+    resolved_models,
+    validate_json,
+)
 
 CONFIG = "config.json"
 CONFIG_FILE = "resolved_config.json"  # the scenario and behaviour tree as the run used them
@@ -92,10 +106,6 @@ def _image_bytes(images: Any, extension: str, **options: Any) -> bytes:
     return iio.imwrite("<bytes>", images, extension=extension, **options)
 
 
-def _read_json(path: Path) -> Any:
-    return json.loads(path.read_text(encoding="utf-8"))
-
-
 def config_doc(scenario: Scenario, tree: BehaviourTree) -> dict[str, Any]:
     """The resolved configuration as JSON-ready data; validates back into the models."""
     return {"scenario": scenario.model_dump(mode="json", by_alias=True),
@@ -127,20 +137,8 @@ def _not_found(path: Path, what: str = "give a run folder written by `brachi lea
     return ConfigError([Problem(str(path), 1, 1, "", f"not found: {what}")])
 
 
-def _valid_config(doc: Any) -> bool:
-    return (isinstance(doc, dict) and isinstance(doc.get("scenario_file"), str)
-            and isinstance(doc.get("overrides"), list)
-            and all(isinstance(o, str) for o in doc["overrides"])
-            and (doc.get("learner") is None or isinstance(doc["learner"], str))
-            and (doc.get("max_trials") is None or type(doc["max_trials"]) is int))
-
-
 LEARNED_MOVE_KEYS = ("move", "from_bar", "to_bar", "free_hand", "gap", "rise", "success",
                      "coefficients")
-
-
-def _numbers(mapping: dict) -> dict[str, float]:
-    return {k: float(v) for k, v in mapping.items()}
 
 
 class RunFolder:
@@ -174,19 +172,8 @@ class RunFolder:
     def read_config(self) -> RunConfig:
         """config.json; ConfigError when it is missing or not one."""
         path = self / CONFIG
-        if not path.is_file():
-            raise _not_found(path)
-        try:
-            doc = json.loads(path.read_text(encoding="utf-8"))
-        except json.JSONDecodeError as err:
-            raise ConfigError([Problem(str(path), err.lineno, err.colno, "",
-                                       f"not JSON: {err.msg}")]) from None
-        if not _valid_config(doc):
-            raise ConfigError([Problem(str(path), 1, 1, "", "not a run's config.json: needs "
-                                       "scenario_file, overrides, optional learner and "
-                                       "max_trials")])
-        return RunConfig(doc["scenario_file"], list(doc["overrides"]), doc.get("learner"),
-                         doc.get("max_trials"))
+        doc = validate_json(ConfigFile, read_json(path), str(path))
+        return RunConfig(doc.scenario_file, list(doc.overrides), doc.learner, doc.max_trials)
 
     # ---------------------------------------------------------------- resolved_config.json
 
@@ -199,26 +186,16 @@ class RunFolder:
 
     def read_resolved_config(self, overrides: Sequence[str] = ()) -> tuple[
             Scenario, BehaviourTree]:
-        """The scenario (with `overrides`, as --set) and tree of resolved_config.json."""
-        from pydantic import ValidationError
-
-        from brachi.config import apply_overrides, parse_yaml
-
-        path = self / CONFIG_FILE
-        doc = self.read_resolved_doc()
-        scenario_doc = apply_overrides(parse_yaml(json.dumps(doc["scenario"]), str(path)),
-                                       overrides)
-        try:
-            return (Scenario.model_validate(scenario_doc.data),
-                    BehaviourTree.model_validate(doc["behaviour"]))
-        except ValidationError as err:
-            raise ConfigError([Problem(str(path), 1, 1, "", f"not a resolved configuration: "
-                                       f"{err.errors()[0]['msg']}")]) from None
+        """The scenario (with `overrides`, as --set) and tree of resolved_config.json, each
+        validated and cross-checked as `brachi check` does a scenario file."""
+        return resolved_models(self / CONFIG_FILE, self.read_resolved_doc(), overrides)
 
     def read_resolved_doc(self) -> dict[str, Any]:
-        """resolved_config.json as JSON data (``scenario`` and ``behaviour``), unchecked;
-        OSError or ValueError when it cannot be read."""
-        return _read_json(self / CONFIG_FILE)
+        """resolved_config.json as JSON data (a ``scenario`` and a ``behaviour`` mapping);
+        ConfigError when it is missing or not one."""
+        path = self / CONFIG_FILE
+        validate_json(ResolvedFile, data := read_json(path), str(path))
+        return data
 
     def check_same_config(self, scenario: Scenario, tree: BehaviourTree) -> None:
         """ConfigError when resolved_config.json (the scenario and tree the run started with)
@@ -251,15 +228,17 @@ class RunFolder:
         path = self / TRIALS
         if not path.is_file():
             return []
-        lines = path.read_text(encoding="utf-8").split("\n")[:-1]  # last piece: cut short
+        raw = read_bounded(str(path), MAX_JSON_BYTES, f"{MAX_JSON_BYTES // 1_000_000} MB")
+        lines = raw.decode("utf-8", "replace").split("\n")[:-1]  # last piece: cut short
         trials = []
         for number, line in enumerate(lines, start=1):
             try:
-                entry = json.loads(line)
-            except json.JSONDecodeError as err:
-                raise ConfigError([Problem(str(path), number, err.colno, "",
-                                           f"not a JSON trial record: {err.msg}")]) from None
-            if not isinstance(entry, dict) or entry.get("index") != number - 1:
+                entry = parse_json(line, str(path), number)
+            except ConfigError as err:
+                raise ConfigError([replace(p, message=p.message.replace(
+                    "not JSON", "not a JSON trial record")) for p in err.problems]) from None
+            validate_json(TrialRecord, entry, str(path), number)
+            if entry["index"] != number - 1:
                 raise ConfigError([Problem(str(path), number, 1, "index",
                                            f"expected the record of trial {number - 1}")])
             trials.append(entry)
@@ -270,9 +249,16 @@ class RunFolder:
     def write_result(self, doc: dict[str, Any]) -> None:
         write_json(self / RESULT, doc)
 
-    def read_result(self) -> dict[str, Any]:
-        """result.json; OSError or ValueError when it cannot be read."""
-        return _read_json(self / RESULT)
+    def read_result(self, finished: bool = False) -> dict[str, Any]:
+        """result.json as JSON data; ConfigError when it is missing or not one (`finished`:
+        or not a finished run's, with its trials, n_trials and coefficients)."""
+        path = self / RESULT
+        doc = validate_json(ResultFile, data := read_json(path), str(path))
+        missing = [k for k in ("trials", "n_trials", "coefficients") if getattr(doc, k) is None]
+        if finished and missing:
+            raise ConfigError([Problem(str(path), 1, 1, missing[0], "field required (a "
+                                       "finished run's result.json has it)")])
+        return data
 
     def write_learned(self, doc: dict[str, Any]) -> None:
         write_atomic(self / LEARNED, yaml.safe_dump(doc, sort_keys=False))
@@ -281,10 +267,10 @@ class RunFolder:
         """The moves after the first, as `brachi.learning.moves` learned them: `moves` in
         result.json (each move's record, its safety rails' `notes` and `rail_events` too) and
         `moves:` in learned.yaml (each move's bars, hand and coefficients, learned or not)."""
-        learned = yaml.safe_load((self / LEARNED).read_text(encoding="utf-8"))
+        learned = yaml.safe_load((self / LEARNED).read_text(encoding="utf-8"))  # ours, just written
         learned["moves"] = [{k: m[k] for k in LEARNED_MOVE_KEYS} for m in moves]
         self.write_learned(learned)
-        doc = self.read_result()
+        doc = read_json(self / RESULT)
         doc["moves"] = list(moves)
         self.write_result(doc)
 
@@ -308,19 +294,8 @@ class RunFolder:
                                            [*config.overrides, *overrides])
         else:
             scenario, tree = self.read_resolved_config(overrides)
-        learned = yaml.safe_load(learned_path.read_text(encoding="utf-8")) or {}
-        coefficients = learned.get("coefficients")
-        if not isinstance(coefficients, dict):
-            raise ConfigError([Problem(str(learned_path), 1, 1, "coefficients",
-                                       "a learned.yaml needs a `coefficients:` mapping")])
-        moves = learned.get("moves") or []
-        if not isinstance(moves, list) or not all(
-                isinstance(m, dict) and isinstance(m.get("coefficients"), dict) for m in moves):
-            raise ConfigError([Problem(str(learned_path), 1, 1, "moves",
-                                       "`moves:` must be a list of moves, each with a "
-                                       "`coefficients:` mapping")])
-        return scenario, tree, _numbers(coefficients), [
-            {**m, "coefficients": _numbers(m["coefficients"])} for m in moves]
+        learned = load_learned(learned_path, tree)
+        return scenario, tree, learned.coefficients, learned.moves
 
     # ---------------------------------------------------------------- states/
 
@@ -332,8 +307,9 @@ class RunFolder:
         write_json(self.states_file, info)
 
     def read_states(self) -> dict[str, Any]:
-        """states/states.json; OSError or ValueError when it cannot be read."""
-        return _read_json(self.states_file)
+        """states/states.json as JSON data; ConfigError when it is missing or not one."""
+        validate_json(StatesFile, data := read_json(self.states_file), str(self.states_file))
+        return data
 
     def write_arrays(self, name: str, **arrays: Any) -> str:
         """states/NAME.npz (see `write_arrays`); its path in the folder, as states.json

@@ -7,7 +7,7 @@ from typing import Annotated
 
 import typer
 
-from brachi.cli.console import fail, say_report
+from brachi.cli.console import config_errors, fail, say_report
 
 EXAMPLE = "brachi report runs/overhand-20250101-120000"
 
@@ -27,7 +27,8 @@ def report(
     from brachi.report import ReportError
 
     try:
-        built = make_report(run_dir)
+        with config_errors():
+            built = make_report(run_dir)
     except ReportError as err:
         fail(str(err))
     say_report(built)

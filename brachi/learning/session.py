@@ -104,6 +104,8 @@ def learn(scenario: Scenario, tree: BehaviourTree, out: Path | None = None,
     finally:
         trials.close()
     trials.check_all_replayed()
+    trials.open_log()  # a resumed run that needed no new trial: trials.jsonl without a cut line
+    trials.close()
     result = LearnResult(
         success=outcome.success, steps=outcome.steps, n_trials=len(trials.trials),
         coefficients=dict(zip(names, outcome.estimate.tolist(), strict=True)),
@@ -138,7 +140,13 @@ class _Trials:
             self.pool = TrialPool(self.scenario, self.tree, workers)
             runner = self.pool.runner
         self.runner = runner or TrialRunner(self.scenario, self.tree)
-        if self.out is not None:
+        if not self.recorded:
+            self.open_log()
+
+    def open_log(self) -> None:
+        """resolved_config.json and trials.jsonl; resuming, only once every recorded trial
+        was found to be the one the learner asks for (a refused resume changes nothing)."""
+        if self.out is not None and self.log is None:
             folder = RunFolder(self.out)
             folder.write_resolved_config(self.scenario, self.tree)  # what `brachi report` reads
             self.log = folder.open_trials(self.recorded)
@@ -148,6 +156,7 @@ class _Trials:
             self.log.close()
         if self.pool is not None:
             self.pool.close()
+            self.pool = None
 
     def values(self, point: Point) -> dict[str, float]:
         return dict(zip(self.names, point.x.tolist(), strict=True))
@@ -169,6 +178,7 @@ class _Trials:
                    self.runner.run(self.values(point),
                                    seed=trial_seed(self.scenario.seed, index)))
             entry = {"index": index, "step": step, "role": role, **res.summary()}
+            self.open_log()
             if self.log is not None:
                 self.log.write(json.dumps(entry) + "\n")
                 self.log.flush()

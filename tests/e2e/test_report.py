@@ -217,7 +217,11 @@ def test_no_report_skips_the_pages_and_report_builds_what_it_can(invoke, tmp_pat
 def test_report_of_a_folder_that_is_no_run_exits_2(invoke, tmp_path: Path) -> None:
     result = invoke("report", tmp_path)
     assert result.exit_code == 2
-    assert "result.json: not found" in result.output
+    assert result.output == f"{tmp_path / 'result.json'}:1:1: not found: give a run folder " \
+        "written by `brachi learn`\n"
+    nothing = invoke("report", tmp_path / "nothing")
+    assert nothing.exit_code == 2
+    assert nothing.output.startswith(f"{tmp_path / 'nothing'}:1:1: not a folder")
     with pytest.raises(ReportError, match="not a folder"):
         build_report(tmp_path / "nothing")
 

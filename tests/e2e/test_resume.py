@@ -120,15 +120,32 @@ def test_a_changed_scenario_is_refused(short_run: Path, tmp_path: Path) -> None:
         resume_run(run)
 
 
+def _record(index: int) -> str:
+    """A trials.jsonl line of trial `index` (a missed trial's numbers)."""
+    return json.dumps({
+        "index": index, "step": 1, "role": "current", "coefficients": {"r3": 1.0},
+        "performance": {"d_hand": 0.1}, "error": {"d_hand": -0.1},
+        "within_tolerance": {"d_hand": False}, "cost": 1.0, "caught": False, "held": False,
+        **dict.fromkeys(("catch_time", "release_time", "bar_to_bar", "failure",
+                         "closest_approach", "approach_speed", "approach_misalignment",
+                         "catch_work", "catch_peak_force")),
+        "peak_joint_speed": {}, "peak_torque": {}})
+
+
 def test_recorded_trials_leave_out_a_line_cut_short(tmp_path: Path) -> None:
-    (tmp_path / "trials.jsonl").write_text('{"index": 0}\n{"index": 1}\n{"index": 2, "st')
-    assert RunFolder(tmp_path).read_trials() == [{"index": 0}, {"index": 1}]
-    (tmp_path / "trials.jsonl").write_text('{"index": 0}\n{"index": 1\n{"index": 2}\n')
+    log = tmp_path / "trials.jsonl"
+    log.write_text(f"{_record(0)}\n{_record(1)}\n{_record(2)[:30]}")
+    assert [r["index"] for r in RunFolder(tmp_path).read_trials()] == [0, 1]
+    log.write_text(f"{_record(0)}\n{_record(1)[:-1]}\n{_record(2)}\n")
     with pytest.raises(ConfigError, match=r"trials.jsonl:2:\d+: not a JSON trial record"):
         RunFolder(tmp_path).read_trials()
-    (tmp_path / "trials.jsonl").write_text('{"index": 0}\n{"index": 2}\n')
+    log.write_text(f"{_record(0)}\n{_record(2)}\n")
     with pytest.raises(ConfigError, match=r"trials.jsonl:2:1: index: expected the record of "
                                           r"trial 1"):
+        RunFolder(tmp_path).read_trials()
+    bad = _record(1).replace('"cost": 1.0', '"cost": "x"')
+    log.write_text(f"{_record(0)}\n{bad}\n")
+    with pytest.raises(ConfigError, match=r"trials.jsonl:2:1: cost: must be a number"):
         RunFolder(tmp_path).read_trials()
     assert RunFolder(tmp_path / "nowhere").read_trials() == []
 

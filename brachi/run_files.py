@@ -1,0 +1,248 @@
+"""One loader per kind of run-folder file, each with a schema: bad content is a ConfigError
+at ``PATH:LINE:COL: field: message`` (a JSON syntax error at its line and column, a schema
+error at 1:1 with its field; learned.yaml at the line of the value).
+
+`brachi.run_folder.RunFolder` reads its files through these; nothing else parses them.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
+
+from brachi.config import BehaviourTree, ConfigError, Problem, Scenario
+from brachi.config.loader import (
+    SET,
+    _message,
+    _validate,
+    apply_overrides,
+    check_behaviour,
+    check_runnable,
+    check_scenario,
+)
+from brachi.config.models import Finite, Int
+from brachi.config.yamldoc import Document, Mark, _hint, load_yaml, read_bounded
+
+__all__ = ["MAX_JSON_BYTES", "Learned", "check_learned", "load_learned", "parse_json",
+           "read_json", "resolved_models", "validate_json"]
+
+MAX_JSON_BYTES = 256_000_000  # a run of 10 000 trials writes about 35 MB of result.json
+
+
+def _problem(file: str, line: int, col: int, path: str, message: str) -> ConfigError:
+    return ConfigError([Problem(file, line, col, path, message)])
+
+
+def parse_json(text: str, file: str, line: int = 1) -> Any:
+    """JSON data of ``text`` (line ``line`` of ``file``); ConfigError at the error's place."""
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError as err:
+        raise _problem(file, line + err.lineno - 1, err.colno, "",
+                       f"not JSON: {err.msg}") from None
+    except RecursionError:
+        raise _problem(file, line, 1, "", "not JSON brachi reads: nested too deep") from None
+    except ValueError as err:  # an integer of thousands of digits
+        raise _problem(file, line, 1, "", f"not JSON brachi reads: {err}") from None
+
+
+def read_json(path: str | os.PathLike[str]) -> Any:
+    """A JSON file's data: ConfigError when it is missing, over MAX_JSON_BYTES, not UTF-8 or
+    not JSON."""
+    file = os.fspath(path)
+    if not os.path.isfile(file):
+        raise _problem(file, 1, 1, "", "not found: give a run folder written by `brachi learn`")
+    raw = read_bounded(file, MAX_JSON_BYTES, f"{MAX_JSON_BYTES // 1_000_000} MB")
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as err:
+        raise _problem(file, raw.count(b"\n", 0, err.start) + 1, 1, "",
+                       "file is not UTF-8 text") from None
+    return parse_json(text, file)
+
+
+def validate_json(model: type[BaseModel], data: Any, file: str, line: int = 1) -> BaseModel:
+    """``data`` checked against ``model``; ConfigError at ``file:line:1`` naming each field."""
+    if not isinstance(data, dict):
+        raise _problem(file, line, 1, "", f"must be a JSON object (a mapping), got "
+                       f"{type(data).__name__ if data is not None else 'null'}")
+    try:
+        return model.model_validate(data)
+    except ValidationError as err:
+        raise ConfigError([Problem(file, line, 1, ".".join(str(p) for p in e["loc"]),
+                                   _message(e)) for e in err.errors(include_url=False)]) from None
+
+
+class _Open(BaseModel):
+    """A record: the fields readers rely on are checked; the others are kept as they are."""
+
+    model_config = ConfigDict(extra="allow", strict=True)
+
+
+class ConfigFile(BaseModel):
+    """config.json: how a learn run was started."""
+
+    model_config = ConfigDict(extra="forbid", strict=True)
+    scenario_file: str
+    overrides: list[str]
+    learner: str | None = None
+    max_trials: int | None = Field(default=None, ge=1)
+
+
+class ResolvedFile(_Open):
+    """resolved_config.json: the scenario and the behaviour tree as the run used them."""
+
+    scenario: dict[str, Any]
+    behaviour: dict[str, Any]
+
+
+Number = float | None  # NaN and null are how a trial that failed records some numbers
+
+
+class TrialRecord(_Open):
+    """A line of trials.jsonl, an entry of result.json's trials: what resuming feeds back."""
+
+    index: int = Field(ge=0)
+    step: int = Field(ge=0)
+    role: str
+    coefficients: dict[str, float]
+    performance: dict[str, Number]
+    error: dict[str, Number]
+    within_tolerance: dict[str, bool]
+    cost: Number
+    caught: bool
+    held: bool
+    catch_time: Number
+    release_time: Number
+    bar_to_bar: Number
+    failure: str | None
+    closest_approach: Number
+    approach_speed: Number
+    approach_misalignment: Number
+    catch_work: Number
+    catch_peak_force: Number
+    peak_joint_speed: dict[str, Number]
+    peak_torque: dict[str, Number]
+
+
+class ResultFile(_Open):
+    """result.json: the outcome of a learn run. ``trials`` is there once the run finished."""
+
+    success: bool
+    trials: list[TrialRecord] | None = None
+    n_trials: int | None = Field(default=None, ge=0)
+    coefficients: dict[str, float] | None = None
+    moves: list[dict[str, Any]] | None = None
+
+
+class StatesFile(_Open):
+    """states/states.json: the trials re-run for the report and their arrays' files."""
+
+    trials: dict[str, dict[str, Any]]
+    skipped: dict[str, str] = {}
+
+
+def _under(key: str, problems: list[Problem]) -> ConfigError:
+    return ConfigError([p if p.file == SET else Problem(
+        p.file, p.line, p.col, f"{key}.{p.path}" if p.path else key, p.message)
+        for p in problems])
+
+
+def resolved_models(path: os.PathLike[str], data: dict[str, Any],
+                    overrides: Sequence[str] = ()) -> tuple[Scenario, BehaviourTree]:
+    """The scenario (with ``overrides``) and tree of resolved_config.json's ``data``, checked
+    as a scenario file and its behaviour file are; problems at 1:1 under ``scenario.`` or
+    ``behaviour.``."""
+    file = os.fspath(path)
+    docs = {key: Document(file, data[key], {"": Mark(file, 1, 1)})
+            for key in ("scenario", "behaviour")}
+    tree_doc = docs["behaviour"]
+    try:
+        tree = _validate(BehaviourTree, tree_doc)
+        problems = [*check_behaviour(tree, tree_doc), *check_runnable(tree, tree_doc)]
+    except ConfigError as err:
+        raise _under("behaviour", err.problems) from None
+    if problems:
+        raise _under("behaviour", problems)
+    doc = apply_overrides(docs["scenario"], overrides)
+    try:
+        scenario = _validate(Scenario, doc)
+    except ConfigError as err:
+        raise _under("scenario", err.problems) from None
+    problems = check_scenario(scenario, doc, tree)
+    if problems:
+        raise _under("scenario", problems)
+    return scenario, tree
+
+
+# --------------------------------------------------------------------------- learned.yaml
+
+
+class _Move(BaseModel):
+    model_config = ConfigDict(extra="allow", frozen=True)
+    move: Int | None = None
+    from_bar: Int | None = None
+    to_bar: Int | None = None
+    free_hand: str
+    gap: Finite
+    rise: Finite
+    success: bool
+    coefficients: dict[str, Finite]
+
+
+class _LearnedFile(BaseModel):
+    """learned.yaml, or any YAML file with a ``coefficients:`` mapping (`brachi trial
+    --coefficients`)."""
+
+    model_config = ConfigDict(extra="allow", frozen=True)
+    coefficients: dict[str, Finite]
+    moves: list[_Move] = []
+
+
+@dataclass(frozen=True)
+class Learned:
+    """The coefficients of a learned.yaml and its later moves (each move's record, with its
+    ``coefficients``)."""
+
+    coefficients: dict[str, float]
+    moves: list[dict[str, Any]]
+
+
+def check_learned(doc: Document, tree: BehaviourTree) -> list[Problem]:
+    """Every coefficient (the moves' too) is named by a behaviour of ``tree``, and timing
+    coefficients are above 0 (Eq. 2)."""
+    known = tree.coefficient_names()
+    timing = {b.timing for c in tree.coordinators.values() for b in c.behaviours.values()
+              if b.timing}
+    data = doc.data
+    sections = [("coefficients", data["coefficients"])] + [
+        (f"moves.{i}.coefficients", m["coefficients"]) for i, m in enumerate(data.get("moves")
+                                                                              or [])]
+    problems = []
+    for prefix, values in sections:
+        for name, value in values.items():
+            path = f"{prefix}.{name}"
+            if name not in known:
+                problems.append(doc.problem(path, f"no behaviour names coefficient '{name}'"
+                                            + _hint(name, known), key=True))
+            elif name in timing and value <= 0:
+                problems.append(doc.problem(path, f"timing coefficient '{name}' must be above "
+                                            f"0 (Eq. 2), got {value:g}"))
+    return problems
+
+
+def load_learned(path: str | os.PathLike[str], tree: BehaviourTree) -> Learned:
+    """learned.yaml (or a file like it) checked against ``tree``; ConfigError at the line of
+    each bad value."""
+    doc = load_yaml(path)
+    spec = _validate(_LearnedFile, doc)
+    problems = check_learned(doc, tree)
+    if problems:
+        raise ConfigError(problems)
+    moves = [{**m.model_dump(), "coefficients": dict(m.coefficients)} for m in spec.moves]
+    return Learned({k: float(v) for k, v in spec.coefficients.items()}, moves)
