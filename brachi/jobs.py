@@ -296,13 +296,14 @@ def replay_job(source: Path | str, bars: int | None = None, out: Path | None = N
                               seed=scenario.seed)
     doc = {"scenario": scenario.name, **({"ladder": str(ladder)} if ladder else {}),
            **result.summary(), **traverse_summary(result, spec, source_moves)}
-    replay.write_doc(doc)
     done = ReplayJobResult(replay.path, doc, result, moves)
-    if video and result.frames is not None:
-        from brachi.report.locomotion_media import write_media
+    with replay.staged() as staging:  # a failure leaves no replay/ behind, nor half of one
+        staging.write_doc(doc)
+        if video and result.frames is not None:
+            from brachi.report.locomotion_media import write_media
 
-        done.media, done.note = write_media(replay, runner.model, result.frames,
-                                            result.frame_times, spec.axes)
+            done.media, done.note = write_media(staging, runner.model, result.frames,
+                                                result.frame_times, spec.axes)
     return done
 
 

@@ -24,7 +24,10 @@ import importlib.util
 import io
 import json
 import os
-from collections.abc import Sequence
+import shutil
+import tempfile
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass, replace
 from datetime import datetime
 from pathlib import Path
@@ -353,6 +356,22 @@ class ReplayFolder:
 
     def __init__(self, path: str | os.PathLike[str]) -> None:
         self.path = Path(path)
+
+    @contextmanager
+    def staged(self) -> Iterator[ReplayFolder]:
+        """A ReplayFolder in a temporary folder whose files move into this one when the block
+        ends without an error; with an error, nothing of it is left behind."""
+        base = self.path.parent
+        while not base.exists():
+            base = base.parent
+        tmp = Path(tempfile.mkdtemp(prefix=f".{self.path.name}.", dir=base))
+        try:
+            yield ReplayFolder(tmp)
+            self.path.mkdir(parents=True, exist_ok=True)
+            for file in tmp.iterdir():
+                os.replace(file, self.path / file.name)
+        finally:
+            shutil.rmtree(tmp, ignore_errors=True)
 
     def __truediv__(self, name: str) -> Path:
         return self.path / name

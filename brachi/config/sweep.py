@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import itertools
+import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Annotated
@@ -12,8 +13,17 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_valida
 
 from brachi.config.errors import ConfigError, Problem
 from brachi.config.learners import LEARNERS
-from brachi.config.loader import load_scenario
-from brachi.config.yamldoc import load_yaml
+from brachi.config.loader import (
+    SET,
+    Scenario,
+    _validate,
+    apply_overrides,
+    check_scenario,
+    load_scenario,
+)
+from brachi.config.yamldoc import Document, load_yaml
+
+MAX_CELLS = 10_000  # learn runs of a sweep at most: more would take weeks, or hang expanding
 
 Scalar = float | int | str | bool
 
@@ -51,6 +61,11 @@ class SweepSpec(BaseModel):
                 raise ValueError(f"axes.{key}: an axis needs at least one value")
         return self
 
+    def count(self) -> int:
+        """The cells, without making them: axis lengths x learners x seeds."""
+        sizes = [v.num if isinstance(v, Range) else len(v) for v in self.axes.values()]
+        return math.prod(sizes) * len(self.learners) * self.seeds
+
     def axis_values(self) -> dict[str, list[Scalar]]:
         return {k: (v.values() if isinstance(v, Range) else list(v)) for k, v in self.axes.items()}
 
@@ -87,6 +102,8 @@ def cell_seed(sweep_seed: int, index: int) -> int:
 
 def cells(spec: SweepSpec) -> list[Cell]:
     """Every cell, in a fixed order: axes (file order, first slowest), learner, repeat."""
+    if spec.count() > MAX_CELLS:
+        raise ValueError(f"{spec.count()} cells is more than {MAX_CELLS}")
     axes = spec.axis_values()
     out = []
     combos = itertools.product(*axes.values(), spec.learners, range(spec.seeds))
@@ -112,25 +129,63 @@ def load_sweep(path: str | Path) -> tuple[SweepSpec, Path]:
         if learner not in LEARNERS:
             problems.append(doc.problem(f"learners.{i}", f"unknown learner {learner!r}; "
                                         f"known: {', '.join(LEARNERS)}"))
+    if spec.count() > MAX_CELLS:
+        sizes = " x ".join(str(v.num if isinstance(v, Range) else len(v))
+                           for v in spec.axes.values())
+        problems.append(doc.problem("axes", f"{spec.count():,} cells ({sizes} axis values x "
+                                    f"{len(spec.learners)} learners x {spec.seeds} seeds) "
+                                    f"is more than {MAX_CELLS:,}: a sweep is one learn run a "
+                                    "cell", key=True))
+    if "seed" in spec.axes:
+        problems.append(doc.problem("axes.seed", "each cell's seed is drawn from the sweep's "
+                                    "`seed:` (`seeds:` repeats every cell): an axis on the seed "
+                                    "would be overridden", key=True))
     if not base.is_file():
         problems.append(doc.problem("scenario", f"no scenario file {str(base)!r}"))
-    else:
-        for key, values in spec.axis_values().items():
-            for j, value in enumerate(values):
-                try:
-                    load_scenario(base, [f"{key}={_text(value)}"])
-                except ConfigError as err:
-                    message = err.problems[0].message
-                    if err.problems[0].col <= len(key) + 1:  # the key, not the value
-                        problems.append(doc.problem(f"axes.{key}", message, key=True))
-                    elif isinstance(spec.axes[key], list):
-                        problems.append(doc.problem(f"axes.{key}.{j}", message))
-                    else:
-                        problems.append(doc.problem(f"axes.{key}", message))
-                    break
     if problems:
         raise ConfigError(problems)
+    _, tree = load_scenario(base)  # the base's own errors, at its lines, not as an axis's
+    for key, values in spec.axis_values().items():
+        for j, value in enumerate(values):
+            try:
+                load_scenario(base, [f"{key}={_text(value)}"])
+            except ConfigError as err:
+                message = err.problems[0].message
+                if err.problems[0].col <= len(key) + 1:  # the key, not the value
+                    problems.append(doc.problem(f"axes.{key}", message, key=True))
+                elif isinstance(spec.axes[key], list):
+                    problems.append(doc.problem(f"axes.{key}.{j}", message))
+                else:
+                    problems.append(doc.problem(f"axes.{key}", message))
+                break
+    if problems:
+        raise ConfigError(problems)
+    _check_cells(doc, spec, base, tree)
     return spec, base
+
+
+def _check_cells(doc: Document, spec: SweepSpec, base: Path, tree) -> None:
+    """Every combination of axis values validated as a whole scenario before any cell runs:
+    axes each valid alone may not be together. The first cell that fails, at the axis whose
+    value broke it (or at `axes` when the base file's own value did)."""
+    keys, base_doc = list(spec.axes), load_yaml(base)
+    for combo in itertools.product(*spec.axis_values().values()):
+        overrides = [f"{k}={_text(v)}" for k, v in zip(keys, combo, strict=True)]
+        try:
+            if "behaviour" in spec.axes:
+                load_scenario(base, overrides)
+            else:
+                cell = apply_overrides(base_doc, overrides)
+                problems = check_scenario(_validate(Scenario, cell), cell, tree)
+                if problems:
+                    raise ConfigError(problems)
+        except ConfigError as err:
+            first = err.problems[0]
+            where = f"the cell {', '.join(overrides)}: "
+            if first.file == SET:
+                raise ConfigError([doc.problem(f"axes.{keys[first.line - 1]}", where + (
+                    f"{first.path}: " if first.path else "") + first.message, key=True)]) from None
+            raise ConfigError([doc.problem("axes", where + str(first), key=True)]) from None
 
 
 __all__ = ["Cell", "Problem", "Range", "SweepSpec", "cell_seed", "cells", "load_sweep"]

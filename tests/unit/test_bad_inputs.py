@@ -15,6 +15,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from brachi.config import ConfigError, load_behaviour, load_scenario, load_yaml
+from brachi.config.sweep import load_sweep
 
 ROOT = Path(__file__).resolve().parents[2]
 BAD = Path(__file__).parents[1] / "data" / "bad"
@@ -44,9 +45,12 @@ def expected(path: Path) -> list[str]:
 
 
 def load_any(path: Path, overrides: list[str] | None = None) -> None:
-    """What ``brachi check`` does: a scenario (it has 'behaviour:') or a behaviour file."""
+    """What ``brachi check`` does: a sweep (it has 'axes:'), a scenario ('behaviour:') or a
+    behaviour file."""
     data = load_yaml(path).data
-    if overrides or (isinstance(data, dict) and "behaviour" in data):
+    if isinstance(data, dict) and "axes" in data:
+        load_sweep(path)
+    elif overrides or (isinstance(data, dict) and "behaviour" in data):
         load_scenario(path, overrides or ())
     else:
         load_behaviour(path)
