@@ -1,0 +1,159 @@
+"""Every command that reads a run folder, over a broken one: exit 2, one `PATH:LINE:COL:` line
+per problem, no traceback, and the folder exactly as it was (no file added, changed or
+removed). Resuming a finished run, or a refused resume, changes nothing either."""
+
+from __future__ import annotations
+
+import json
+import re
+import shutil
+from collections.abc import Callable
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+OVERHAND = ROOT / "scenarios" / "overhand.yaml"
+PREFIX = re.compile(r"^/\S+:\d+:\d+: ")
+
+
+@pytest.fixture(scope="module")
+def run(invoke, tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A finished run of two trials."""
+    out = tmp_path_factory.mktemp("broken") / "run"
+    result = invoke("learn", OVERHAND, "--out", out, "--max-trials", "2", "--no-report",
+                    "--workers", "1")
+    assert result.exit_code == 1, result.output
+    return out
+
+
+def _sub(name: str, old: str, new: str) -> Callable[[Path], None]:
+    def edit(folder: Path) -> None:
+        text = (folder / name).read_text()
+        assert old in text
+        (folder / name).write_text(text.replace(old, new, 1))
+    return edit
+
+
+def _write(name: str, text: str) -> Callable[[Path], None]:
+    return lambda folder: (folder / name).write_text(text)
+
+
+def _cut(name: str) -> Callable[[Path], None]:
+    def edit(folder: Path) -> None:
+        text = (folder / name).read_text()
+        (folder / name).write_text(text[: len(text) // 2])
+    return edit
+
+
+def _drop(name: str, key: str) -> Callable[[Path], None]:
+    def edit(folder: Path) -> None:
+        doc = json.loads((folder / name).read_text())
+        del doc[key]
+        (folder / name).write_text(json.dumps(doc))
+    return edit
+
+
+def _coefficient(folder: Path, value: str) -> None:
+    text = (folder / "learned.yaml").read_text()
+    (folder / "learned.yaml").write_text(re.sub(r"(\n  t3: )\S+", rf"\g<1>{value}", text))
+
+
+REPLAY = ("replay", "{run}", "--no-video")
+VIEW = ("view", "{run}")
+TRIAL = ("trial", str(OVERHAND), "--coefficients", "{run}/learned.yaml")
+REPORT = ("report", "{run}")
+RESUME = ("learn", "--resume", "{run}")
+
+BROKEN = {  # what is broken -> (how, the commands that read it)
+    "learned.yaml: a string": (lambda f: _coefficient(f, "fast"), [REPLAY, VIEW, TRIAL]),
+    "learned.yaml: timing 0": (lambda f: _coefficient(f, "0"), [REPLAY, VIEW, TRIAL]),
+    "learned.yaml: unknown name": (_sub("learned.yaml", "coefficients:\n",
+                                        "coefficients:\n  zz: 1.0\n"), [REPLAY, VIEW, TRIAL]),
+    "learned.yaml: a list": (_write("learned.yaml", "- 1\n"), [REPLAY, VIEW, TRIAL]),
+    "learned.yaml: bad moves": (_sub("learned.yaml", "coefficients:\n", "moves: [1]\n"
+                                     "coefficients:\n"), [REPLAY, VIEW]),
+    "config.json: truncated": (_cut("config.json"), [REPLAY, VIEW, RESUME]),
+    "config.json: a list": (_write("config.json", "[1, 2]\n"), [REPLAY, VIEW, RESUME]),
+    "config.json: no overrides": (_drop("config.json", "overrides"), [REPLAY, VIEW, RESUME]),
+    "resolved_config.json: truncated": (_cut("resolved_config.json"), [REPORT, RESUME]),
+    "resolved_config.json: no scenario": (_drop("resolved_config.json", "scenario"),
+                                          [REPORT, RESUME]),
+    "resolved_config.json: bad ladder": (_sub("resolved_config.json", '"spacing": 0.4',
+                                              '"spacing": "wide"'), [REPORT]),
+    "result.json: truncated": (_cut("result.json"), [REPORT, RESUME]),
+    "result.json: a number": (_write("result.json", "3\n"), [REPORT, RESUME]),
+    "result.json: no trials": (_drop("result.json", "trials"), [REPORT, RESUME]),
+    "trials.jsonl: a bad line": (_sub("trials.jsonl", '"index": 1', '"index": "1"'), [RESUME]),
+    "trials.jsonl: nested deep": (_write("trials.jsonl", "[" * 100_000 + "\n"), [RESUME]),
+}
+
+
+def _snapshot(folder: Path) -> dict[str, bytes]:
+    return {str(p.relative_to(folder)): p.read_bytes() if p.is_file() else b"<dir>"
+            for p in sorted(folder.rglob("*"))}
+
+
+CASES = [(what, command) for what, (_, commands) in BROKEN.items() for command in commands]
+
+
+@pytest.mark.parametrize(("what", "command"), CASES,
+                         ids=[f"{w} / {c[0]}" for w, c in CASES])
+def test_a_broken_run_folder_is_refused_and_left_as_it_was(invoke, run: Path, tmp_path: Path,
+                                                          what: str, command: tuple) -> None:
+    folder = tmp_path / "run"
+    shutil.copytree(run, folder)
+    BROKEN[what][0](folder)
+    before = _snapshot(folder)
+    result = invoke(*[a.format(run=folder) for a in command])
+    assert result.exit_code == 2, result.output
+    assert "Traceback" not in result.output
+    lines = result.stderr.splitlines()
+    assert lines and all(PREFIX.match(line) for line in lines), result.stderr
+    assert str(folder) in lines[0]
+    assert _snapshot(folder) == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run"]  # nothing beside it either
+
+
+def test_resuming_a_finished_run_says_so_and_changes_nothing(invoke, run: Path,
+                                                             tmp_path: Path) -> None:
+    folder = tmp_path / "run"
+    shutil.copytree(run, folder)
+    before = _snapshot(folder)
+    result = invoke("learn", "--resume", folder)
+    assert result.exit_code == 2
+    assert result.stderr == (f"{folder / 'result.json'}:1:1: the run finished (2 trials, "
+                             "success: no): nothing to resume; start a new run with "
+                             "`brachi learn`\n")
+    assert _snapshot(folder) == before
+
+
+def test_a_refused_resume_changes_nothing(invoke, run: Path, tmp_path: Path) -> None:
+    folder = tmp_path / "run"
+    shutil.copytree(run, folder)
+    (folder / "result.json").unlink()  # killed before the end
+    lines = (folder / "trials.jsonl").read_text().splitlines()
+    record = json.loads(lines[1])
+    record["coefficients"]["r3"] += 1e-9  # not the trial the learner asks for
+    (folder / "trials.jsonl").write_text(f"{lines[0]}\n{json.dumps(record)}\n{lines[1][:20]}")
+    before = _snapshot(folder)
+    result = invoke("learn", "--resume", folder)
+    assert result.exit_code == 2, result.output
+    assert f"\n{folder / 'trials.jsonl'}:2:1: coefficients: trial 1 was recorded with" in \
+        result.stderr  # after the progress lines
+    assert _snapshot(folder) == before
+
+
+def test_replay_of_a_bad_ladder_leaves_no_replay_folder(invoke, run: Path,
+                                                        tmp_path: Path) -> None:
+    folder = tmp_path / "run"
+    shutil.copytree(run, folder)
+    ladder = tmp_path / "ladder.yaml"
+    ladder.write_text("ladder: {spacing: 9}\n")
+    before = _snapshot(folder)
+    result = invoke("replay", folder, "--ladder", ladder, "--no-video")
+    assert result.exit_code == 2 and PREFIX.match(result.stderr), result.output
+    assert _snapshot(folder) == before
+    result = invoke("replay", folder, "--bars", "1", "--no-video")  # refused by its option
+    assert result.exit_code == 2
+    assert _snapshot(folder) == before

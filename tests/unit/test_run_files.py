@@ -1,0 +1,128 @@
+"""`brachi.run_files`: one loader per run-folder file, each bad content a ConfigError at
+`PATH:LINE:COL: field: message`; `ReplayFolder.staged` leaves nothing behind on an error."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from brachi.config import ConfigError, load_behaviour, load_scenario
+from brachi.run_files import load_learned, read_json, resolved_models
+from brachi.run_folder import RunFolder, config_doc
+
+ROOT = Path(__file__).resolve().parents[2]
+TREE = load_behaviour(ROOT / "behaviours" / "overhand.yaml")
+
+
+def problems(call, *args) -> list[str]:
+    with pytest.raises(ConfigError) as info:
+        call(*args)
+    return [str(p) for p in info.value.problems]
+
+
+@pytest.mark.parametrize(("text", "expect"), [
+    ('{"a": 1,\n  "b": }', "2:8: not JSON: Expecting value"),
+    ("", "1:1: not JSON: Expecting value"),
+    ("[" * 100_000, "1:1: not JSON brachi reads: nested too deep"),
+    ('{"a": ' + "9" * 5000 + "}", "1:1: not JSON brachi reads: Exceeds the limit"),
+])
+def test_json_errors_at_their_line_and_column(tmp_path: Path, text: str, expect: str) -> None:
+    path = tmp_path / "result.json"
+    path.write_text(text)
+    [line] = problems(read_json, path)
+    assert line.startswith(f"{path}:{expect}")
+
+
+def test_a_missing_or_undecodable_json_file(tmp_path: Path) -> None:
+    assert problems(read_json, tmp_path / "x.json") == [
+        f"{tmp_path / 'x.json'}:1:1: not found: give a run folder written by `brachi learn`"]
+    (tmp_path / "y.json").write_bytes(b'{\n"a": "\xff"}')
+    assert problems(read_json, tmp_path / "y.json") == [
+        f"{tmp_path / 'y.json'}:2:1: file is not UTF-8 text"]
+
+
+def test_config_json_names_each_bad_field(tmp_path: Path) -> None:
+    folder = RunFolder(tmp_path)
+    (tmp_path / "config.json").write_text('{"scenario_file": 3, "max_trials": 0, "x": 1}')
+    path = tmp_path / "config.json"
+    assert problems(folder.read_config) == [
+        f"{path}:1:1: scenario_file: must be text, got 3",
+        f"{path}:1:1: overrides: field required",
+        f"{path}:1:1: max_trials: must be greater than or equal to 1, got 0",
+        f"{path}:1:1: x: unknown key 'x'"]
+
+
+def test_resolved_config_without_scenario_is_a_config_error(tmp_path: Path) -> None:
+    folder = RunFolder(tmp_path)
+    (tmp_path / "resolved_config.json").write_text('{"behaviour": {}}')
+    assert problems(folder.read_resolved_config) == [
+        f"{tmp_path / 'resolved_config.json'}:1:1: scenario: field required"]
+
+
+def test_resolved_config_is_checked_as_a_scenario_file_is(tmp_path: Path) -> None:
+    doc = json.loads(json.dumps(config_doc(*load_scenario(ROOT / "scenarios" / "overhand.yaml"))))
+    doc["scenario"]["tracker"]["markers"] = ["hand_r"]  # the indices read hand_l
+    doc["behaviour"]["posture"] = {"elbow_z": 0.0}
+    path = tmp_path / "resolved_config.json"
+    assert problems(resolved_models, path, doc) == [
+        f"{path}:1:1: behaviour.posture.elbow_z: unknown joint 'elbow_z' (did you mean "
+        "'elbow_r'?)"]
+    del doc["behaviour"]["posture"]
+    assert problems(resolved_models, path, doc)[0].startswith(
+        f"{path}:1:1: scenario.indices.d_hand.of: marker 'hand_l' is not followed")
+    doc["scenario"]["tracker"]["markers"] = ["hand_l", "hand_r", "neck", "cog", "com"][:1]
+    assert problems(resolved_models, path, doc, ["ladder.spacing=wide"]) == [
+        "--set:1:16: ladder.spacing: must be a number, got 'wide'"]
+
+
+def test_result_json_of_a_finished_run_needs_its_trials(tmp_path: Path) -> None:
+    folder = RunFolder(tmp_path)
+    (tmp_path / "result.json").write_text('{"success": false}')
+    assert folder.read_result() == {"success": False}
+    assert problems(folder.read_result, True) == [
+        f"{tmp_path / 'result.json'}:1:1: trials: field required (a finished run's "
+        "result.json has it)"]
+    (tmp_path / "result.json").write_text('{"success": "no", "trials": [{"index": 0}]}')
+    found = problems(folder.read_result)
+    assert found[0] == f"{tmp_path / 'result.json'}:1:1: success: must be true or false, got 'no'"
+    assert f"{tmp_path / 'result.json'}:1:1: trials.0.step: field required" in found
+
+
+@pytest.mark.parametrize(("text", "expect"), [
+    ("coefficients: {r3: fast}\n", "1:20: coefficients.r3: must be a number, got 'fast'"),
+    ("coefficients: {r3: true}\n", "1:20: coefficients.r3: must be a number, got true"),
+    ("coefficients:\n  zz: 1.0\n", "2:3: coefficients.zz: no behaviour names coefficient 'zz'"),
+    ("coefficients: {t3: 0}\n",
+     "1:20: coefficients.t3: timing coefficient 't3' must be above 0 (Eq. 2), got 0"),
+    ("coefficients: {t3: 1}\nmoves:\n  - {free_hand: right, gap: 0.4, rise: 0, success: true,"
+     " coefficients: {t4: -1}}\n",
+     "3:77: moves.0.coefficients.t4: timing coefficient 't4' must be above 0 (Eq. 2), got -1"),
+    ("- 1\n", "1:1: the file must be a mapping of keys such as 'name: ...', got a list"),
+    ("scenario: x\n", "1:1: coefficients: field required"),
+])
+def test_learned_yaml_is_checked_against_the_tree(tmp_path: Path, text: str,
+                                                  expect: str) -> None:
+    path = tmp_path / "learned.yaml"
+    path.write_text(text)
+    assert problems(load_learned, path, TREE)[0] == f"{path}:{expect}"
+
+
+def test_a_good_learned_yaml(tmp_path: Path) -> None:
+    path = tmp_path / "learned.yaml"
+    path.write_text("scenario: overhand\nsuccess: true\ncoefficients: {r3: 1, t3: 0.9}\n")
+    learned = load_learned(path, TREE)
+    assert learned.coefficients == {"r3": 1.0, "t3": 0.9} and learned.moves == []
+
+
+def test_a_replay_that_fails_leaves_no_folder(tmp_path: Path) -> None:
+    replay = RunFolder(tmp_path / "run").replay()
+    with pytest.raises(RuntimeError), replay.staged() as staging:
+        staging.write_doc({"moves": []})
+        raise RuntimeError("the video encoder broke")
+    assert list(tmp_path.iterdir()) == []
+    with replay.staged() as staging:
+        staging.write_doc({"moves": []})
+    assert [p.name for p in replay.path.iterdir()] == ["replay.json"]
+    assert sorted(p.name for p in (tmp_path / "run").iterdir()) == ["replay"]
