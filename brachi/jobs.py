@@ -162,8 +162,16 @@ def _check_learner(name: str) -> None:
 def _new_setup(job: LearnJob) -> _Setup:
     if job.scenario is None:
         raise JobError("give a SCENARIO file, or --resume RUN_DIR")
+    from brachi.config import ConfigError
+    from brachi.config.loader import SET, regroup_overrides
+
     overrides = job.all_overrides()
-    spec, tree = load_scenario(job.scenario, overrides)
+    options = [(f"--{o.replace('_', '-')}", 1, True) for o in ("learner", "seed", "max_steps")
+               if getattr(job, o) is not None]
+    try:
+        spec, tree = load_scenario(job.scenario, overrides)
+    except ConfigError as err:
+        raise regroup_overrides(err, [(SET, len(job.overrides), False), *options]) from None
     _check_learner(spec.learning.learner)
     run_dir = fresh_folder(job.out, spec.name)
     RunFolder(run_dir).write_config(Path(job.scenario), overrides,

@@ -36,6 +36,7 @@ from typing import IO, Any
 import yaml
 
 from brachi.config import BehaviourTree, ConfigError, Problem, Scenario, load_scenario
+from brachi.config.loader import SET, regroup_overrides
 from brachi.config.yamldoc import read_bounded
 from brachi.run_files import (
     MAX_JSON_BYTES,
@@ -133,6 +134,15 @@ class RunConfig:
     overrides: list[str]
     learner: str | None = None  # None: the scenario's learning.learner
     max_trials: int | None = None  # None: the default budget
+
+    def load(self, overrides: Sequence[str], path: Path) -> tuple[Scenario, BehaviourTree]:
+        """The run's scenario and tree, plus `overrides`; a bad override of the run's own is
+        blamed on its config.json (`path`), one of `overrides` on --set."""
+        try:
+            return load_scenario(self.scenario_file, [*self.overrides, *overrides])
+        except ConfigError as err:
+            raise regroup_overrides(err, [(str(path), len(self.overrides), False),
+                                          (SET, len(overrides), False)]) from None
 
 
 def _not_found(path: Path, what: str = "give a run folder written by `brachi learn`") -> \
@@ -293,8 +303,7 @@ class RunFolder:
                                  "learned.yaml")
         if config_path.name == CONFIG:
             config = self.read_config()
-            scenario, tree = load_scenario(config.scenario_file,
-                                           [*config.overrides, *overrides])
+            scenario, tree = config.load(overrides, config_path)
         else:
             scenario, tree = self.read_resolved_config(overrides)
         learned = load_learned(learned_path, tree)
@@ -417,6 +426,6 @@ def resume_run(run_dir: Path) -> tuple[Scenario, BehaviourTree, RunConfig, list[
     trials.jsonl recorded. ConfigError when any of it cannot be read or does not agree."""
     folder = RunFolder(run_dir)
     config = folder.read_config()
-    scenario, tree = load_scenario(config.scenario_file, config.overrides)
+    scenario, tree = config.load((), folder / CONFIG)
     folder.check_same_config(scenario, tree)
     return scenario, tree, config, folder.read_trials()

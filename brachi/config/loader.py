@@ -51,6 +51,7 @@ __all__ = [
     "load_scenario",
     "load_yaml",
     "parse_yaml",
+    "regroup_overrides",
 ]
 
 SET = "--set"  # the file name of problems in --set overrides
@@ -423,6 +424,30 @@ def apply_overrides(
         out.values[key], out.keys[key] = Mark(SET, n, len(key) + 2), Mark(SET, n, 1)
     _raise(problems)
     return out
+
+
+def regroup_overrides(err: ConfigError, groups: Sequence[tuple[str, int, bool]]) -> ConfigError:
+    """``err`` with each ``--set:N`` problem put where its override was given: ``groups`` are
+    (where, how many, as_option) in the order the overrides were applied; ``--set`` groups
+    are numbered from 1 again, an option's (``--seed``) column counts from its value, any
+    other source (a run's config.json) is blamed at its line 1."""
+    problems = []
+    for p in err.problems:
+        line = p.line
+        for where, count, as_option in groups:
+            if p.file != SET or line > count:
+                line -= count
+                continue
+            if where == SET:
+                p = replace(p, line=line)
+            elif as_option:
+                p = replace(p, file=where, line=1, col=max(1, p.col - len(p.path) - 1))
+            else:
+                p = replace(p, file=where, line=1, col=1,
+                            message=f"override {line}: {p.message}")
+            break
+        problems.append(p)
+    return ConfigError(problems)
 
 
 # --------------------------------------------------------------------------- loading

@@ -129,6 +129,17 @@ def test_the_size_limit_answers_before_the_file_is_read_whole(tmp_path: Path,
     assert sizes == [MAX_BYTES + 1]
 
 
+def test_an_option_that_is_an_override_is_blamed_as_itself(invoke, tmp_path: Path) -> None:
+    result = invoke("learn", SHIPPED[0], "--set", "seed=1", "--learner", "nope", "--out",
+                    tmp_path / "run")
+    assert result.exit_code == 2
+    assert result.stderr.startswith("--learner:1:1: learning.learner: must be 'newton', ")
+    result = invoke("learn", SHIPPED[0], "--set", "seed=1", "--set", "ladder.spacing=wide",
+                    "--seed", "2", "--out", tmp_path / "run")
+    assert result.stderr == "--set:2:16: ladder.spacing: must be a number, got 'wide'\n"
+    assert not (tmp_path / "run").exists()
+
+
 def test_trial_and_learn_report_bad_files_alike(invoke, tmp_path: Path) -> None:
     path = BAD / "bool_as_number.yaml"
     for command in ("learn", "trial", "model"):
