@@ -28,7 +28,8 @@ from brachi.config.loader import (
 from brachi.config.models import Finite, Int
 from brachi.config.yamldoc import Document, Mark, _hint, load_yaml, read_bounded
 
-__all__ = ["MAX_JSON_BYTES", "Learned", "check_learned", "load_learned", "parse_json",
+__all__ = ["MAX_JSON_BYTES", "Learned", "check_learned", "check_states", "load_learned",
+           "parse_json",
            "read_json", "resolved_models", "validate_json"]
 
 MAX_JSON_BYTES = 256_000_000  # a run of 10 000 trials writes about 35 MB of result.json
@@ -140,11 +141,40 @@ class ResultFile(_Open):
     moves: list[dict[str, Any]] | None = None
 
 
+class _Saved(_Open):
+    file: str  # in the run folder, e.g. states/first.npz
+
+
+class _StateTrial(_Saved):
+    index: int = Field(ge=0)
+    step: int = Field(ge=0)
+    exact: bool
+    differences: dict[str, Any]
+
+
+class _StateTrials(_Open):
+    first: _StateTrial
+    final: _StateTrial
+
+
 class StatesFile(_Open):
     """states/states.json: the trials re-run for the report and their arrays' files."""
 
-    trials: dict[str, dict[str, Any]]
-    skipped: dict[str, str] = {}
+    trials: _StateTrials
+    skipped: dict[str, str]
+    strobe: _Saved | None = None
+
+
+def check_states(path: os.PathLike[str], data: dict[str, Any]) -> None:
+    """Every arrays file states.json names (relative to the run folder) exists."""
+    folder = os.path.dirname(os.path.dirname(os.fspath(path)))
+    named = [(f"trials.{k}.file", data["trials"][k]["file"]) for k in ("first", "final")]
+    if data.get("strobe") is not None:
+        named.append(("strobe.file", data["strobe"]["file"]))
+    problems = [Problem(os.fspath(path), 1, 1, key, f"no such file '{file}' in the run folder")
+                for key, file in named if not os.path.isfile(os.path.join(folder, file))]
+    if problems:
+        raise ConfigError(problems)
 
 
 def _under(key: str, problems: list[Problem]) -> ConfigError:

@@ -45,6 +45,7 @@ from brachi.run_files import (
     ResultFile,
     StatesFile,
     TrialRecord,
+    check_states,
     load_learned,
     parse_json,
     read_json,
@@ -96,11 +97,18 @@ def write_arrays(path: Path, **arrays: Any) -> None:
 
 
 def read_arrays(path: Path) -> dict[str, Any]:
-    """Every array of an npz file by name (no pickled objects)."""
+    """Every array of an npz file by name (no pickled objects); ConfigError when it is
+    missing or not an npz file."""
+    import zipfile
+
     import numpy as np
 
-    with np.load(path, allow_pickle=False) as data:
-        return {k: data[k] for k in data.files}
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            return {k: data[k] for k in data.files}
+    except (OSError, ValueError, EOFError, zipfile.BadZipFile) as err:
+        raise ConfigError([Problem(str(path), 1, 1, "", f"not an npz file of arrays: "
+                                   f"{getattr(err, 'strerror', None) or err}")]) from None
 
 
 def _image_bytes(images: Any, extension: str, **options: Any) -> bytes:
@@ -321,6 +329,7 @@ class RunFolder:
     def read_states(self) -> dict[str, Any]:
         """states/states.json as JSON data; ConfigError when it is missing or not one."""
         validate_json(StatesFile, data := read_json(self.states_file), str(self.states_file))
+        check_states(self.states_file, data)
         return data
 
     def write_arrays(self, name: str, **arrays: Any) -> str:

@@ -65,6 +65,20 @@ TRIAL = ("trial", str(OVERHAND), "--coefficients", "{run}/learned.yaml")
 REPORT = ("report", "{run}")
 RESUME = ("learn", "--resume", "{run}")
 
+def _states(npz: bytes | None) -> Callable[[Path], None]:
+    """states/ as a report's capture writes it, with arrays files of `npz` bytes (None: none)."""
+    def edit(folder: Path) -> None:
+        (folder / "states").mkdir()
+        trial = {"index": 0, "step": 1, "exact": True, "differences": {}}
+        info = {"trials": {label: {**trial, "file": f"states/{label}.npz"}
+                           for label in ("first", "final")}, "skipped": {}}
+        (folder / "states" / "states.json").write_text(json.dumps(info))
+        for label in ("first", "final"):
+            if npz is not None:
+                (folder / "states" / f"{label}.npz").write_bytes(npz)
+    return edit
+
+
 BROKEN = {  # what is broken -> (how, the commands that read it)
     "learned.yaml: a string": (lambda f: _coefficient(f, "fast"), [REPLAY, VIEW, TRIAL]),
     "learned.yaml: timing 0": (lambda f: _coefficient(f, "0"), [REPLAY, VIEW, TRIAL]),
@@ -87,6 +101,10 @@ BROKEN = {  # what is broken -> (how, the commands that read it)
     "result.json: truncated": (_cut("result.json"), [REPORT, RESUME]),
     "result.json: a number": (_write("result.json", "3\n"), [REPORT, RESUME]),
     "result.json: no trials": (_drop("result.json", "trials"), [REPORT, RESUME]),
+    "states.json: a list": (lambda f: (_states(b"")(f), _write("states/states.json", "[]")(f)),
+                            [REPORT]),
+    "states.json: no arrays": (_states(None), [REPORT]),
+    "states: not npz": (_states(b"PK\x03\x04 cut short"), [REPORT]),
     "trials.jsonl: a bad line": (_sub("trials.jsonl", '"index": 1', '"index": "1"'), [RESUME]),
     "trials.jsonl: nested deep": (_write("trials.jsonl", "[" * 100_000 + "\n"), [RESUME]),
 }
