@@ -237,18 +237,27 @@ def make_report(run_dir: Path | str) -> Report:
     trial is run); ConfigError when it is no folder or a file of it is missing or bad,
     before anything is written. The trial figures need states/, which a learn job with its
     report writes."""
-    from brachi.config import ConfigError, Problem
     from brachi.report import build_report
+
+    check_report_files(Path(run_dir))
+    return build_report(Path(run_dir))
+
+
+def check_report_files(run_dir: Path) -> None:
+    """What a report reads, each file as every command reads it, before anything is written:
+    ConfigError when the folder is none or a file is missing or bad."""
+    from brachi.config import ConfigError, Problem
+    from brachi.run_files import check_result
 
     folder = RunFolder(run_dir)
     if not folder.path.is_dir():
         raise ConfigError([Problem(str(folder.path), 1, 1, "", "not a folder: give a run "
                                    "folder written by `brachi learn`")])
-    folder.read_result(finished=True)  # each file as every command reads it, before any write
-    folder.read_resolved_config()
+    result = folder.read_result(finished=True)
+    scenario, _ = folder.read_resolved_config()
+    check_result(folder.path / "result.json", result, scenario)
     if folder.states_file.exists():
         folder.read_states()
-    return build_report(folder.path)
 
 
 @dataclass

@@ -28,9 +28,8 @@ from brachi.config.loader import (
 from brachi.config.models import Finite, Int
 from brachi.config.yamldoc import Document, Mark, _hint, load_yaml, read_bounded
 
-__all__ = ["MAX_JSON_BYTES", "Learned", "check_learned", "check_states", "load_learned",
-           "parse_json",
-           "read_json", "resolved_models", "validate_json"]
+__all__ = ["MAX_JSON_BYTES", "Learned", "check_learned", "check_result", "check_states",
+           "load_learned", "parse_json", "read_json", "resolved_models", "validate_json"]
 
 MAX_JSON_BYTES = 256_000_000  # a run of 10 000 trials writes about 35 MB of result.json
 
@@ -210,6 +209,19 @@ def resolved_models(path: os.PathLike[str], data: dict[str, Any],
     return scenario, tree
 
 
+def check_result(path: os.PathLike[str], data: dict[str, Any], scenario: Scenario) -> None:
+    """result.json agrees with the run's scenario: its coefficients and every trial's give a
+    value to each learned coefficient."""
+    names = scenario.learning.coefficients
+    places = [("coefficients", data.get("coefficients") or {})] + [
+        (f"trials.{i}.coefficients", t["coefficients"]) for i, t in enumerate(data["trials"])]
+    problems = [Problem(os.fspath(path), 1, 1, key, f"no value of the learned coefficient "
+                        f"'{missing[0]}'") for key, values in places
+                if (missing := [n for n in names if n not in values])]
+    if problems:
+        raise ConfigError(problems)
+
+
 # --------------------------------------------------------------------------- learned.yaml
 
 
@@ -245,22 +257,25 @@ class Learned:
 
 def check_learned(doc: Document, tree: BehaviourTree) -> list[Problem]:
     """Every coefficient (the moves' too) is named by a behaviour of ``tree``, and timing
-    coefficients are above 0 (Eq. 2)."""
+    coefficients are above 0 (Eq. 2); what is not a mapping or a number is left to the
+    schema."""
     known = tree.coefficient_names()
     timing = {b.timing for c in tree.coordinators.values() for b in c.behaviours.values()
               if b.timing}
-    data = doc.data
-    sections = [("coefficients", data["coefficients"])] + [
-        (f"moves.{i}.coefficients", m["coefficients"]) for i, m in enumerate(data.get("moves")
-                                                                              or [])]
+    data = doc.data if isinstance(doc.data, dict) else {}
+    moves = data.get("moves") if isinstance(data.get("moves"), list) else []
+    sections = [("coefficients", data.get("coefficients"))] + [
+        (f"moves.{i}.coefficients", m.get("coefficients")) for i, m in enumerate(moves)
+        if isinstance(m, dict)]
     problems = []
     for prefix, values in sections:
-        for name, value in values.items():
+        for name, value in values.items() if isinstance(values, dict) else ():
             path = f"{prefix}.{name}"
             if name not in known:
                 problems.append(doc.problem(path, f"no behaviour names coefficient '{name}'"
                                             + _hint(name, known), key=True))
-            elif name in timing and value <= 0:
+            elif (name in timing and isinstance(value, int | float)
+                  and not isinstance(value, bool) and value <= 0):
                 problems.append(doc.problem(path, f"timing coefficient '{name}' must be above "
                                             f"0 (Eq. 2), got {value:g}"))
     return problems
@@ -270,9 +285,13 @@ def load_learned(path: str | os.PathLike[str], tree: BehaviourTree) -> Learned:
     """learned.yaml (or a file like it) checked against ``tree``; ConfigError at the line of
     each bad value."""
     doc = load_yaml(path)
-    spec = _validate(_LearnedFile, doc)
     problems = check_learned(doc, tree)
+    try:
+        spec = _validate(_LearnedFile, doc)
+    except ConfigError as err:  # every problem at once, in the file's order
+        problems = [*err.problems, *problems]
     if problems:
-        raise ConfigError(problems)
+        once = {(p.line, p.col): p for p in reversed(problems)}
+        raise ConfigError(sorted(once.values(), key=lambda p: (p.line, p.col)))
     moves = [{**m.model_dump(), "coefficients": dict(m.coefficients)} for m in spec.moves]
     return Learned({k: float(v) for k, v in spec.coefficients.items()}, moves)

@@ -7,10 +7,17 @@ from __future__ import annotations
 import json
 import re
 import shutil
+import tempfile
 from collections.abc import Callable
 from pathlib import Path
 
 import pytest
+import yaml
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from brachi.config import ConfigError
+from brachi.jobs import JobError
 
 ROOT = Path(__file__).resolve().parents[2]
 OVERHAND = ROOT / "scenarios" / "overhand.yaml"
@@ -178,3 +185,97 @@ def test_replay_of_a_bad_ladder_leaves_no_replay_folder(invoke, run: Path,
     result = invoke("replay", folder, "--bars", "1", "--no-video")  # refused by its option
     assert result.exit_code == 2
     assert _snapshot(folder) == before
+
+
+# --------------------------------------------------------------------------- fuzzing
+
+FILES = ["learned.yaml", "config.json", "resolved_config.json", "result.json", "trials.jsonl"]
+VALUES = [None, "x", "", -1, 0, 1e308, 10**30, True, [], {}, [1], {"a": 1}, "ladder.x=1"]
+
+
+def _paths(data: object, prefix: tuple = ()) -> list[tuple]:
+    """Every place in nested JSON data (a path of keys and indices)."""
+    out = [prefix]
+    if isinstance(data, dict):
+        for key, value in list(data.items())[:30]:
+            out += _paths(value, (*prefix, key))
+    elif isinstance(data, list):
+        for i, value in enumerate(data[:5]):
+            out += _paths(value, (*prefix, i))
+    return out
+
+
+@st.composite
+def broken_file(draw: st.DrawFn, run: Path) -> tuple[str, bytes]:
+    """One run-folder file after a random structural or textual edit."""
+    name = draw(st.sampled_from(FILES))
+    text = (run / name).read_text()
+    kind = draw(st.sampled_from(["truncate", "junk", "value", "delete"]))
+    if kind == "truncate":
+        return name, text[: draw(st.integers(0, len(text)))].encode()
+    if kind == "junk":
+        at = draw(st.integers(0, len(text)))
+        junk = draw(st.sampled_from(list('{}[]":,\n\\') + ["\x00", "\xff", "NaN", "1e999"]))
+        return name, (text[:at] + junk + text[at + draw(st.integers(0, 2)):]).encode("utf-8",
+                                                                                    "replace")
+    lines = text.splitlines()
+    i = draw(st.integers(0, len(lines) - 1)) if name == "trials.jsonl" else None
+    data = yaml.safe_load(text) if name.endswith(".yaml") else json.loads(
+        lines[i] if i is not None else text)
+    path = draw(st.sampled_from(_paths(data)))
+    value = draw(st.sampled_from(VALUES))
+    if not path:
+        data = value
+    else:
+        parent = data
+        for key in path[:-1]:
+            parent = parent[key]
+        if kind == "delete" and isinstance(parent, dict):
+            del parent[path[-1]]
+        else:
+            parent[path[-1]] = value
+    if name.endswith(".yaml"):
+        out = yaml.safe_dump(data)
+    elif i is not None:
+        lines[i] = json.dumps(data)
+        out = "\n".join(lines) + "\n"
+    else:
+        out = json.dumps(data)
+    return name, out.encode()
+
+
+def _every_reader(folder: Path) -> None:
+    from brachi.jobs import _check_finished, check_report_files
+    from brachi.run_folder import RunFolder, resume_run
+
+    files = RunFolder(folder)
+    for read in (files.load, lambda: _check_finished(files, resume_run(folder)[3]),
+                 lambda: files.read_result(finished=True), files.read_resolved_config):
+        try:
+            read()
+        except ConfigError as err:
+            assert err.problems and all(PREFIX.match(str(p)) or str(p).startswith("--set:")
+                                        for p in err.problems), str(err)
+        except JobError:
+            pass
+    try:
+        check_report_files(folder)  # what make_report checks before it draws anything
+    except ConfigError as err:
+        assert all(PREFIX.match(str(p)) for p in err.problems), str(err)
+
+
+@pytest.mark.slow
+def test_random_edits_of_run_folder_files_end_in_config_errors(run: Path) -> None:
+    with tempfile.TemporaryDirectory() as tmp:
+        folder = Path(tmp) / "run"
+
+        @settings(max_examples=100, deadline=None,
+                  suppress_health_check=[HealthCheck.too_slow])
+        @given(broken_file(run))
+        def check(edit: tuple[str, bytes]) -> None:
+            shutil.rmtree(folder, ignore_errors=True)
+            shutil.copytree(run, folder)
+            (folder / edit[0]).write_bytes(edit[1])
+            _every_reader(folder)
+
+        check()
