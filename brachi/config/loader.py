@@ -198,6 +198,7 @@ def check_behaviour(tree: BehaviourTree, doc: Document) -> list[Problem]:
                 if joint not in ranges:
                     problems.append(doc.problem(f"joint_groups.{group}.{channel}.{i}",
                                                 f"unknown joint '{joint}'" + _hint(joint, known)))
+    problems.extend(_onsets_outside(tree, doc))
     for cname, coord in tree.coordinators.items():
         drivers: dict[str, str] = {}  # joint -> "behaviour.channel" driving it in this window
         for bname, beh in coord.behaviours.items():
@@ -219,6 +220,29 @@ def check_behaviour(tree: BehaviourTree, doc: Document) -> list[Problem]:
                             path = f"coordinators.{cname}.behaviours.{bname}.knots.{i}.{channel}"
                             problems.append(doc.problem(path, _outside(angle, joint, lo, hi)))
                             break
+    return problems
+
+
+def _onsets_outside(tree: BehaviourTree, doc: Document) -> list[Problem]:
+    """Each timing coefficient's onset lies inside its coordinator's window (Eq. 2 would
+    otherwise clamp it silently, and the file would not say what runs)."""
+    from brachi.control.trajectory import ONSET_MARGIN
+
+    problems = []
+    for cname, (t0, t1) in tree.windows().items():
+        margin = ONSET_MARGIN * (t1 - t0)
+        lo, hi = margin, t1 - t0 - margin
+        for bname, beh in tree.coordinators[cname].behaviours.items():
+            onset = beh.onset_time
+            if beh.timing is None or lo <= onset <= hi:
+                continue
+            path = f"coordinators.{cname}.behaviours.{bname}"
+            what = "onset" if beh.onset is not None else "the default onset (the knots' middle)"
+            problems.append(doc.problem(f"{path}.{'onset' if beh.onset is not None else 'timing'}",
+                                        f"{what} {onset:g} s lies outside the window of "
+                                        f"coordinator '{cname}' ({lo:.3g} to {hi:.3g} s from "
+                                        "its start): "
+                                        "Eq. 2 would clamp it; set `onset:` inside"))
     return problems
 
 
