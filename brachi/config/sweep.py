@@ -9,7 +9,7 @@ from pathlib import Path
 from typing import Annotated
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from brachi.config.errors import ConfigError, Problem
 from brachi.config.learners import LEARNERS
@@ -118,11 +118,7 @@ def load_sweep(path: str | Path) -> tuple[SweepSpec, Path]:
     """The sweep file and its base scenario's path. Each axis key and value is checked
     against the scenario now, so a bad axis is reported at its line in the sweep file."""
     doc = load_yaml(path)
-    try:
-        spec = SweepSpec.model_validate(doc.data)
-    except ValidationError as err:
-        raise ConfigError([doc.problem(".".join(str(p) for p in e["loc"]) or "", e["msg"])
-                           for e in err.errors()]) from None
+    spec = _validate(SweepSpec, doc)  # each problem at its value, as in a scenario file
     base = (Path(path).parent / spec.scenario)
     problems = []
     for i, learner in enumerate(spec.learners):
