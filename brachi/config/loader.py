@@ -487,10 +487,36 @@ def _resolve(path: str, stack: tuple[str, ...] = ()) -> tuple[
         origins = origins_of(doc)
     else:
         parent_doc, _, parent_origins = _resolve(parent, (*stack, doc.file))
+        child = doc.file
         doc, origins = merge(parent_doc, parent_origins, doc)
+        try:
+            tree = _validate(BehaviourTree, doc)
+            _raise(check_behaviour(tree, doc))
+        except ConfigError as err:
+            raise ConfigError(_blame_child(err.problems, doc, origins, child)) from None
+        return doc, tree, origins
     tree = _validate(BehaviourTree, doc)
     _raise(check_behaviour(tree, doc))
     return doc, tree, origins
+
+
+def _blame_child(problems: list[Problem], doc: Document, origins: dict[str, Origin],
+                 child: str) -> list[Problem]:
+    """A behaviour inherited whole, broken by the joint group the child file redefined: the
+    problem at the child's group, where the change has to be made."""
+    out = []
+    for p in problems:
+        parts = p.path.split(".")
+        node: Any = doc.data
+        for key in [*parts[:4], "group"] if parts[0] == "coordinators" else []:
+            node = node.get(key) if isinstance(node, dict) else None
+        origin = origins.get(f"joint_groups.{node}") if isinstance(node, str) else None
+        group = node
+        if p.file != child and origin is not None and origin.file == child:
+            p = Problem(origin.file, origin.line, origin.col, f"joint_groups.{group}",
+                        f"{p.message} (the behaviour inherited from {p.file}:{p.line})")
+        out.append(p)
+    return sorted(out, key=lambda p: (p.file != child, p.line, p.col))
 
 
 def load_behaviour_with_origins(
