@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import copy
 import difflib
+import functools
 import math
 import os
 import re
@@ -275,6 +276,17 @@ def _check_marker(doc: Document, path: str, marker: str, followed: Sequence[str]
     return None
 
 
+@functools.cache
+def _cog_markers(free_hand: str) -> tuple[str, ...]:
+    """The markers the tracker's centre-of-gravity model reads (`brachi.sim.cog_model`)."""
+    import mujoco
+
+    from brachi.assets import ROBOT_XML
+    from brachi.sim.cog_model import cog_model
+
+    return cog_model(mujoco.MjModel.from_xml_path(str(ROBOT_XML)), free_hand).markers
+
+
 def check_scenario(
     scenario: Scenario, doc: Document, tree: BehaviourTree | None = None
 ) -> list[Problem]:
@@ -301,7 +313,12 @@ def check_scenario(
                            *((f"continuous.indices.{n}.of", s) for n, s in later.items()
                              if s != "same")]:
         path = path_of
-        if isinstance(index.of, str):
+        if index.of == "cog":
+            needed = [m for m in _cog_markers(scenario.robot.free_hand) if m not in followed]
+            found = [doc.problem(path, f"the tracker estimates 'cog' from the markers "
+                                 f"{', '.join(_cog_markers(scenario.robot.free_hand))}: add "
+                                 f"{', '.join(needed)} to tracker.markers")] if needed else []
+        elif isinstance(index.of, str):
             found = [_check_marker(doc, path, index.of, followed, markers, ("cog", "com"))]
         else:
             found = [_check_marker(doc, f"{path}.{j}", m, followed, markers)
