@@ -238,9 +238,11 @@ def make_report(run_dir: Path | str) -> Report:
     before anything is written. The trial figures need states/, which a learn job with its
     report writes."""
     from brachi.report import build_report
+    from brachi.run_folder import FIGURE_DIR, HTML_FILE, MD_FILE
 
     check_report_files(Path(run_dir))
-    return build_report(Path(run_dir))
+    with RunFolder(run_dir).unchanged_on_error(FIGURE_DIR, HTML_FILE, MD_FILE):
+        return build_report(Path(run_dir))
 
 
 def check_report_files(run_dir: Path) -> None:

@@ -343,6 +343,30 @@ class RunFolder:
         """The arrays of an npz file of the folder (`file` as states.json names it)."""
         return read_arrays(self / file)
 
+    @contextmanager
+    def unchanged_on_error(self, *names: str) -> Iterator[None]:
+        """The folder's files or folders `names` put back as they were when the block raises
+        (a report that fails half-way leaves neither new nor half-rewritten figures)."""
+        keep = Path(tempfile.mkdtemp(prefix=".unchanged.", dir=self.path))
+        try:
+            for name in names:
+                if (self / name).is_dir():
+                    shutil.copytree(self / name, keep / name)
+                elif (self / name).exists():
+                    shutil.copy2(self / name, keep / name)
+            yield
+        except BaseException:
+            for name in names:
+                if (self / name).is_dir():
+                    shutil.rmtree(self / name)
+                else:
+                    (self / name).unlink(missing_ok=True)
+                if (keep / name).exists():
+                    os.replace(keep / name, self / name)
+            raise
+        finally:
+            shutil.rmtree(keep, ignore_errors=True)
+
     # ---------------------------------------------------------------- the report
 
     def write_figure(self, name: str, png: bytes) -> str:

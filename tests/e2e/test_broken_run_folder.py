@@ -279,3 +279,28 @@ def test_random_edits_of_run_folder_files_end_in_config_errors(run: Path) -> Non
             _every_reader(folder)
 
         check()
+
+
+def test_a_report_that_fails_half_way_leaves_the_folder_as_it_was(
+        run: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    from brachi.jobs import make_report
+    from brachi.report import page
+
+    folder = tmp_path / "run"
+    shutil.copytree(run, folder)
+    (folder / "figures").mkdir()
+    (folder / "figures" / "old.png").write_bytes(b"old")
+    (folder / "report.md").write_text("the last report\n")
+    before = _snapshot(folder)
+    drawn = []
+
+    def second_fails(figure: object) -> bytes:
+        drawn.append(figure)
+        if len(drawn) == 2:
+            raise RuntimeError("a figure could not be drawn")
+        return b"png"
+
+    monkeypatch.setattr(page, "png_bytes", second_fails)
+    with pytest.raises(RuntimeError):
+        make_report(folder)
+    assert len(drawn) == 2 and _snapshot(folder) == before
