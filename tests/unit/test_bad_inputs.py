@@ -21,6 +21,8 @@ ROOT = Path(__file__).resolve().parents[2]
 BAD = Path(__file__).parents[1] / "data" / "bad"
 CORPUS = sorted(BAD.glob("*.yaml"))
 SHIPPED = [ROOT / "scenarios" / "overhand.yaml", ROOT / "behaviours" / "overhand.yaml"]
+FUZZED = [*SHIPPED, ROOT / "scenarios" / "sweeps" / "overhand-robustness.yaml",
+          *sorted((ROOT / "scenarios" / "ladders").glob("*.yaml"))[:1]]  # every kind of file
 
 
 
@@ -152,10 +154,11 @@ def test_trial_and_learn_report_bad_files_alike(invoke, tmp_path: Path) -> None:
 
 # --------------------------------------------------------------------------- fuzzing
 
-TEXTS = {p: p.read_text() for p in SHIPPED}
+TEXTS = {p: p.read_text() for p in FUZZED}
 KEYS = ["name", "behaviour", "ladder", "spacing", "indices", "of", "learning", "coefficients",
         "joint_groups", "coordinators", "behaviours", "knots", "start", "end", "release",
-        "group", "amplitude", "timing", "extends", "tracker", "markers", "t"]
+        "group", "amplitude", "timing", "extends", "tracker", "markers", "t", "axes", "seeds",
+        "scenario", "num", "bars", "y"]
 JUNK = list(":-[]{},&*!|>'\"#%@`\t\n ?0123456789.eE+") + ["on", "yes", "~", "1e3", ".inf",
                                                         "<<", "!!python/name:os.system", "&a",
                                                         "*a", "\x00", "\u00e9", "\ufeff"]
@@ -164,7 +167,7 @@ JUNK = list(":-[]{},&*!|>'\"#%@`\t\n ?0123456789.eE+") + ["on", "yes", "~", "1e3
 @st.composite
 def mutated(draw: st.DrawFn) -> tuple[Path, str]:
     """One of the shipped files, after a few random edits."""
-    path = draw(st.sampled_from(SHIPPED))
+    path = draw(st.sampled_from(FUZZED))
     text = TEXTS[path]
     for _ in range(draw(st.integers(1, 4))):
         kind = draw(st.sampled_from(["char", "delete_line", "rename_key", "duplicate_line"]))
@@ -205,7 +208,9 @@ def _isolated(tmp_path: Path, path: Path, text: str) -> Path:
     (tmp_path / "scenarios").mkdir(exist_ok=True)
     behaviour = tmp_path / "behaviours" / "overhand.yaml"
     behaviour.write_text(TEXTS[ROOT / "behaviours" / "overhand.yaml"])
-    out = tmp_path / path.parent.name / path.name
+    (tmp_path / "scenarios" / "overhand.yaml").write_text(TEXTS[SHIPPED[0]])  # a sweep's base
+    out = tmp_path / path.relative_to(ROOT)
+    out.parent.mkdir(parents=True, exist_ok=True)
     out.write_bytes(text.encode("utf-8", "surrogatepass"))
     return out
 
@@ -219,9 +224,11 @@ FUZZ = settings(max_examples=60, deadline=None, derandomize=True,
 @given(mutated())
 def test_mutated_files_raise_only_config_errors(invoke,
                                                 tmp_path: Path, case: tuple[Path, str]) -> None:
+    from brachi.jobs import check_file
+
     path = _isolated(tmp_path, *case)
     try:
-        load_any(path)
+        check_file(path)
     except ConfigError as err:
         assert err.problems and all(str(p).startswith(str(tmp_path)) for p in err.problems)
     result = invoke(*["check", str(path)])
