@@ -130,8 +130,9 @@ def _resume_setup(job: LearnJob) -> _Setup:
 
     if job.scenario is not None or job.out is not None or job.overrides or any(
             v is not None for v in (job.learner, job.seed, job.max_steps, job.max_trials)):
-        raise JobError("--resume RUN_DIR runs on as RUN_DIR/config.json says: give no "
-                       "SCENARIO, --out, --set, --seed, --max-steps, --learner or --max-trials")
+        raise JobError("--resume:1:1: --resume RUN_DIR runs on as RUN_DIR/config.json says: "
+                       "give no SCENARIO, --out, --set, --seed, --max-steps, --learner or "
+                       "--max-trials")
     spec, tree, config, recorded = resume_run(job.resume)
     _check_finished(RunFolder(job.resume), recorded)
     _check_learner(config.learner or spec.learning.learner)
@@ -161,7 +162,7 @@ def _check_learner(name: str) -> None:
 
 def _new_setup(job: LearnJob) -> _Setup:
     if job.scenario is None:
-        raise JobError("give a SCENARIO file, or --resume RUN_DIR")
+        raise JobError("SCENARIO:1:1: give a SCENARIO file, or --resume RUN_DIR")
     from brachi.config import ConfigError
     from brachi.config.loader import SET, regroup_overrides
 
@@ -332,13 +333,13 @@ def _replay_scenario(scenario: Scenario, ladder, bars: int | None) -> Scenario:
 
     if bars is not None:
         if ladder.bars is not None and bars > ladder.count:
-            raise JobError(f"--bars {bars}: the ladder has {ladder.count} bars")
+            raise JobError(f"--bars:1:1: --bars {bars}: the ladder has {ladder.count} bars")
         try:
             ladder = ladder.first(bars)
         except ValidationError as err:
-            raise JobError(f"--bars {bars}: {err.errors()[0]['msg']}") from None
+            raise JobError(f"--bars:1:1: --bars {bars}: {err.errors()[0]['msg']}") from None
     if ladder.start + 1 >= ladder.count:
-        raise JobError(f"the ladder has no bar after its start bar {ladder.start}")
+        raise JobError(f"--bars:1:1: the ladder has no bar after its start bar {ladder.start}")
     return scenario.model_copy(update={"ladder": ladder.model_copy(
         update={"target": ladder.start + 1})})
 

@@ -129,8 +129,8 @@ def fresh_folder(out: Path | None, name: str, prefix: str = "") -> Path:
     if out is None:
         out = Path("runs") / f"{prefix}{name.replace(' ', '_')}-{datetime.now():%Y%m%d-%H%M%S}"
     if out.exists() and (not out.is_dir() or any(out.iterdir())):
-        raise RunFolderError(f"{out}: the run folder exists and is not empty; choose another "
-                             "--out")
+        raise RunFolderError(f"{out}:1:1: the run folder exists and is not empty; choose "
+                             "another --out")
     return out
 
 
