@@ -24,12 +24,14 @@ from brachi.config.loader import (
     check_behaviour,
     check_runnable,
     check_scenario,
+    timing_names,
 )
 from brachi.config.models import Finite, Int
 from brachi.config.yamldoc import Document, Mark, _hint, load_yaml, read_bounded
 
 __all__ = ["MAX_JSON_BYTES", "Learned", "check_learned", "check_result", "check_states",
-           "load_learned", "parse_json", "read_json", "resolved_models", "validate_json"]
+           "load_learned", "parse_json", "read_json", "read_sweep_rows", "resolved_models",
+           "validate_json"]
 
 MAX_JSON_BYTES = 256_000_000  # a run of 10 000 trials writes about 35 MB of result.json
 
@@ -222,6 +224,31 @@ def check_result(path: os.PathLike[str], data: dict[str, Any], scenario: Scenari
         raise ConfigError(problems)
 
 
+class SweepRow(_Open):
+    """A line of a sweep's sweep.jsonl: one finished cell."""
+
+    cell: str
+    success: bool
+    trials: int = Field(ge=0)
+
+
+def read_sweep_rows(path: os.PathLike[str]) -> list[dict[str, Any]]:
+    """The finished cells sweep.jsonl records; a line that is not JSON (a kill cut it short)
+    is left out, its cell runs again. ConfigError at the line of a record that is JSON but
+    not a cell's."""
+    file = os.fspath(path)
+    raw = read_bounded(file, MAX_JSON_BYTES, f"{MAX_JSON_BYTES // 1_000_000} MB")
+    rows = []
+    for number, line in enumerate(raw.decode("utf-8", "replace").splitlines(), start=1):
+        try:
+            row = parse_json(line, file, number)
+        except ConfigError:
+            continue
+        validate_json(SweepRow, row, file, number)
+        rows.append(row)
+    return rows
+
+
 # --------------------------------------------------------------------------- learned.yaml
 
 
@@ -260,8 +287,7 @@ def check_learned(doc: Document, tree: BehaviourTree) -> list[Problem]:
     coefficients are above 0 (Eq. 2); what is not a mapping or a number is left to the
     schema."""
     known = tree.coefficient_names()
-    timing = {b.timing for c in tree.coordinators.values() for b in c.behaviours.values()
-              if b.timing}
+    timing = timing_names(tree)
     data = doc.data if isinstance(doc.data, dict) else {}
     moves = data.get("moves") if isinstance(data.get("moves"), list) else []
     sections = [("coefficients", data.get("coefficients"))] + [

@@ -59,7 +59,7 @@ def sweep(
         progress.update(task, completed=done)
 
     try:
-        with progress:
+        with progress, config_errors():
             rows, figure = sweep_job(spec, base, out, executor=executor.value, address=address,
                                      resume=resume, workers=workers, on_cell=on_cell)
     except SweepError as err:

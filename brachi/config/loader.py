@@ -276,6 +276,12 @@ def _check_marker(doc: Document, path: str, marker: str, followed: Sequence[str]
     return None
 
 
+def timing_names(tree: BehaviourTree) -> set[str]:
+    """The coefficients that move a motion in time (Eq. 2): each must stay above 0."""
+    return {b.timing for c in tree.coordinators.values() for b in c.behaviours.values()
+            if b.timing}
+
+
 @functools.cache
 def _cog_markers(free_hand: str) -> tuple[str, ...]:
     """The markers the tracker's centre-of-gravity model reads (`brachi.sim.cog_model`)."""
@@ -326,8 +332,7 @@ def check_scenario(
         problems.extend(p for p in found if p is not None)
     if tree is None:
         return problems
-    timing = {b.timing for c in tree.coordinators.values() for b in c.behaviours.values()
-              if b.timing}
+    timing = timing_names(tree)
     for name, value in scenario.coefficients.items():
         if name in timing and value <= 0:
             problems.append(doc.problem(f"coefficients.{name}", f"timing coefficient "

@@ -78,19 +78,17 @@ def run_sweep(spec: SweepSpec, base: Path, out: Path, executor: str = "local",
               address: str | None = None, resume: bool = False, workers: int | None = None,
               on_cell: Callable[[dict, int, int], None] | None = None) -> list[dict]:
     """Run every cell not yet in out/sweep.jsonl; write sweep.csv, sweep.json and the map."""
-    out.mkdir(parents=True, exist_ok=True)
+    from brachi.run_files import read_sweep_rows
+
     log_path = out / "sweep.jsonl"
     all_cells = cells(spec)
     done: dict[str, dict] = {}
     if log_path.exists():
         if not resume:
-            raise SweepError(f"{out} holds a sweep already: add --resume, or another --out")
-        for line in log_path.read_text(encoding="utf-8").splitlines():
-            try:
-                row = json.loads(line)
-            except json.JSONDecodeError:
-                continue  # a line cut short by a kill: that cell runs again
-            done[row["cell"]] = row
+            raise SweepError(f"{log_path}:1:1: {out} holds a sweep already: add --resume, or "
+                             "another --out")
+        done = {row["cell"]: row for row in read_sweep_rows(log_path)}
+    out.mkdir(parents=True, exist_ok=True)
     ids = {c.id for c in all_cells}
     done = {k: v for k, v in done.items() if k in ids}
     todo = [c for c in all_cells if c.id not in done]

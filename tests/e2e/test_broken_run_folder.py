@@ -304,3 +304,18 @@ def test_a_report_that_fails_half_way_leaves_the_folder_as_it_was(
     with pytest.raises(RuntimeError):
         make_report(folder)
     assert len(drawn) == 2 and _snapshot(folder) == before
+
+
+def test_a_sweep_log_whose_rows_are_not_cells_is_refused(invoke, tmp_path: Path) -> None:
+    sweep = tmp_path / "small.yaml"
+    sweep.write_text(f"name: small\nscenario: {OVERHAND}\naxes:\n  ladder.spacing: [0.4]\n")
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "sweep.jsonl").write_text('{"cell": "a", "success": true, "trials": 3}\n[1, 2]\n'
+                                     '{"cell": "b", "succ')  # the last line: cut by a kill
+    before = _snapshot(out)
+    result = invoke("sweep", sweep, "--out", out, "--resume")
+    assert result.exit_code == 2, result.output
+    assert (f"{out / 'sweep.jsonl'}:2:1: must be a JSON object (a mapping), got list"
+            in result.stderr.splitlines())  # after the progress bar
+    assert "Traceback" not in result.output and _snapshot(out) == before
