@@ -130,11 +130,27 @@ def _resume_setup(job: LearnJob) -> _Setup:
 
     if job.scenario is not None or job.out is not None or job.overrides or any(
             v is not None for v in (job.learner, job.seed, job.max_steps, job.max_trials)):
-        raise JobError("--resume RUN_DIR runs on as RUN_DIR/config.json says: give no "
-                       "SCENARIO, --out, --set, --seed, --max-steps, --learner or --max-trials")
+        raise JobError("--resume:1:1: --resume RUN_DIR runs on as RUN_DIR/config.json says: "
+                       "give no SCENARIO, --out, --set, --seed, --max-steps, --learner or "
+                       "--max-trials")
     spec, tree, config, recorded = resume_run(job.resume)
+    _check_finished(RunFolder(job.resume), recorded)
     _check_learner(config.learner or spec.learning.learner)
     return _Setup(Path(job.resume), spec, tree, config.learner, config.max_trials, recorded)
+
+
+def _check_finished(folder: RunFolder, recorded: list[dict]) -> None:
+    """A run whose result.json holds every recorded trial ended: resuming it would only
+    write its result again."""
+    from brachi.run_folder import RESULT
+
+    if not (folder / RESULT).is_file():
+        return
+    result = folder.read_result(finished=True)
+    if result["n_trials"] == len(recorded) == len(result["trials"]):
+        raise JobError(f"{folder / RESULT}:1:1: the run finished ({len(recorded)} trials, "
+                       f"success: {'yes' if result['success'] else 'no'}): nothing to resume; "
+                       "start a new run with `brachi learn`")
 
 
 def _check_learner(name: str) -> None:
@@ -146,9 +162,17 @@ def _check_learner(name: str) -> None:
 
 def _new_setup(job: LearnJob) -> _Setup:
     if job.scenario is None:
-        raise JobError("give a SCENARIO file, or --resume RUN_DIR")
+        raise JobError("SCENARIO:1:1: give a SCENARIO file, or --resume RUN_DIR")
+    from brachi.config import ConfigError
+    from brachi.config.loader import SET, regroup_overrides
+
     overrides = job.all_overrides()
-    spec, tree = load_scenario(job.scenario, overrides)
+    options = [(f"--{o.replace('_', '-')}", 1, True) for o in ("learner", "seed", "max_steps")
+               if getattr(job, o) is not None]
+    try:
+        spec, tree = load_scenario(job.scenario, overrides)
+    except ConfigError as err:
+        raise regroup_overrides(err, [(SET, len(job.overrides), False), *options]) from None
     _check_learner(spec.learning.learner)
     run_dir = fresh_folder(job.out, spec.name)
     RunFolder(run_dir).write_config(Path(job.scenario), overrides,
@@ -203,7 +227,7 @@ def _learn_report(run_dir: Path, scenario: Scenario, tree: BehaviourTree) -> Rep
     (figures that cannot be made are listed as skipped, with what to install)."""
     from brachi.report.capture import capture
 
-    trials = RunFolder(run_dir).read_result()["trials"]
+    trials = RunFolder(run_dir).read_result(finished=True)["trials"]
     if trials:
         capture(run_dir, scenario, tree, trials)
     return make_report(run_dir)
@@ -211,11 +235,32 @@ def _learn_report(run_dir: Path, scenario: Scenario, tree: BehaviourTree) -> Rep
 
 def make_report(run_dir: Path | str) -> Report:
     """Write report.html and report.md of a run folder from its saved results alone (no
-    trial is run); raises brachi.report.ReportError when the folder has none. The trial
-    figures need states/, which a learn job with its report writes."""
+    trial is run); ConfigError when it is no folder or a file of it is missing or bad,
+    before anything is written. The trial figures need states/, which a learn job with its
+    report writes."""
     from brachi.report import build_report
+    from brachi.run_folder import FIGURE_DIR, HTML_FILE, MD_FILE
 
-    return build_report(Path(run_dir))
+    check_report_files(Path(run_dir))
+    with RunFolder(run_dir).unchanged_on_error(FIGURE_DIR, HTML_FILE, MD_FILE):
+        return build_report(Path(run_dir))
+
+
+def check_report_files(run_dir: Path) -> None:
+    """What a report reads, each file as every command reads it, before anything is written:
+    ConfigError when the folder is none or a file is missing or bad."""
+    from brachi.config import ConfigError, Problem
+    from brachi.run_files import check_result
+
+    folder = RunFolder(run_dir)
+    if not folder.path.is_dir():
+        raise ConfigError([Problem(str(folder.path), 1, 1, "", "not a folder: give a run "
+                                   "folder written by `brachi learn`")])
+    result = folder.read_result(finished=True)
+    scenario, _ = folder.read_resolved_config()
+    check_result(folder.path / "result.json", result, scenario)
+    if folder.states_file.exists():
+        folder.read_states()
 
 
 @dataclass
@@ -271,13 +316,14 @@ def replay_job(source: Path | str, bars: int | None = None, out: Path | None = N
                               seed=scenario.seed)
     doc = {"scenario": scenario.name, **({"ladder": str(ladder)} if ladder else {}),
            **result.summary(), **traverse_summary(result, spec, source_moves)}
-    replay.write_doc(doc)
     done = ReplayJobResult(replay.path, doc, result, moves)
-    if video and result.frames is not None:
-        from brachi.report.locomotion_media import write_media
+    with replay.staged() as staging:  # a failure leaves no replay/ behind, nor half of one
+        staging.write_doc(doc)
+        if video and result.frames is not None:
+            from brachi.report.locomotion_media import write_media
 
-        done.media, done.note = write_media(replay, runner.model, result.frames,
-                                            result.frame_times, spec.axes)
+            done.media, done.note = write_media(staging, runner.model, result.frames,
+                                                result.frame_times, spec.axes)
     return done
 
 
@@ -287,13 +333,13 @@ def _replay_scenario(scenario: Scenario, ladder, bars: int | None) -> Scenario:
 
     if bars is not None:
         if ladder.bars is not None and bars > ladder.count:
-            raise JobError(f"--bars {bars}: the ladder has {ladder.count} bars")
+            raise JobError(f"--bars:1:1: --bars {bars}: the ladder has {ladder.count} bars")
         try:
             ladder = ladder.first(bars)
         except ValidationError as err:
-            raise JobError(f"--bars {bars}: {err.errors()[0]['msg']}") from None
+            raise JobError(f"--bars:1:1: --bars {bars}: {err.errors()[0]['msg']}") from None
     if ladder.start + 1 >= ladder.count:
-        raise JobError(f"the ladder has no bar after its start bar {ladder.start}")
+        raise JobError(f"--bars:1:1: the ladder has no bar after its start bar {ladder.start}")
     return scenario.model_copy(update={"ladder": ladder.model_copy(
         update={"target": ladder.start + 1})})
 
@@ -351,26 +397,11 @@ def check_file(path: Path | str) -> str:
 
 def read_coefficients(path: Path | str, tree: BehaviourTree) -> dict[str, float]:
     """Coefficient name -> value from the ``coefficients:`` mapping of a YAML file (a
-    learned.yaml, say); ConfigError naming each bad entry."""
-    from brachi.config import ConfigError, Problem, load_yaml
+    learned.yaml, say), read as every command reads a learned.yaml
+    (`brachi.run_files.load_learned`); ConfigError naming each bad entry."""
+    from brachi.run_files import load_learned
 
-    doc = load_yaml(path)
-    data = doc.data.get("coefficients") if isinstance(doc.data, dict) else None
-    if not isinstance(data, dict):
-        raise ConfigError([doc.problem("coefficients", "need a mapping 'coefficients:' of "
-                                       "coefficient name -> value")])
-    known = tree.coefficient_names()
-    problems: list[Problem] = []
-    for name, value in data.items():
-        where = f"coefficients.{name}"
-        if name not in known:
-            problems.append(doc.problem(where, f"no behaviour names coefficient '{name}'",
-                                        key=True))
-        elif isinstance(value, bool) or not isinstance(value, int | float):
-            problems.append(doc.problem(where, f"must be a number, got {value!r}"))
-    if problems:
-        raise ConfigError(problems)
-    return {name: float(value) for name, value in data.items()}
+    return load_learned(path, tree).coefficients
 
 
 def trial_job(scenario: Path | str, overrides: Sequence[str] = (),

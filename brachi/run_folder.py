@@ -24,8 +24,11 @@ import importlib.util
 import io
 import json
 import os
-from collections.abc import Sequence
-from dataclasses import dataclass
+import shutil
+import tempfile
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
+from dataclasses import dataclass, replace
 from datetime import datetime
 from pathlib import Path
 from typing import IO, Any
@@ -33,6 +36,22 @@ from typing import IO, Any
 import yaml
 
 from brachi.config import BehaviourTree, ConfigError, Problem, Scenario, load_scenario
+from brachi.config.loader import SET, regroup_overrides
+from brachi.config.yamldoc import read_bounded
+from brachi.run_files import (
+    MAX_JSON_BYTES,
+    ConfigFile,
+    ResolvedFile,
+    ResultFile,
+    StatesFile,
+    TrialRecord,
+    check_states,
+    load_learned,
+    parse_json,
+    read_json,
+    resolved_models,
+    validate_json,
+)
 
 CONFIG = "config.json"
 CONFIG_FILE = "resolved_config.json"  # the scenario and behaviour tree as the run used them
@@ -78,11 +97,18 @@ def write_arrays(path: Path, **arrays: Any) -> None:
 
 
 def read_arrays(path: Path) -> dict[str, Any]:
-    """Every array of an npz file by name (no pickled objects)."""
+    """Every array of an npz file by name (no pickled objects); ConfigError when it is
+    missing or not an npz file."""
+    import zipfile
+
     import numpy as np
 
-    with np.load(path, allow_pickle=False) as data:
-        return {k: data[k] for k in data.files}
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            return {k: data[k] for k in data.files}
+    except (OSError, ValueError, EOFError, zipfile.BadZipFile) as err:
+        raise ConfigError([Problem(str(path), 1, 1, "", f"not an npz file of arrays: "
+                                   f"{getattr(err, 'strerror', None) or err}")]) from None
 
 
 def _image_bytes(images: Any, extension: str, **options: Any) -> bytes:
@@ -90,10 +116,6 @@ def _image_bytes(images: Any, extension: str, **options: Any) -> bytes:
     import imageio.v3 as iio
 
     return iio.imwrite("<bytes>", images, extension=extension, **options)
-
-
-def _read_json(path: Path) -> Any:
-    return json.loads(path.read_text(encoding="utf-8"))
 
 
 def config_doc(scenario: Scenario, tree: BehaviourTree) -> dict[str, Any]:
@@ -107,8 +129,8 @@ def fresh_folder(out: Path | None, name: str, prefix: str = "") -> Path:
     if out is None:
         out = Path("runs") / f"{prefix}{name.replace(' ', '_')}-{datetime.now():%Y%m%d-%H%M%S}"
     if out.exists() and (not out.is_dir() or any(out.iterdir())):
-        raise RunFolderError(f"{out}: the run folder exists and is not empty; choose another "
-                             "--out")
+        raise RunFolderError(f"{out}:1:1: the run folder exists and is not empty; choose "
+                             "another --out")
     return out
 
 
@@ -121,26 +143,23 @@ class RunConfig:
     learner: str | None = None  # None: the scenario's learning.learner
     max_trials: int | None = None  # None: the default budget
 
+    def load(self, overrides: Sequence[str], path: Path) -> tuple[Scenario, BehaviourTree]:
+        """The run's scenario and tree, plus `overrides`; a bad override of the run's own is
+        blamed on its config.json (`path`), one of `overrides` on --set."""
+        try:
+            return load_scenario(self.scenario_file, [*self.overrides, *overrides])
+        except ConfigError as err:
+            raise regroup_overrides(err, [(str(path), len(self.overrides), False),
+                                          (SET, len(overrides), False)]) from None
+
 
 def _not_found(path: Path, what: str = "give a run folder written by `brachi learn`") -> \
         ConfigError:
     return ConfigError([Problem(str(path), 1, 1, "", f"not found: {what}")])
 
 
-def _valid_config(doc: Any) -> bool:
-    return (isinstance(doc, dict) and isinstance(doc.get("scenario_file"), str)
-            and isinstance(doc.get("overrides"), list)
-            and all(isinstance(o, str) for o in doc["overrides"])
-            and (doc.get("learner") is None or isinstance(doc["learner"], str))
-            and (doc.get("max_trials") is None or type(doc["max_trials"]) is int))
-
-
 LEARNED_MOVE_KEYS = ("move", "from_bar", "to_bar", "free_hand", "gap", "rise", "success",
                      "coefficients")
-
-
-def _numbers(mapping: dict) -> dict[str, float]:
-    return {k: float(v) for k, v in mapping.items()}
 
 
 class RunFolder:
@@ -174,19 +193,8 @@ class RunFolder:
     def read_config(self) -> RunConfig:
         """config.json; ConfigError when it is missing or not one."""
         path = self / CONFIG
-        if not path.is_file():
-            raise _not_found(path)
-        try:
-            doc = json.loads(path.read_text(encoding="utf-8"))
-        except json.JSONDecodeError as err:
-            raise ConfigError([Problem(str(path), err.lineno, err.colno, "",
-                                       f"not JSON: {err.msg}")]) from None
-        if not _valid_config(doc):
-            raise ConfigError([Problem(str(path), 1, 1, "", "not a run's config.json: needs "
-                                       "scenario_file, overrides, optional learner and "
-                                       "max_trials")])
-        return RunConfig(doc["scenario_file"], list(doc["overrides"]), doc.get("learner"),
-                         doc.get("max_trials"))
+        doc = validate_json(ConfigFile, read_json(path), str(path))
+        return RunConfig(doc.scenario_file, list(doc.overrides), doc.learner, doc.max_trials)
 
     # ---------------------------------------------------------------- resolved_config.json
 
@@ -199,26 +207,16 @@ class RunFolder:
 
     def read_resolved_config(self, overrides: Sequence[str] = ()) -> tuple[
             Scenario, BehaviourTree]:
-        """The scenario (with `overrides`, as --set) and tree of resolved_config.json."""
-        from pydantic import ValidationError
-
-        from brachi.config import apply_overrides, parse_yaml
-
-        path = self / CONFIG_FILE
-        doc = self.read_resolved_doc()
-        scenario_doc = apply_overrides(parse_yaml(json.dumps(doc["scenario"]), str(path)),
-                                       overrides)
-        try:
-            return (Scenario.model_validate(scenario_doc.data),
-                    BehaviourTree.model_validate(doc["behaviour"]))
-        except ValidationError as err:
-            raise ConfigError([Problem(str(path), 1, 1, "", f"not a resolved configuration: "
-                                       f"{err.errors()[0]['msg']}")]) from None
+        """The scenario (with `overrides`, as --set) and tree of resolved_config.json, each
+        validated and cross-checked as `brachi check` does a scenario file."""
+        return resolved_models(self / CONFIG_FILE, self.read_resolved_doc(), overrides)
 
     def read_resolved_doc(self) -> dict[str, Any]:
-        """resolved_config.json as JSON data (``scenario`` and ``behaviour``), unchecked;
-        OSError or ValueError when it cannot be read."""
-        return _read_json(self / CONFIG_FILE)
+        """resolved_config.json as JSON data (a ``scenario`` and a ``behaviour`` mapping);
+        ConfigError when it is missing or not one."""
+        path = self / CONFIG_FILE
+        validate_json(ResolvedFile, data := read_json(path), str(path))
+        return data
 
     def check_same_config(self, scenario: Scenario, tree: BehaviourTree) -> None:
         """ConfigError when resolved_config.json (the scenario and tree the run started with)
@@ -251,15 +249,17 @@ class RunFolder:
         path = self / TRIALS
         if not path.is_file():
             return []
-        lines = path.read_text(encoding="utf-8").split("\n")[:-1]  # last piece: cut short
+        raw = read_bounded(str(path), MAX_JSON_BYTES, f"{MAX_JSON_BYTES // 1_000_000} MB")
+        lines = raw.decode("utf-8", "replace").split("\n")[:-1]  # last piece: cut short
         trials = []
         for number, line in enumerate(lines, start=1):
             try:
-                entry = json.loads(line)
-            except json.JSONDecodeError as err:
-                raise ConfigError([Problem(str(path), number, err.colno, "",
-                                           f"not a JSON trial record: {err.msg}")]) from None
-            if not isinstance(entry, dict) or entry.get("index") != number - 1:
+                entry = parse_json(line, str(path), number)
+            except ConfigError as err:
+                raise ConfigError([replace(p, message=p.message.replace(
+                    "not JSON", "not a JSON trial record")) for p in err.problems]) from None
+            validate_json(TrialRecord, entry, str(path), number)
+            if entry["index"] != number - 1:
                 raise ConfigError([Problem(str(path), number, 1, "index",
                                            f"expected the record of trial {number - 1}")])
             trials.append(entry)
@@ -270,9 +270,16 @@ class RunFolder:
     def write_result(self, doc: dict[str, Any]) -> None:
         write_json(self / RESULT, doc)
 
-    def read_result(self) -> dict[str, Any]:
-        """result.json; OSError or ValueError when it cannot be read."""
-        return _read_json(self / RESULT)
+    def read_result(self, finished: bool = False) -> dict[str, Any]:
+        """result.json as JSON data; ConfigError when it is missing or not one (`finished`:
+        or not a finished run's, with its trials, n_trials and coefficients)."""
+        path = self / RESULT
+        doc = validate_json(ResultFile, data := read_json(path), str(path))
+        missing = [k for k in ("trials", "n_trials", "coefficients") if getattr(doc, k) is None]
+        if finished and missing:
+            raise ConfigError([Problem(str(path), 1, 1, missing[0], "field required (a "
+                                       "finished run's result.json has it)")])
+        return data
 
     def write_learned(self, doc: dict[str, Any]) -> None:
         write_atomic(self / LEARNED, yaml.safe_dump(doc, sort_keys=False))
@@ -281,10 +288,10 @@ class RunFolder:
         """The moves after the first, as `brachi.learning.moves` learned them: `moves` in
         result.json (each move's record, its safety rails' `notes` and `rail_events` too) and
         `moves:` in learned.yaml (each move's bars, hand and coefficients, learned or not)."""
-        learned = yaml.safe_load((self / LEARNED).read_text(encoding="utf-8"))
+        learned = yaml.safe_load((self / LEARNED).read_text(encoding="utf-8"))  # ours, just written
         learned["moves"] = [{k: m[k] for k in LEARNED_MOVE_KEYS} for m in moves]
         self.write_learned(learned)
-        doc = self.read_result()
+        doc = read_json(self / RESULT)
         doc["moves"] = list(moves)
         self.write_result(doc)
 
@@ -304,23 +311,11 @@ class RunFolder:
                                  "learned.yaml")
         if config_path.name == CONFIG:
             config = self.read_config()
-            scenario, tree = load_scenario(config.scenario_file,
-                                           [*config.overrides, *overrides])
+            scenario, tree = config.load(overrides, config_path)
         else:
             scenario, tree = self.read_resolved_config(overrides)
-        learned = yaml.safe_load(learned_path.read_text(encoding="utf-8")) or {}
-        coefficients = learned.get("coefficients")
-        if not isinstance(coefficients, dict):
-            raise ConfigError([Problem(str(learned_path), 1, 1, "coefficients",
-                                       "a learned.yaml needs a `coefficients:` mapping")])
-        moves = learned.get("moves") or []
-        if not isinstance(moves, list) or not all(
-                isinstance(m, dict) and isinstance(m.get("coefficients"), dict) for m in moves):
-            raise ConfigError([Problem(str(learned_path), 1, 1, "moves",
-                                       "`moves:` must be a list of moves, each with a "
-                                       "`coefficients:` mapping")])
-        return scenario, tree, _numbers(coefficients), [
-            {**m, "coefficients": _numbers(m["coefficients"])} for m in moves]
+        learned = load_learned(learned_path, tree)
+        return scenario, tree, learned.coefficients, learned.moves
 
     # ---------------------------------------------------------------- states/
 
@@ -332,8 +327,10 @@ class RunFolder:
         write_json(self.states_file, info)
 
     def read_states(self) -> dict[str, Any]:
-        """states/states.json; OSError or ValueError when it cannot be read."""
-        return _read_json(self.states_file)
+        """states/states.json as JSON data; ConfigError when it is missing or not one."""
+        validate_json(StatesFile, data := read_json(self.states_file), str(self.states_file))
+        check_states(self.states_file, data)
+        return data
 
     def write_arrays(self, name: str, **arrays: Any) -> str:
         """states/NAME.npz (see `write_arrays`); its path in the folder, as states.json
@@ -345,6 +342,30 @@ class RunFolder:
     def read_arrays(self, file: str) -> dict[str, Any]:
         """The arrays of an npz file of the folder (`file` as states.json names it)."""
         return read_arrays(self / file)
+
+    @contextmanager
+    def unchanged_on_error(self, *names: str) -> Iterator[None]:
+        """The folder's files or folders `names` put back as they were when the block raises
+        (a report that fails half-way leaves neither new nor half-rewritten figures)."""
+        keep = Path(tempfile.mkdtemp(prefix=".unchanged.", dir=self.path))
+        try:
+            for name in names:
+                if (self / name).is_dir():
+                    shutil.copytree(self / name, keep / name)
+                elif (self / name).exists():
+                    shutil.copy2(self / name, keep / name)
+            yield
+        except BaseException:
+            for name in names:
+                if (self / name).is_dir():
+                    shutil.rmtree(self / name)
+                else:
+                    (self / name).unlink(missing_ok=True)
+                if (keep / name).exists():
+                    os.replace(keep / name, self / name)
+            raise
+        finally:
+            shutil.rmtree(keep, ignore_errors=True)
 
     # ---------------------------------------------------------------- the report
 
@@ -377,6 +398,22 @@ class ReplayFolder:
 
     def __init__(self, path: str | os.PathLike[str]) -> None:
         self.path = Path(path)
+
+    @contextmanager
+    def staged(self) -> Iterator[ReplayFolder]:
+        """A ReplayFolder in a temporary folder whose files move into this one when the block
+        ends without an error; with an error, nothing of it is left behind."""
+        base = self.path.parent
+        while not base.exists():
+            base = base.parent
+        tmp = Path(tempfile.mkdtemp(prefix=f".{self.path.name}.", dir=base))
+        try:
+            yield ReplayFolder(tmp)
+            self.path.mkdir(parents=True, exist_ok=True)
+            for file in tmp.iterdir():
+                os.replace(file, self.path / file.name)
+        finally:
+            shutil.rmtree(tmp, ignore_errors=True)
 
     def __truediv__(self, name: str) -> Path:
         return self.path / name
@@ -422,6 +459,6 @@ def resume_run(run_dir: Path) -> tuple[Scenario, BehaviourTree, RunConfig, list[
     trials.jsonl recorded. ConfigError when any of it cannot be read or does not agree."""
     folder = RunFolder(run_dir)
     config = folder.read_config()
-    scenario, tree = load_scenario(config.scenario_file, config.overrides)
+    scenario, tree = config.load((), folder / CONFIG)
     folder.check_same_config(scenario, tree)
     return scenario, tree, config, folder.read_trials()

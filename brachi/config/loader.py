@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import copy
 import difflib
+import functools
 import math
 import os
 import re
@@ -51,6 +52,7 @@ __all__ = [
     "load_scenario",
     "load_yaml",
     "parse_yaml",
+    "regroup_overrides",
 ]
 
 SET = "--set"  # the file name of problems in --set overrides
@@ -197,6 +199,7 @@ def check_behaviour(tree: BehaviourTree, doc: Document) -> list[Problem]:
                 if joint not in ranges:
                     problems.append(doc.problem(f"joint_groups.{group}.{channel}.{i}",
                                                 f"unknown joint '{joint}'" + _hint(joint, known)))
+    problems.extend(_onsets_outside(tree, doc))
     for cname, coord in tree.coordinators.items():
         drivers: dict[str, str] = {}  # joint -> "behaviour.channel" driving it in this window
         for bname, beh in coord.behaviours.items():
@@ -218,6 +221,29 @@ def check_behaviour(tree: BehaviourTree, doc: Document) -> list[Problem]:
                             path = f"coordinators.{cname}.behaviours.{bname}.knots.{i}.{channel}"
                             problems.append(doc.problem(path, _outside(angle, joint, lo, hi)))
                             break
+    return problems
+
+
+def _onsets_outside(tree: BehaviourTree, doc: Document) -> list[Problem]:
+    """Each timing coefficient's onset lies inside its coordinator's window (Eq. 2 would
+    otherwise clamp it silently, and the file would not say what runs)."""
+    from brachi.control.trajectory import ONSET_MARGIN
+
+    problems = []
+    for cname, (t0, t1) in tree.windows().items():
+        margin = ONSET_MARGIN * (t1 - t0)
+        lo, hi = margin, t1 - t0 - margin
+        for bname, beh in tree.coordinators[cname].behaviours.items():
+            onset = beh.onset_time
+            if beh.timing is None or lo <= onset <= hi:
+                continue
+            path = f"coordinators.{cname}.behaviours.{bname}"
+            what = "onset" if beh.onset is not None else "the default onset (the knots' middle)"
+            problems.append(doc.problem(f"{path}.{'onset' if beh.onset is not None else 'timing'}",
+                                        f"{what} {onset:g} s lies outside the window of "
+                                        f"coordinator '{cname}' ({lo:.3g} to {hi:.3g} s from "
+                                        "its start): "
+                                        "Eq. 2 would clamp it; set `onset:` inside"))
     return problems
 
 
@@ -250,6 +276,23 @@ def _check_marker(doc: Document, path: str, marker: str, followed: Sequence[str]
     return None
 
 
+def timing_names(tree: BehaviourTree) -> set[str]:
+    """The coefficients that move a motion in time (Eq. 2): each must stay above 0."""
+    return {b.timing for c in tree.coordinators.values() for b in c.behaviours.values()
+            if b.timing}
+
+
+@functools.cache
+def _cog_markers(free_hand: str) -> tuple[str, ...]:
+    """The markers the tracker's centre-of-gravity model reads (`brachi.sim.cog_model`)."""
+    import mujoco
+
+    from brachi.assets import ROBOT_XML
+    from brachi.sim.cog_model import cog_model
+
+    return cog_model(mujoco.MjModel.from_xml_path(str(ROBOT_XML)), free_hand).markers
+
+
 def check_scenario(
     scenario: Scenario, doc: Document, tree: BehaviourTree | None = None
 ) -> list[Problem]:
@@ -276,7 +319,12 @@ def check_scenario(
                            *((f"continuous.indices.{n}.of", s) for n, s in later.items()
                              if s != "same")]:
         path = path_of
-        if isinstance(index.of, str):
+        if index.of == "cog":
+            needed = [m for m in _cog_markers(scenario.robot.free_hand) if m not in followed]
+            found = [doc.problem(path, f"the tracker estimates 'cog' from the markers "
+                                 f"{', '.join(_cog_markers(scenario.robot.free_hand))}: add "
+                                 f"{', '.join(needed)} to tracker.markers")] if needed else []
+        elif isinstance(index.of, str):
             found = [_check_marker(doc, path, index.of, followed, markers, ("cog", "com"))]
         else:
             found = [_check_marker(doc, f"{path}.{j}", m, followed, markers)
@@ -284,8 +332,7 @@ def check_scenario(
         problems.extend(p for p in found if p is not None)
     if tree is None:
         return problems
-    timing = {b.timing for c in tree.coordinators.values() for b in c.behaviours.values()
-              if b.timing}
+    timing = timing_names(tree)
     for name, value in scenario.coefficients.items():
         if name in timing and value <= 0:
             problems.append(doc.problem(f"coefficients.{name}", f"timing coefficient "
@@ -425,6 +472,30 @@ def apply_overrides(
     return out
 
 
+def regroup_overrides(err: ConfigError, groups: Sequence[tuple[str, int, bool]]) -> ConfigError:
+    """``err`` with each ``--set:N`` problem put where its override was given: ``groups`` are
+    (where, how many, as_option) in the order the overrides were applied; ``--set`` groups
+    are numbered from 1 again, an option's (``--seed``) column counts from its value, any
+    other source (a run's config.json) is blamed at its line 1."""
+    problems = []
+    for p in err.problems:
+        line = p.line
+        for where, count, as_option in groups:
+            if p.file != SET or line > count:
+                line -= count
+                continue
+            if where == SET:
+                p = replace(p, line=line)
+            elif as_option:
+                p = replace(p, file=where, line=1, col=max(1, p.col - len(p.path) - 1))
+            else:
+                p = replace(p, file=where, line=1, col=1,
+                            message=f"override {line}: {p.message}")
+            break
+        problems.append(p)
+    return ConfigError(problems)
+
+
 # --------------------------------------------------------------------------- loading
 
 
@@ -438,10 +509,36 @@ def _resolve(path: str, stack: tuple[str, ...] = ()) -> tuple[
         origins = origins_of(doc)
     else:
         parent_doc, _, parent_origins = _resolve(parent, (*stack, doc.file))
+        child = doc.file
         doc, origins = merge(parent_doc, parent_origins, doc)
+        try:
+            tree = _validate(BehaviourTree, doc)
+            _raise(check_behaviour(tree, doc))
+        except ConfigError as err:
+            raise ConfigError(_blame_child(err.problems, doc, origins, child)) from None
+        return doc, tree, origins
     tree = _validate(BehaviourTree, doc)
     _raise(check_behaviour(tree, doc))
     return doc, tree, origins
+
+
+def _blame_child(problems: list[Problem], doc: Document, origins: dict[str, Origin],
+                 child: str) -> list[Problem]:
+    """A behaviour inherited whole, broken by the joint group the child file redefined: the
+    problem at the child's group, where the change has to be made."""
+    out = []
+    for p in problems:
+        parts = p.path.split(".")
+        node: Any = doc.data
+        for key in [*parts[:4], "group"] if parts[0] == "coordinators" else []:
+            node = node.get(key) if isinstance(node, dict) else None
+        origin = origins.get(f"joint_groups.{node}") if isinstance(node, str) else None
+        group = node
+        if p.file != child and origin is not None and origin.file == child:
+            p = Problem(origin.file, origin.line, origin.col, f"joint_groups.{group}",
+                        f"{p.message} (the behaviour inherited from {p.file}:{p.line})")
+        out.append(p)
+    return sorted(out, key=lambda p: (p.file != child, p.line, p.col))
 
 
 def load_behaviour_with_origins(

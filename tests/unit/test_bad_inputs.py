@@ -15,11 +15,14 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from brachi.config import ConfigError, load_behaviour, load_scenario, load_yaml
+from brachi.config.sweep import load_sweep
 
 ROOT = Path(__file__).resolve().parents[2]
 BAD = Path(__file__).parents[1] / "data" / "bad"
 CORPUS = sorted(BAD.glob("*.yaml"))
 SHIPPED = [ROOT / "scenarios" / "overhand.yaml", ROOT / "behaviours" / "overhand.yaml"]
+FUZZED = [*SHIPPED, ROOT / "scenarios" / "sweeps" / "overhand-robustness.yaml",
+          *sorted((ROOT / "scenarios" / "ladders").glob("*.yaml"))[:1]]  # every kind of file
 
 
 
@@ -44,9 +47,12 @@ def expected(path: Path) -> list[str]:
 
 
 def load_any(path: Path, overrides: list[str] | None = None) -> None:
-    """What ``brachi check`` does: a scenario (it has 'behaviour:') or a behaviour file."""
+    """What ``brachi check`` does: a sweep (it has 'axes:'), a scenario ('behaviour:') or a
+    behaviour file."""
     data = load_yaml(path).data
-    if overrides or (isinstance(data, dict) and "behaviour" in data):
+    if isinstance(data, dict) and "axes" in data:
+        load_sweep(path)
+    elif overrides or (isinstance(data, dict) and "behaviour" in data):
         load_scenario(path, overrides or ())
     else:
         load_behaviour(path)
@@ -86,6 +92,56 @@ def test_oversized_document(invoke, tmp_path: Path) -> None:
     assert result.stderr == f"{path}:1:1: file is over 1 MB (1000024 bytes)\n"
 
 
+def test_the_size_limit_answers_before_the_file_is_read_whole(tmp_path: Path,
+                                                              monkeypatch) -> None:
+    import builtins
+
+    from brachi.config.yamldoc import MAX_BYTES
+
+    path = tmp_path / "huge.yaml"
+    with open(path, "wb") as handle:  # sparse: 50 MB of nothing, cheap to make
+        handle.truncate(50 * MAX_BYTES)
+    sizes: list[int] = []
+    real_open = builtins.open
+
+    class Watched:
+        def __init__(self, handle) -> None:
+            self.handle = handle
+
+        def __enter__(self):
+            return self
+
+        def __exit__(self, *exc) -> None:
+            self.handle.close()
+
+        def __getattr__(self, name: str):
+            return getattr(self.handle, name)
+
+        def read(self, n: int = -1) -> bytes:
+            sizes.append(n)
+            return self.handle.read(n)
+
+    def watched(*args, **kwargs):
+        handle = real_open(*args, **kwargs)
+        return Watched(handle) if str(args[0]) == str(path) else handle
+
+    monkeypatch.setattr(builtins, "open", watched)
+    with pytest.raises(ConfigError, match=r"huge.yaml:1:1: file is over 1 MB \(50000000 bytes"):
+        load_yaml(path)
+    assert sizes == [MAX_BYTES + 1]
+
+
+def test_an_option_that_is_an_override_is_blamed_as_itself(invoke, tmp_path: Path) -> None:
+    result = invoke("learn", SHIPPED[0], "--set", "seed=1", "--learner", "nope", "--out",
+                    tmp_path / "run")
+    assert result.exit_code == 2
+    assert result.stderr.startswith("--learner:1:1: learning.learner: must be 'newton', ")
+    result = invoke("learn", SHIPPED[0], "--set", "seed=1", "--set", "ladder.spacing=wide",
+                    "--seed", "2", "--out", tmp_path / "run")
+    assert result.stderr == "--set:2:16: ladder.spacing: must be a number, got 'wide'\n"
+    assert not (tmp_path / "run").exists()
+
+
 def test_trial_and_learn_report_bad_files_alike(invoke, tmp_path: Path) -> None:
     path = BAD / "bool_as_number.yaml"
     for command in ("learn", "trial", "model"):
@@ -98,10 +154,11 @@ def test_trial_and_learn_report_bad_files_alike(invoke, tmp_path: Path) -> None:
 
 # --------------------------------------------------------------------------- fuzzing
 
-TEXTS = {p: p.read_text() for p in SHIPPED}
+TEXTS = {p: p.read_text() for p in FUZZED}
 KEYS = ["name", "behaviour", "ladder", "spacing", "indices", "of", "learning", "coefficients",
         "joint_groups", "coordinators", "behaviours", "knots", "start", "end", "release",
-        "group", "amplitude", "timing", "extends", "tracker", "markers", "t"]
+        "group", "amplitude", "timing", "extends", "tracker", "markers", "t", "axes", "seeds",
+        "scenario", "num", "bars", "y"]
 JUNK = list(":-[]{},&*!|>'\"#%@`\t\n ?0123456789.eE+") + ["on", "yes", "~", "1e3", ".inf",
                                                         "<<", "!!python/name:os.system", "&a",
                                                         "*a", "\x00", "\u00e9", "\ufeff"]
@@ -110,7 +167,7 @@ JUNK = list(":-[]{},&*!|>'\"#%@`\t\n ?0123456789.eE+") + ["on", "yes", "~", "1e3
 @st.composite
 def mutated(draw: st.DrawFn) -> tuple[Path, str]:
     """One of the shipped files, after a few random edits."""
-    path = draw(st.sampled_from(SHIPPED))
+    path = draw(st.sampled_from(FUZZED))
     text = TEXTS[path]
     for _ in range(draw(st.integers(1, 4))):
         kind = draw(st.sampled_from(["char", "delete_line", "rename_key", "duplicate_line"]))
@@ -151,7 +208,9 @@ def _isolated(tmp_path: Path, path: Path, text: str) -> Path:
     (tmp_path / "scenarios").mkdir(exist_ok=True)
     behaviour = tmp_path / "behaviours" / "overhand.yaml"
     behaviour.write_text(TEXTS[ROOT / "behaviours" / "overhand.yaml"])
-    out = tmp_path / path.parent.name / path.name
+    (tmp_path / "scenarios" / "overhand.yaml").write_text(TEXTS[SHIPPED[0]])  # a sweep's base
+    out = tmp_path / path.relative_to(ROOT)
+    out.parent.mkdir(parents=True, exist_ok=True)
     out.write_bytes(text.encode("utf-8", "surrogatepass"))
     return out
 
@@ -165,9 +224,11 @@ FUZZ = settings(max_examples=60, deadline=None, derandomize=True,
 @given(mutated())
 def test_mutated_files_raise_only_config_errors(invoke,
                                                 tmp_path: Path, case: tuple[Path, str]) -> None:
+    from brachi.jobs import check_file
+
     path = _isolated(tmp_path, *case)
     try:
-        load_any(path)
+        check_file(path)
     except ConfigError as err:
         assert err.problems and all(str(p).startswith(str(tmp_path)) for p in err.problems)
     result = invoke(*["check", str(path)])
