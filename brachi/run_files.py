@@ -27,7 +27,7 @@ from brachi.config.loader import (
     timing_names,
 )
 from brachi.config.models import Finite, Int
-from brachi.config.yamldoc import Document, Mark, _hint, load_yaml, read_bounded
+from brachi.config.yamldoc import Document, Mark, _hint, load_yaml, parse_yaml, read_bounded
 
 __all__ = ["MAX_JSON_BYTES", "Learned", "check_learned", "check_result", "check_states",
            "load_learned", "parse_json", "read_json", "read_sweep_rows", "resolved_models",
@@ -68,16 +68,37 @@ def read_json(path: str | os.PathLike[str]) -> Any:
     return parse_json(text, file)
 
 
-def validate_json(model: type[BaseModel], data: Any, file: str, line: int = 1) -> BaseModel:
-    """``data`` checked against ``model``; ConfigError at ``file:line:1`` naming each field."""
+def validate_json(model: type[BaseModel], data: Any, file: str, line: int = 1,
+                  text: str | None = None) -> BaseModel:
+    """``data`` checked against ``model``; ConfigError naming each field, at its value's
+    place in ``text`` (the JSON ``data`` came from, starting at ``line``; the whole file when
+    not given) where that can be told, else at ``file:line:1``."""
     if not isinstance(data, dict):
         raise _problem(file, line, 1, "", f"must be a JSON object (a mapping), got "
                        f"{type(data).__name__ if data is not None else 'null'}")
     try:
         return model.model_validate(data)
     except ValidationError as err:
-        raise ConfigError([Problem(file, line, 1, ".".join(str(p) for p in e["loc"]),
-                                   _message(e)) for e in err.errors(include_url=False)]) from None
+        places = _json_places(file, line, text)
+        problems = []
+        for e in err.errors(include_url=False):
+            path = ".".join(str(p) for p in e["loc"])
+            problems.append(places.problem(path, _message(e), key=e["type"] == "extra_forbidden")
+                            if places is not None else Problem(file, line, 1, path, _message(e)))
+        raise ConfigError(problems) from None
+
+
+def _json_places(file: str, line: int, text: str | None) -> Document | None:
+    """Where each value of a JSON text is (JSON is YAML to brachi's reader, which keeps
+    positions), or None where that cannot be told: a text over the reader's 1 MB, a file
+    gone, or JSON the YAML reader takes otherwise."""
+    try:
+        if text is None:
+            with open(file, encoding="utf-8") as handle:
+                text = handle.read(1_000_001)
+        return parse_yaml(text, file, line=line) if len(text) <= 1_000_000 else None
+    except (OSError, UnicodeDecodeError, ConfigError):
+        return None
 
 
 class _Open(BaseModel):
@@ -244,7 +265,7 @@ def read_sweep_rows(path: os.PathLike[str]) -> list[dict[str, Any]]:
             row = parse_json(line, file, number)
         except ConfigError:
             continue
-        validate_json(SweepRow, row, file, number)
+        validate_json(SweepRow, row, file, number, line)
         rows.append(row)
     return rows
 

@@ -258,7 +258,7 @@ class RunFolder:
             except ConfigError as err:
                 raise ConfigError([replace(p, message=p.message.replace(
                     "not JSON", "not a JSON trial record")) for p in err.problems]) from None
-            validate_json(TrialRecord, entry, str(path), number)
+            validate_json(TrialRecord, entry, str(path), number, line)
             if entry["index"] != number - 1:
                 raise ConfigError([Problem(str(path), number, 1, "index",
                                            f"expected the record of trial {number - 1}")])

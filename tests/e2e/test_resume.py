@@ -145,7 +145,7 @@ def test_recorded_trials_leave_out_a_line_cut_short(tmp_path: Path) -> None:
         RunFolder(tmp_path).read_trials()
     bad = _record(1).replace('"cost": 1.0', '"cost": "x"')
     log.write_text(f"{_record(0)}\n{bad}\n")
-    with pytest.raises(ConfigError, match=r"trials.jsonl:2:1: cost: must be a number"):
+    with pytest.raises(ConfigError, match=r"trials.jsonl:2:179: cost: must be a number"):
         RunFolder(tmp_path).read_trials()
     assert RunFolder(tmp_path / "nowhere").read_trials() == []
 

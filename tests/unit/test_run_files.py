@@ -48,10 +48,10 @@ def test_config_json_names_each_bad_field(tmp_path: Path) -> None:
     (tmp_path / "config.json").write_text('{"scenario_file": 3, "max_trials": 0, "x": 1}')
     path = tmp_path / "config.json"
     assert problems(folder.read_config) == [
-        f"{path}:1:1: scenario_file: must be text, got 3",
+        f"{path}:1:19: scenario_file: must be text, got 3",  # each at its value
         f"{path}:1:1: overrides: field required",
-        f"{path}:1:1: max_trials: must be greater than or equal to 1, got 0",
-        f"{path}:1:1: x: unknown key 'x'"]
+        f"{path}:1:36: max_trials: must be greater than or equal to 1, got 0",
+        f"{path}:1:39: x: unknown key 'x'"]  # at its key
 
 
 def test_resolved_config_without_scenario_is_a_config_error(tmp_path: Path) -> None:
@@ -86,8 +86,8 @@ def test_result_json_of_a_finished_run_needs_its_trials(tmp_path: Path) -> None:
         "result.json has it)"]
     (tmp_path / "result.json").write_text('{"success": "no", "trials": [{"index": 0}]}')
     found = problems(folder.read_result)
-    assert found[0] == f"{tmp_path / 'result.json'}:1:1: success: must be true or false, got 'no'"
-    assert f"{tmp_path / 'result.json'}:1:1: trials.0.step: field required" in found
+    assert found[0] == f"{tmp_path / 'result.json'}:1:13: success: must be true or false, got 'no'"
+    assert f"{tmp_path / 'result.json'}:1:30: trials.0.step: field required" in found
 
 
 @pytest.mark.parametrize(("text", "expect"), [
