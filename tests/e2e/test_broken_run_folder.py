@@ -24,6 +24,13 @@ OVERHAND = ROOT / "scenarios" / "overhand.yaml"
 PREFIX = re.compile(r"^/\S+:\d+:\d+: ")
 
 
+def placed(problem) -> bool:
+    """A problem printed as PATH:LINE:COL: (a path an edit made odd, with a space or a form
+    feed in it, too)."""
+    return bool(problem.file) and problem.line >= 1 and problem.col >= 1 and \
+        str(problem).startswith(f"{problem.file}:{problem.line}:{problem.col}: ")
+
+
 @pytest.fixture(scope="module")
 def run(invoke, tmp_path_factory: pytest.TempPathFactory) -> Path:
     """A finished run of two trials."""
@@ -254,14 +261,14 @@ def _every_reader(folder: Path) -> None:
         try:
             read()
         except ConfigError as err:
-            assert err.problems and all(PREFIX.match(str(p)) or str(p).startswith("--set:")
+            assert err.problems and all(placed(p) or str(p).startswith("--set:")
                                         for p in err.problems), str(err)
         except JobError:
             pass
     try:
         check_report_files(folder)  # what make_report checks before it draws anything
     except ConfigError as err:
-        assert all(PREFIX.match(str(p)) for p in err.problems), str(err)
+        assert all(placed(p) for p in err.problems), str(err)
 
 
 @pytest.mark.slow
@@ -269,7 +276,7 @@ def test_random_edits_of_run_folder_files_end_in_config_errors(run: Path) -> Non
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp) / "run"
 
-        @settings(max_examples=100, deadline=None,
+        @settings(max_examples=100, deadline=None, derandomize=True,
                   suppress_health_check=[HealthCheck.too_slow])
         @given(broken_file(run))
         def check(edit: tuple[str, bytes]) -> None:
