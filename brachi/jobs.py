@@ -315,7 +315,7 @@ def replay_job(source: Path | str, bars: int | None = None, out: Path | None = N
     result = runner.run_moves(moves, plan=plan, frame_rate=VIDEO_FPS if video else 0.0,
                               seed=scenario.seed)
     doc = {"scenario": scenario.name, **({"ladder": str(ladder)} if ladder else {}),
-           **result.summary(), **traverse_summary(result, spec, source_moves)}
+           **traverse_summary(result, spec, source_moves)}
     done = ReplayJobResult(replay.path, doc, result, moves)
     with replay.staged() as staging:  # a failure leaves no replay/ behind, nor half of one
         staging.write_doc(doc)
@@ -345,20 +345,21 @@ def _replay_scenario(scenario: Scenario, ladder, bars: int | None) -> Scenario:
 
 
 def traverse_summary(result: LocomotionResult, ladder, sources: Sequence[int]) -> dict:
-    """replay.json's moves with their geometry (bar caught, gap and rise: m) and the learned
-    move whose coefficients each took, and the mean speed along y (m/s) from move 0's
-    release to the last catch (None without a catch)."""
+    """replay.json's fields: the result's summary, its moves with their geometry (bar caught,
+    gap and rise: m) and the learned move whose coefficients each took, and the mean speed
+    along y (m/s) from move 0's release to the last catch (None without a catch)."""
+    doc = result.summary()
     moves = [{**summary, "bar": move.to_bar, "gap": ladder.gap(move.to_bar),
               "rise": ladder.rise(move.to_bar),
               "coefficients_from": int(sources[min(move.index, len(sources) - 1)])}
-             for move, summary in zip(result.moves, result.summary()["moves"], strict=True)]
+             for move, summary in zip(result.moves, doc["moves"], strict=True)]
     caught = [m for m in result.moves if m.caught]
     speed = None
     if caught:
         first, last = result.moves[0], caught[-1]
         speed = (ladder.axes[last.to_bar][0] - ladder.axes[first.from_bar][0]) / (
             last.catch_time - first.release_time)
-    return {"moves": moves, "mean_speed_y": speed}
+    return {**doc, "moves": moves, "mean_speed_y": speed}
 
 
 def load_any(path: Path | str) -> tuple[Scenario | None, BehaviourTree]:

@@ -36,7 +36,7 @@ import numpy as np
 
 from brachi.learning.base import BestSoFar, Point, Problem, step_within
 from brachi.learning.newton import ProbeBatch, bounded_step
-from brachi.learning.secant import BatchFailed, batch_jacobian, broyden_update, settle_batch
+from brachi.learning.secant import batch_jacobian, broyden_update, take_batch
 
 
 class JacobianLearner(BestSoFar):
@@ -112,14 +112,9 @@ class JacobianLearner(BestSoFar):
     def _tell_batch(self, performances: Sequence[np.ndarray]) -> None:
         batch = self.batch
         where = "the start point" if self.best_p is None else "the best point, measured again,"
-        try:
-            out = settle_batch(batch, performances, self.notes, where)
-        except BatchFailed as failed:
-            self.stopped = str(failed)
-            return
+        out = take_batch(self, performances, where)
         if out is None:
-            return  # failed probes run again first
-        self.batch = None
+            return  # failed probes run again first, or the batch failed
         R, P = out
         self.W = batch_jacobian(R, P)
         self.best_p = batch.p0.copy()

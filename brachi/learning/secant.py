@@ -83,14 +83,10 @@ class BroydenLearner(BestSoFar):
 
     def _tell_probes(self, points: Sequence[np.ndarray], performances: Sequence[np.ndarray]
                      ) -> None:
-        try:  # the best point ran before, so only the start can fail
-            out = settle_batch(self.batch, performances, self.notes, "the start point")
-        except BatchFailed as failed:
-            self.stopped = str(failed)
-            return
+        # the best point ran before, so only the start can fail
+        out = take_batch(self, performances, "the start point")
         if out is None:
-            return  # failed probes run again first
-        self.batch = None
+            return  # failed probes run again first, or the batch failed
         R, P = out
         for x, p in zip(R.T, P.T, strict=True):
             self._record(x.copy(), p.copy())
@@ -146,6 +142,21 @@ def broyden_update(W: np.ndarray, s: np.ndarray, dp: np.ndarray) -> np.ndarray:
     W + (dp - W s) s^T / (s^T s); W as it is when the step s is zero."""
     ss = float(s @ s)
     return W + np.outer(dp - W @ s, s) / ss if ss > 0 else W
+
+
+def take_batch(learner, performances: Sequence[np.ndarray],
+               where: str) -> tuple[np.ndarray, np.ndarray] | None:
+    """`settle_batch` for a learner with `batch`, `notes` and `stopped`: (R, P) once the
+    batch is over (its `batch` then None); None while failed probes run again, or when the
+    batch failed (its `stopped` then says why)."""
+    try:
+        out = settle_batch(learner.batch, performances, learner.notes, where)
+    except BatchFailed as failed:
+        learner.stopped = str(failed)
+        return None
+    if out is not None:
+        learner.batch = None
+    return out
 
 
 def batch_jacobian(R: np.ndarray, P: np.ndarray) -> np.ndarray:

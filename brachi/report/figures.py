@@ -324,16 +324,16 @@ def moves(run: Run) -> Figure:
 class FigureSpec:
     name: str  # file stem under figures/
     title: str
-    needs: str  # a key of Run.missing ("states", "track", "strobe"), "result" (always) or
-    # "moves" (a run that learned later moves; no figure, and no skip, for a run of one)
+    needs: str  # a key of Run.missing ("states", "track", "strobe"), or "result": always
     draw: Callable[[Run], Figure]
+    applies: Callable[[Run], bool] = lambda run: True  # else no figure, and no skip
 
 
 FIGURES: tuple[FigureSpec, ...] = (
     FigureSpec("errors", "Error of each index per learning step", "result", errors),
     FigureSpec("coefficients", "Coefficients per learning step", "result", coefficients),
-    FigureSpec("moves", "Moves learned one after another: trials and coefficients", "moves",
-               moves),
+    FigureSpec("moves", "Moves learned one after another: trials and coefficients", "result",
+               moves, applies=lambda run: bool(run.result.get("moves"))),
     FigureSpec("trajectory", "Free-hand trajectory, first and final trial", "track",
                trajectory),
     FigureSpec("strobe", "Stroboscopic view of the final trial", "strobe", strobe),

@@ -43,8 +43,8 @@ def build_report(folder: Path) -> Report:
     built: list[BuiltFigure] = []
     skipped: dict[str, str] = {}
     for spec in FIGURES:
-        if spec.needs == "moves" and not run.result.get("moves"):
-            files.remove_figure(spec.name)  # a run of one move: the figure does not apply
+        if not spec.applies(run):  # e.g. the moves figure of a run of one move
+            files.remove_figure(spec.name)
             continue
         reason = run.missing.get(spec.needs)
         if reason is not None:
