@@ -178,4 +178,6 @@ def test_one_and_two_workers_give_the_same_run(tmp_path: Path,
         logs.append((out / "trials.jsonl").read_text())
     assert without_timings(docs[0]) == without_timings(docs[1])
     assert logs[0] == logs[1]
-    assert len(WarmPool.made) == 1 and WarmPool.made[0].by_workers >= 4  # of its trials
+    # the worker ran some of the trials (how many depends on which of the two runners is the
+    # quicker on the machine at hand)
+    assert len(WarmPool.made) == 1 and WarmPool.made[0].by_workers >= 1
