@@ -72,6 +72,7 @@ indices:
 learning:
   learner: newton
   coefficients: [r3, r4, r5, r6, t3, t4]
-  alpha: 0.05
+  alpha: 0.05                   # the paper's probe offset
+  alphas: {jacobian: 0.15}      # the learner that keeps its first W probes it above the noise
   max_steps: 5
   success: catch_and_tolerance  # a held catch with every index within its tolerance

@@ -415,6 +415,11 @@ class LearningSpec(Strict):
         default=0.05, gt=0, le=0.5, description="added to one coefficient in each probe trial "
         "(dimensionless, like the coefficients)"
     )
+    alphas: dict[Learner, Annotated[Finite, Field(gt=0, le=0.5)]] = Field(
+        default_factory=dict, description="the probe offset of particular learners, by name, "
+        "instead of alpha (a learner that keeps the W it measured may probe wider, above the "
+        "tracker's noise)"
+    )
     max_steps: Int = Field(default=5, ge=1, le=100, description="number of learning steps at most")
     max_change: Finite = Field(
         default=0.5, gt=0, description="largest |dr| per coefficient per step (safety clamp; "

@@ -92,7 +92,7 @@ def learn(scenario: Scenario, tree: BehaviourTree, out: Path | None = None,
     start = (runner.coefficients() if runner is not None
              else resolve_coefficients(scenario, tree))
     problem = problem_of(scenario, np.array([start[n] for n in names], float), names,
-                         jacobian)
+                         jacobian, name)
     agent = make_learner(name, problem)
     budget = default_budget(scenario) if max_trials is None else max_trials
     t_start = time.perf_counter()
@@ -205,14 +205,15 @@ def default_budget(scenario: Scenario) -> int:
 
 
 def problem_of(scenario: Scenario, start: np.ndarray, names: Sequence[str] = (),
-               jacobian: np.ndarray | None = None) -> Problem:
-    """The learner's view of a scenario: p*, tolerances, alpha, bounds, max change, seed."""
+               jacobian: np.ndarray | None = None, learner: str | None = None) -> Problem:
+    """The learner's view of a scenario: p*, tolerances, alpha (`learner`'s own, if
+    learning.alphas gives one), bounds, max change, seed."""
     spec = scenario.learning
     return Problem(
         start=start,
         target=np.array([s.target for s in scenario.indices.values()], float),
         tolerance=np.array([s.tolerance for s in scenario.indices.values()], float),
-        alpha=spec.alpha, bounds=(float(spec.bounds[0]), float(spec.bounds[1])),
+        alpha=spec.alphas.get(learner or spec.learner, spec.alpha), bounds=(float(spec.bounds[0]), float(spec.bounds[1])),
         max_change=spec.max_change, seed=scenario.seed, names=tuple(names), jacobian=jacobian)
 
 
