@@ -492,3 +492,19 @@ def test_a_learner_with_fewer_indices_than_coefficients_reaches_them(name: str) 
 
     outcome = drive(learner, evaluate, 40)
     assert outcome.success, outcome.message
+
+
+def test_a_learner_probes_with_its_own_alpha_when_the_scenario_gives_one() -> None:
+    from brachi.config import load_scenario
+    from brachi.learning.session import problem_of
+
+    root = Path(__file__).resolve().parents[2]
+    scenario, _ = load_scenario(root / "scenarios" / "overhand.yaml",
+                                ["learning.alphas.jacobian=0.2"])
+    start = np.ones(len(scenario.learning.coefficients))
+    assert problem_of(scenario, start, learner="jacobian").alpha == 0.2
+    assert problem_of(scenario, start, learner="newton").alpha == scenario.learning.alpha
+    assert problem_of(scenario, start).alpha == scenario.learning.alpha  # the scenario's own
+    first = make_learner("jacobian", problem_of(scenario, start, learner="jacobian")).propose()
+    assert [p.x[p.coefficient] - 1.0 for p in first if p.role == "probe"] == pytest.approx(
+        [0.2] * 5)
