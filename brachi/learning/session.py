@@ -213,7 +213,8 @@ def problem_of(scenario: Scenario, start: np.ndarray, names: Sequence[str] = (),
         start=start,
         target=np.array([s.target for s in scenario.indices.values()], float),
         tolerance=np.array([s.tolerance for s in scenario.indices.values()], float),
-        alpha=spec.alphas.get(learner or spec.learner, spec.alpha), bounds=(float(spec.bounds[0]), float(spec.bounds[1])),
+        alpha=spec.alphas.get(learner or spec.learner, spec.alpha),
+        bounds=(float(spec.bounds[0]), float(spec.bounds[1])),
         max_change=spec.max_change, seed=scenario.seed, names=tuple(names), jacobian=jacobian)
 
 
