@@ -508,4 +508,3 @@ def test_a_learner_probes_with_its_own_alpha_when_the_scenario_gives_one() -> No
     first = make_learner("jacobian", problem_of(scenario, start, learner="jacobian")).propose()
     assert [p.x[p.coefficient] - 1.0 for p in first if p.role == "probe"] == pytest.approx(
         [0.2] * 5)
-
