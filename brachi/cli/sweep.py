@@ -64,6 +64,8 @@ def sweep(
                                      resume=resume, workers=workers, on_cell=on_cell)
     except SweepError as err:
         fail(str(err))
-    ok = sum(r["success"] for r in rows)
-    stdout().print(f"{ok} of {len(rows)} cells learned; {out / 'sweep.csv'}"
+    counts = [f"{sum(r['success'] for r in rows if r['learner'] == name)} of "
+              f"{sum(r['learner'] == name for r in rows)} cells learned"
+              + (f" by {name}" if len(spec.learners) > 1 else "") for name in spec.learners]
+    stdout().print(f"{', '.join(counts)}; {out / 'sweep.csv'}"
                    + (f", {figure}" if figure else ""), soft_wrap=True)

@@ -140,9 +140,30 @@ def write_tables(out: Path, spec: SweepSpec, rows: list[dict]) -> None:
     write_atomic(out / "sweep.json", json.dumps(doc, indent=2) + "\n")
 
 
+def learner_grid(rows: list[dict], learner: str, x: tuple[str, list], y: tuple[str, list]):
+    """`learner`'s success rate and median trials to success over its rows, per cell of the
+    (x axis, values) x (y axis, values) grid, as (len(y), len(x)) arrays (NaN: no row; no
+    success)."""
+    import numpy as np
+
+    (xa, xs), (ya, ys) = x, y
+    rate = np.full((len(ys), len(xs)), np.nan)
+    med = np.full((len(ys), len(xs)), np.nan)
+    for i, yv in enumerate(ys):
+        for j, xv in enumerate(xs):
+            sel = [r for r in rows if r["learner"] == learner
+                   and r["overrides"][xa] == xv and r["overrides"][ya] == yv]
+            if sel:
+                rate[i, j] = np.mean([r["success"] for r in sel])
+                ok = [r["trials"] for r in sel if r["success"]]
+                med[i, j] = np.median(ok) if ok else np.nan
+    return rate, med
+
+
 def success_map(spec: SweepSpec, rows: Iterable[dict], path: Path) -> bool:
-    """For the first two axes: success rate and median trials to success per cell (PNG).
-    Returns False (and writes nothing) for a one-axis sweep."""
+    """For the first two axes: success rate and median trials to success per cell (PNG), a
+    row of the two for each learner. Returns False (and writes nothing) for a one-axis
+    sweep."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -153,31 +174,26 @@ def success_map(spec: SweepSpec, rows: Iterable[dict], path: Path) -> bool:
     if len(axes) < 2:
         return False
     (xa, xs), (ya, ys) = list(axes.items())[:2]
-    rate = np.full((len(ys), len(xs)), np.nan)
-    med = np.full((len(ys), len(xs)), np.nan)
     rows = list(rows)
-    for i, y in enumerate(ys):
-        for j, x in enumerate(xs):
-            sel = [r for r in rows if r["overrides"][xa] == x and r["overrides"][ya] == y]
-            if sel:
-                rate[i, j] = np.mean([r["success"] for r in sel])
-                ok = [r["trials"] for r in sel if r["success"]]
-                med[i, j] = np.median(ok) if ok else np.nan
-    fig, (a, b) = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
-    for ax, data, title, cmap in ((a, rate, "success rate", "RdYlGn"),
-                                  (b, med, "median trials to success", "viridis_r")):
-        im = ax.imshow(data, origin="lower", cmap=cmap, aspect="auto",
-                       vmin=0 if ax is a else None, vmax=1 if ax is a else None)
-        ax.set_xticks(range(len(xs)), [f"{x:g}" if isinstance(x, float) else x for x in xs])
-        ax.set_yticks(range(len(ys)), [f"{y:g}" if isinstance(y, float) else y for y in ys])
-        ax.set_xlabel(xa)
-        ax.set_ylabel(ya)
-        ax.set_title(title)
-        for i in range(len(ys)):
-            for j in range(len(xs)):
-                if np.isfinite(data[i, j]):
-                    ax.text(j, i, f"{data[i, j]:.2g}", ha="center", va="center", fontsize=9)
-        fig.colorbar(im, ax=ax)
+    fig, panels = plt.subplots(len(spec.learners), 2, figsize=(10, 4 * len(spec.learners)),
+                               constrained_layout=True, squeeze=False)
+    for learner, (a, b) in zip(spec.learners, panels, strict=True):
+        rate, med = learner_grid(rows, learner, (xa, xs), (ya, ys))
+        for ax, data, title, cmap in ((a, rate, "success rate", "RdYlGn"),
+                                      (b, med, "median trials to success", "viridis_r")):
+            im = ax.imshow(data, origin="lower", cmap=cmap, aspect="auto",
+                           vmin=0 if ax is a else None, vmax=1 if ax is a else None)
+            ax.set_xticks(range(len(xs)), [f"{x:g}" if isinstance(x, float) else x for x in xs])
+            ax.set_yticks(range(len(ys)), [f"{y:g}" if isinstance(y, float) else y for y in ys])
+            ax.set_xlabel(xa)
+            ax.set_ylabel(ya)
+            ax.set_title(f"{learner}: {title}")
+            for i in range(len(ys)):
+                for j in range(len(xs)):
+                    if np.isfinite(data[i, j]):
+                        ax.text(j, i, f"{data[i, j]:.2g}", ha="center", va="center",
+                                fontsize=9)
+            fig.colorbar(im, ax=ax)
     fig.suptitle(f"{spec.name}: {len(rows)} learn runs ({', '.join(spec.learners)})")
     fig.savefig(path, dpi=110)
     plt.close(fig)

@@ -100,3 +100,26 @@ def test_an_axis_that_is_not_a_scenario_key_is_a_clear_error(invoke, tmp_path: P
     result = invoke(*["sweep", str(sweep)])
     assert result.exit_code == 2
     assert "axes.robot.mass" in result.output and "Traceback" not in result.output
+
+
+def test_the_success_map_keeps_each_learner_to_its_own_rows(tmp_path: Path) -> None:
+    from brachi.studies.sweep import learner_grid, success_map
+
+    def row(learner: str, spacing: float, success: bool, trials: int) -> dict:
+        return {"learner": learner, "overrides": {"ladder.spacing": spacing,
+                                                  "robot.mass_scale": 1.0},
+                "success": success, "trials": trials}
+
+    rows = [row("newton", 0.36, True, 13), row("newton", 0.36, False, 25),
+            row("newton", 0.40, False, 25), row("jacobian", 0.36, True, 7),
+            row("jacobian", 0.40, True, 9)]
+    grid = ("ladder.spacing", [0.36, 0.40]), ("robot.mass_scale", [1.0])
+    rate, med = learner_grid(rows, "newton", *grid)
+    assert rate.tolist() == [[0.5, 0.0]] and med[0, 0] == 13 and med[0, 1] != med[0, 1]
+    rate, med = learner_grid(rows, "jacobian", *grid)
+    assert rate.tolist() == [[1.0, 1.0]] and med.tolist() == [[7, 9]]
+    sweep = tmp_path / "small.yaml"
+    sweep.write_text(SMALL.replace("learners: [newton]", "learners: [newton, jacobian]"))
+    spec, _ = load_sweep(sweep)
+    assert success_map(spec, rows, tmp_path / "map.png")
+    assert (tmp_path / "map.png").stat().st_size > 0
