@@ -29,8 +29,9 @@ from brachi.config.loader import (
 from brachi.config.models import Finite, Int
 from brachi.config.yamldoc import Document, Mark, _hint, load_yaml, parse_yaml, read_bounded
 
-__all__ = ["MAX_JSON_BYTES", "Learned", "check_learned", "check_result", "check_states",
-           "load_learned", "parse_json", "read_json", "read_sweep_rows", "resolved_models",
+__all__ = ["MAX_JSON_BYTES", "Learned", "binary_problem", "check_learned", "check_result",
+           "check_states", "check_strobe_arrays", "check_trial_arrays", "load_learned",
+           "parse_json", "read_json", "read_sweep_rows", "resolved_models", "state_files",
            "validate_json"]
 
 MAX_JSON_BYTES = 256_000_000  # a run of 10 000 trials writes about 35 MB of result.json
@@ -153,6 +154,26 @@ class TrialRecord(_Open):
     peak_torque: dict[str, Number]
 
 
+class MoveRecord(_Open):
+    """An entry of result.json's ``moves``: a later move, as `brachi.learning.moves` learned
+    it (what the report's table and figure show)."""
+
+    move: int
+    from_bar: int
+    to_bar: int
+    free_hand: str
+    gap: float
+    rise: float
+    success: bool
+    n_trials: int = Field(ge=0)
+    steps: int = Field(ge=0)
+    start_from: int
+    start_why: str
+    rail_events: int = Field(ge=0)
+    bar_to_bar: Number
+    coefficients: dict[str, float]
+
+
 class ResultFile(_Open):
     """result.json: the outcome of a learn run. ``trials`` is there once the run finished."""
 
@@ -160,7 +181,12 @@ class ResultFile(_Open):
     trials: list[TrialRecord] | None = None
     n_trials: int | None = Field(default=None, ge=0)
     coefficients: dict[str, float] | None = None
-    moves: list[dict[str, Any]] | None = None
+    moves: list[MoveRecord] | None = None
+    scenario: str | None = None
+    message: str | None = None
+    notes: list[str] | None = None
+    wall_time: Number = None
+    meta: dict[str, Any] | None = None
 
 
 class _Saved(_Open):
@@ -185,16 +211,115 @@ class StatesFile(_Open):
     trials: _StateTrials
     skipped: dict[str, str]
     strobe: _Saved | None = None
+    free_hand: str  # the free hand's marker, a name of the trials' track_names
+    learned_joints: dict[str, list[str]]  # joint -> ['coordinator/behaviour', ...]
 
 
 def check_states(path: os.PathLike[str], data: dict[str, Any]) -> None:
     """Every arrays file states.json names (relative to the run folder) exists."""
     folder = os.path.dirname(os.path.dirname(os.fspath(path)))
+    problems = [Problem(os.fspath(path), 1, 1, key, f"no such file '{file}' in the run folder")
+                for key, file in state_files(data)
+                if not os.path.isfile(os.path.join(folder, file))]
+    if problems:
+        raise ConfigError(problems)
+
+
+def state_files(data: dict[str, Any]) -> list[tuple[str, str]]:
+    """(field of states.json, arrays file it names) of each trial and the strobe."""
     named = [(f"trials.{k}.file", data["trials"][k]["file"]) for k in ("first", "final")]
     if data.get("strobe") is not None:
         named.append(("strobe.file", data["strobe"]["file"]))
-    problems = [Problem(os.fspath(path), 1, 1, key, f"no such file '{file}' in the run folder")
-                for key, file in named if not os.path.isfile(os.path.join(folder, file))]
+    return named
+
+
+# ------------------------------------------------------------------ npz files of states/
+
+# name -> (dtype kinds accepted, shape: a number, or a letter every array shares). The order
+# is the files' own: a letter takes its size from the first array that has it.
+NUMBER = "fiu"
+TRIAL_ARRAYS: dict[str, tuple[str, tuple[str | int, ...]]] = {
+    "time": (NUMBER, ("T",)), "set_point": (NUMBER, ("T", "nu")),
+    "planned": (NUMBER, ("T", "nu")), "actual": (NUMBER, ("T", "nu")),
+    "torque": (NUMBER, ("T", "nu")), "torque_limit": (NUMBER, ("nu", 2)),
+    "joints": ("U", ("nu",)), "track_time": (NUMBER, ("K",)), "track_names": ("U", ("P",)),
+    "track_points": (NUMBER, ("P", "K", 3)), "qpos_time": (NUMBER, ("K",)),
+    "qpos": (NUMBER, ("K", "nq")), "catch_time": (NUMBER, ()), "release_time": (NUMBER, ()),
+    "index": ("iu", ()), "seed": ("iu", ()),
+}
+STROBE_ARRAYS: dict[str, tuple[str, tuple[str | int, ...]]] = {
+    "frames": ("u", ("F", "H", "W", 3)), "background": ("u", ("H", "W", 3)),
+    "times": (NUMBER, ("F",)),
+}
+_KINDS = {"f": "numbers", "i": "integers", "u": "unsigned integers", "U": "text"}
+
+
+def binary_problem(file: str, path: str, message: str) -> Problem:
+    """A problem of a binary file: no line or column (printed ``PATH: field: message``)."""
+    return Problem(file, 0, 0, path, message)
+
+
+def check_arrays(file: str, arrays: dict[str, Any],
+                 spec: dict[str, tuple[str, tuple[str | int, ...]]],
+                 at_least: dict[str, int] | None = None) -> list[Problem]:
+    """Each array of ``spec`` is in ``arrays``, of its kind and shape (a letter of the shape the
+    same size in every array; ``at_least``: its least size); a problem per array that is not."""
+    sizes: dict[str, tuple[int, str]] = {}
+    problems = []
+    for name, (kinds, shape) in spec.items():
+        if name not in arrays:
+            problems.append(binary_problem(file, name, "missing: a report's capture writes it"))
+            continue
+        array = arrays[name]
+        if array.dtype.kind not in kinds:
+            want = " or ".join(dict.fromkeys(_KINDS[k] for k in kinds))
+            problems.append(binary_problem(file, name, f"must hold {want}, got dtype "
+                                           f"{array.dtype}"))
+            continue
+        if kinds == "u" and array.dtype.itemsize != 1:
+            problems.append(binary_problem(file, name, f"must hold 8-bit pixels (uint8), got "
+                                           f"dtype {array.dtype}"))
+            continue
+        wanted = "(" + ", ".join(str(d) for d in shape) + ("," if len(shape) == 1 else "") + ")"
+        if array.ndim != len(shape):
+            problems.append(binary_problem(file, name, f"must have shape {wanted}, got "
+                                           f"{tuple(array.shape)}"))
+            continue
+        for dim, size in zip(shape, array.shape, strict=True):
+            if isinstance(dim, int):
+                bad = None if size == dim else f"{dim}"
+            elif dim in sizes:
+                bad = None if size == sizes[dim][0] else \
+                    f"{dim} = {sizes[dim][0]} (from {sizes[dim][1]})"
+            else:
+                sizes[dim] = (size, name)
+                least = (at_least or {}).get(dim, 0)
+                bad = None if size >= least else f"{dim} >= {least}"
+            if bad is not None:
+                problems.append(binary_problem(file, name, f"must have shape {wanted} with "
+                                               f"{bad}, got {tuple(array.shape)}"))
+                break
+    return problems
+
+
+def check_trial_arrays(file: str, arrays: dict[str, Any], free_hand: str) -> None:
+    """A trial's npz file (`brachi.report.capture.trial_arrays`): every array, of its kind and
+    shape; a track (K > 0) follows the free hand, ``cog`` and ``com``. ConfigError naming each
+    array that is not so."""
+    problems = check_arrays(file, arrays, TRIAL_ARRAYS)
+    if not problems and arrays["track_time"].size:
+        names = [str(n) for n in arrays["track_names"]]
+        problems = [binary_problem(file, "track_names", f"has no point '{point}' (the report "
+                                   "draws it)") for point in (free_hand, "cog", "com")
+                    if point not in names]
+    if problems:
+        raise ConfigError(problems)
+
+
+def check_strobe_arrays(file: str, arrays: dict[str, Any]) -> None:
+    """The strobe's npz file: at least one frame, the empty scene the frames' size, and a
+    time (s) per frame. ConfigError naming each array that is not so."""
+    problems = check_arrays(file, arrays, STROBE_ARRAYS, at_least={"F": 1, "H": 1, "W": 1})
     if problems:
         raise ConfigError(problems)
 
@@ -233,16 +358,26 @@ def resolved_models(path: os.PathLike[str], data: dict[str, Any],
 
 
 def check_result(path: os.PathLike[str], data: dict[str, Any], scenario: Scenario) -> None:
-    """result.json agrees with the run's scenario: its coefficients and every trial's give a
-    value to each learned coefficient."""
+    """result.json agrees with the run's scenario: its coefficients, every trial's and every
+    later move's give a value to each learned coefficient, and every trial's performance,
+    error and within_tolerance one to each index. At the mapping's place in the file."""
+    file = os.fspath(path)
     names = scenario.learning.coefficients
-    places = [("coefficients", data.get("coefficients") or {})] + [
-        (f"trials.{i}.coefficients", t["coefficients"]) for i, t in enumerate(data["trials"])]
-    problems = [Problem(os.fspath(path), 1, 1, key, f"no value of the learned coefficient "
-                        f"'{missing[0]}'") for key, values in places
-                if (missing := [n for n in names if n not in values])]
-    if problems:
-        raise ConfigError(problems)
+    trials = data["trials"]
+    places = [("coefficients", data.get("coefficients") or {}, names, "learned coefficient")]
+    places += [(f"trials.{i}.coefficients", t["coefficients"], names, "learned coefficient")
+               for i, t in enumerate(trials)]
+    places += [(f"trials.{i}.{key}", t[key], list(scenario.indices), "index")
+               for i, t in enumerate(trials)
+               for key in ("performance", "error", "within_tolerance")]
+    places += [(f"moves.{i}.coefficients", m["coefficients"], names, "learned coefficient")
+               for i, m in enumerate(data.get("moves") or [])]
+    wrong = [(key, f"no value of the {what} '{missing[0]}'") for key, values, wanted, what
+             in places if (missing := [n for n in wanted if n not in values])]
+    if wrong:
+        doc = _json_places(file, 1, None)
+        raise ConfigError([doc.problem(key, message) if doc is not None
+                           else Problem(file, 1, 1, key, message) for key, message in wrong])
 
 
 class SweepRow(_Open):

@@ -45,7 +45,10 @@ from brachi.run_files import (
     ResultFile,
     StatesFile,
     TrialRecord,
+    binary_problem,
     check_states,
+    check_strobe_arrays,
+    check_trial_arrays,
     load_learned,
     parse_json,
     read_json,
@@ -104,11 +107,13 @@ def read_arrays(path: Path) -> dict[str, Any]:
     import numpy as np
 
     try:
+        if not zipfile.is_zipfile(path):
+            raise ValueError("not a zip archive")
         with np.load(path, allow_pickle=False) as data:
             return {k: data[k] for k in data.files}
     except (OSError, ValueError, EOFError, zipfile.BadZipFile) as err:
-        raise ConfigError([Problem(str(path), 1, 1, "", f"not an npz file of arrays: "
-                                   f"{getattr(err, 'strerror', None) or err}")]) from None
+        raise ConfigError([binary_problem(str(path), "", f"not an npz file of arrays: "
+                                          f"{getattr(err, 'strerror', None) or err}")]) from None
 
 
 def _image_bytes(images: Any, extension: str, **options: Any) -> bytes:
@@ -327,9 +332,16 @@ class RunFolder:
         write_json(self.states_file, info)
 
     def read_states(self) -> dict[str, Any]:
-        """states/states.json as JSON data; ConfigError when it is missing or not one."""
+        """states/states.json as JSON data, its npz files checked (each array there, of its
+        kind and shape); ConfigError when one is missing or not one."""
         validate_json(StatesFile, data := read_json(self.states_file), str(self.states_file))
         check_states(self.states_file, data)
+        for label in ("first", "final"):
+            file = data["trials"][label]["file"]
+            check_trial_arrays(str(self / file), self.read_arrays(file), data["free_hand"])
+        if data.get("strobe") is not None:
+            file = data["strobe"]["file"]
+            check_strobe_arrays(str(self / file), self.read_arrays(file))
         return data
 
     def write_arrays(self, name: str, **arrays: Any) -> str:

@@ -9,7 +9,8 @@ __all__ = ["ConfigError", "Problem"]
 
 @dataclass(frozen=True)
 class Problem:
-    """One thing wrong with the input, at a 1-based line and column of ``file``.
+    """One thing wrong with the input, at a 1-based line and column of ``file`` (line and
+    column 0 in a binary file, an npz of arrays: printed ``file: path: message``).
 
     ``path`` is the dotted path of the offending value (list indices as numbers), e.g.
     ``coordinators.locomotion.behaviours.arm reaching.knots.2.t``; it is empty for problems
@@ -23,7 +24,7 @@ class Problem:
     message: str
 
     def __str__(self) -> str:
-        where = f"{self.file}:{self.line}:{self.col}"
+        where = f"{self.file}:{self.line}:{self.col}" if self.line else self.file
         return f"{where}: {self.path}: {self.message}" if self.path else f"{where}: {self.message}"
 
 
