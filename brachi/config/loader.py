@@ -508,6 +508,7 @@ def _resolve(path: str, stack: tuple[str, ...] = ()) -> tuple[
     if parent is None:
         origins = origins_of(doc)
     else:
+        _raise(_not_behaviour(doc, parent))
         parent_doc, _, parent_origins = _resolve(parent, (*stack, doc.file))
         child = doc.file
         doc, origins = merge(parent_doc, parent_origins, doc)
@@ -522,23 +523,80 @@ def _resolve(path: str, stack: tuple[str, ...] = ()) -> tuple[
     return doc, tree, origins
 
 
+def _not_behaviour(doc: Document, parent: str) -> list[Problem]:
+    """The problem of an ``extends`` that names a scenario or sweep file (which has no tree
+    to start from), at the child's ``extends``."""
+    data = load_yaml(parent).data
+    if not isinstance(data, dict):
+        return []
+    kind = ("a sweep file (it has 'axes:')" if "axes" in data else
+            "a scenario file (it has 'behaviour:')" if "behaviour" in data else None)
+    return [] if kind is None else [doc.problem(
+        "extends", f"'{doc.data['extends']}' is {kind}, not a behaviour file: extends names "
+        "a behaviour file (the one a scenario's 'behaviour:' names)")]
+
+
+def _inputs(path: str, message: str, data: Any) -> list[tuple[str, str]]:
+    """(path, what) of the values besides ``path`` whose change can break the check that
+    reported ``message`` at ``path`` in a merged behaviour document ``data``: a behaviour's
+    joint groups (its own, or its coordinator's others' for a joint driven twice), the window a
+    timing onset must lie in (its coordinator's start, the next one's or ``end``), the
+    coordinator start before a start out of order, the last start before ``end``."""
+    coords = data.get("coordinators") if isinstance(data, dict) else None
+    coords = coords if isinstance(coords, dict) else {}
+    names = list(coords)
+    parts = path.split(".")
+
+    def start(name: str) -> str:
+        return f"coordinators.{name}.start"
+
+    def groups(cname: str, bnames: list[str]) -> list[tuple[str, str]]:
+        behaviours = coords.get(cname, {}).get("behaviours") if isinstance(
+            coords.get(cname), dict) else None
+        found = [behaviours[b].get("group") for b in bnames if isinstance(behaviours, dict)
+                 and isinstance(behaviours.get(b), dict)]
+        return [(f"joint_groups.{g}", "behaviour") for g in dict.fromkeys(found)
+                if isinstance(g, str)]
+
+    if parts == ["end"] and names:
+        return [(start(names[-1]), "end")]
+    if len(parts) == 3 and parts[0] == "coordinators" and parts[2] == "start" \
+            and parts[1] in names and names.index(parts[1]) > 0:
+        return [(start(names[names.index(parts[1]) - 1]), "start")]
+    if len(parts) < 4 or parts[0] != "coordinators" or parts[2] != "behaviours":
+        return []
+    cname, bname = parts[1], parts[3]
+    if "lies outside the window of coordinator" in message and cname in names:
+        i = names.index(cname)
+        after = start(names[i + 1]) if i + 1 < len(names) else "end"
+        return [(start(cname), "behaviour"), (after, "behaviour")]
+    if "would be driven by both" in message:
+        behaviours = coords.get(cname, {}).get("behaviours") if isinstance(
+            coords.get(cname), dict) else None
+        return groups(cname, list(behaviours) if isinstance(behaviours, dict) else [])
+    return groups(cname, [bname])
+
+
 def _blame_child(problems: list[Problem], doc: Document, origins: dict[str, Origin],
                  child: str) -> list[Problem]:
-    """A behaviour inherited whole, broken by the joint group the child file redefined: the
-    problem at the child's group, where the change has to be made."""
+    """A rule an inherited part of the tree keeps, broken by what the child file changed (a
+    joint group it redefined, a coordinator start or ``end`` it moved): the problem at the
+    child's value, where the change has to be made, saying what was inherited."""
     out = []
     for p in problems:
-        parts = p.path.split(".")
-        node: Any = doc.data
-        for key in [*parts[:4], "group"] if parts[0] == "coordinators" else []:
-            node = node.get(key) if isinstance(node, dict) else None
-        origin = origins.get(f"joint_groups.{node}") if isinstance(node, str) else None
-        group = node
-        if p.file != child and origin is not None and origin.file == child:
-            p = Problem(origin.file, origin.line, origin.col, f"joint_groups.{group}",
-                        f"{p.message} (the behaviour inherited from {p.file}:{p.line})")
+        if p.file != child:
+            for path, what in _inputs(p.path, p.message, doc.data):
+                origin = origins.get(path)
+                if origin is None or origin.file != child:
+                    continue
+                place = Problem(origin.file, origin.line, origin.col, path, "") \
+                    if path.startswith("joint_groups.") else doc.problem(path, "")
+                p = replace(place, message=f"{p.message} (the {what} inherited from "
+                            f"{p.file}:{p.line})")
+                break
         out.append(p)
-    return sorted(out, key=lambda p: (p.file != child, p.line, p.col))
+    once = list(dict.fromkeys(out))
+    return sorted(once, key=lambda p: (p.file != child, p.line, p.col))
 
 
 def load_behaviour_with_origins(
