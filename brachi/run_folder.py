@@ -152,7 +152,8 @@ class RunConfig:
         """The run's scenario and tree, plus `overrides`; a bad override of the run's own is
         blamed on its config.json (`path`), one of `overrides` on --set."""
         try:
-            return load_scenario(self.scenario_file, [*self.overrides, *overrides])
+            return load_scenario(self.scenario_file, [*self.overrides, *overrides],
+                                 replaceable=len(self.overrides))
         except ConfigError as err:
             raise regroup_overrides(err, [(str(path), len(self.overrides), False),
                                           (SET, len(overrides), False)]) from None

@@ -57,11 +57,15 @@ def compare(
         for why in skipped:
             stderr().print(f"skipping: {why}", markup=False, soft_wrap=True)
         learners = ",".join(runnable)
-    names = [n.strip() for n in learners.split(",") if n.strip()]
-    unknown = [n for n in names if n not in LEARNERS]
-    if unknown or not names:
+    names = [n.strip() for n in learners.split(",")]
+    unknown = [n for n in names if n and n not in LEARNERS]
+    if unknown or not any(names):
         raise typer.BadParameter(f"unknown learner(s) {', '.join(unknown) or '(none)'}; "
                                  f"known: {', '.join(LEARNERS)}", param_hint="--learners")
+    twice = [n for i, n in enumerate(names) if n in names[:i] or not n]
+    if twice:  # a run per learner: one named twice, or an empty name, would be dropped
+        raise typer.BadParameter(f"'{twice[0]}' is named twice" if twice[0] else
+                                 "an empty name between commas", param_hint="--learners")
     if noise not in NOISE_SETTINGS:
         raise typer.BadParameter("must be on, off or both", param_hint="--noise")
     err = stderr(piped_wrap=False)  # one line a run, whole, in a log file too

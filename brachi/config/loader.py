@@ -367,6 +367,16 @@ def check_scenario(
         if name not in known:
             problems.append(doc.problem(f"coefficients.{name}", f"no behaviour names coefficient "
                                         f"'{name}'" + _hint(name, known), key=True))
+    low, high = scenario.learning.bounds
+    for name in dict.fromkeys(scenario.learning.coefficients):
+        value = scenario.coefficients.get(name, 1.0)
+        if name in known and not low <= value <= high:
+            # a learner would start from the bound instead, or a step's rail would move it
+            given = f"coefficients.{name}" in doc.values
+            what = f"{value:g}" if given else f"{value:g} (no initial value: 1)"
+            problems.append(doc.problem(f"coefficients.{name}" if given else "learning.bounds",
+                                        f"the learned coefficient '{name}' starts at {what}, "
+                                        f"outside learning.bounds [{low:g}, {high:g}]"))
     return problems
 
 
@@ -432,23 +442,35 @@ def _put(data: Any, parts: Sequence[str], value: Any) -> None:
 
 
 def apply_overrides(
-    doc: Document, overrides: Sequence[str], model: type[BaseModel] = Scenario
+    doc: Document, overrides: Sequence[str], model: type[BaseModel] = Scenario,
+    replaceable: int = 0,
 ) -> Document:
     """``doc`` with each ``KEY=VALUE`` override applied, positions ``--set:N:col``.
 
     KEY is a dotted path naming a field of ``model`` (present in the file or defaulted) or an
-    existing dict key or list index; VALUE is one YAML scalar, read with the file's rules.
+    existing dict key or list index; VALUE is one YAML scalar, read with the file's rules. A
+    KEY given twice is an error (one of the two would be ignored), except that the first
+    ``replaceable`` overrides (a run's own, say) may be replaced by later ones.
     """
     if not overrides:
         return doc
     out = Document(doc.file, copy.deepcopy(doc.data), dict(doc.values), dict(doc.keys))
     problems = []
+    given: dict[tuple[str, ...], str] = {}
     for n, text in enumerate(overrides, start=1):
         key, eq, raw = text.partition("=")
         if not eq:
             problems.append(Problem(SET, n, 1, "", f"expected KEY=VALUE, got {text!r}"))
             continue
         parts = key.split(".")
+        if n > replaceable:
+            twice = next((t for k, t in given.items() if k[:len(parts)] == tuple(parts)
+                          or tuple(parts[:len(k)]) == k), None)
+            if twice is not None:
+                problems.append(Problem(SET, n, 1, key, f"also given as --set {twice!r}: one of "
+                                        "the two would be ignored; give it once"))
+                continue
+            given[tuple(parts)] = text
         miss = _find_field(model, out.data, parts)
         if miss:
             col = 1 + sum(len(p) + 1 for p in parts[: miss[0]])
@@ -627,11 +649,12 @@ def _missing(doc: Document, named: str) -> list[Problem]:
 
 
 def load_scenario(
-    path: str | os.PathLike[str], overrides: Sequence[str] = ()
+    path: str | os.PathLike[str], overrides: Sequence[str] = (), replaceable: int = 0,
 ) -> tuple[Scenario, BehaviourTree]:
-    """A scenario file with ``--set`` overrides applied, and the behaviour file it names
-    (a path relative to the scenario file), both validated and cross-checked."""
-    doc = apply_overrides(load_yaml(path), overrides)
+    """A scenario file with ``--set`` overrides applied (the first ``replaceable`` of them
+    may be given again, see `apply_overrides`), and the behaviour file it names (a path
+    relative to the scenario file), both validated and cross-checked."""
+    doc = apply_overrides(load_yaml(path), overrides, replaceable=replaceable)
     try:
         scenario = _validate(Scenario, doc)
     except ConfigError as err:  # a broken behaviour path is one more of the file's errors

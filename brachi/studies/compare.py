@@ -202,6 +202,7 @@ def compare_job(scenario_file: Path, learners: Sequence[str], seeds: int, noise:
     from brachi.learning import require_learners
     from brachi.run_folder import fresh_folder, write_json
 
+    _check_overrides(overrides)
     spec, tree = load_scenario(scenario_file, overrides)
     require_learners(learners)
     folder = fresh_folder(out, spec.name, prefix="compare-")
@@ -210,6 +211,22 @@ def compare_job(scenario_file: Path, learners: Sequence[str], seeds: int, noise:
     write_json(folder / "compare.json", doc)
     plot_costs(doc, folder / "compare.png")
     return folder, doc
+
+
+IGNORED = {"seed": "each run takes its seed, 0..K-1 (--seeds K)",
+           "learning.learner": "each run takes its learner from --learners"}
+
+
+def _check_overrides(overrides: Sequence[str]) -> None:
+    """ConfigError at each --set of a value every run replaces (the seed, the learner)."""
+    from brachi.config import ConfigError, Problem
+    from brachi.config.loader import SET
+
+    problems = [Problem(SET, n, 1, key, f"{IGNORED[key]}: the override would be ignored")
+                for n, text in enumerate(overrides, start=1)
+                if (key := text.partition("=")[0].strip()) in IGNORED]
+    if problems:
+        raise ConfigError(problems)
 
 
 def markdown_table(doc: dict) -> str:

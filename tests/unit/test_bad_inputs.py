@@ -136,9 +136,23 @@ def test_an_option_that_is_an_override_is_blamed_as_itself(invoke, tmp_path: Pat
                     tmp_path / "run")
     assert result.exit_code == 2
     assert result.stderr.startswith("--learner:1:1: learning.learner: must be 'newton', ")
-    result = invoke("learn", SHIPPED[0], "--set", "seed=1", "--set", "ladder.spacing=wide",
-                    "--seed", "2", "--out", tmp_path / "run")
+    result = invoke("learn", SHIPPED[0], "--set", "robot.mass_scale=1", "--set",
+                    "ladder.spacing=wide", "--seed", "2", "--out", tmp_path / "run")
     assert result.stderr == "--set:2:16: ladder.spacing: must be a number, got 'wide'\n"
+    assert not (tmp_path / "run").exists()
+
+
+@pytest.mark.parametrize(("option", "key"), [("--seed", "seed"),
+                                             ("--learner", "learning.learner"),
+                                             ("--max-steps", "learning.max_steps")])
+def test_an_option_and_a_set_of_the_same_value_are_refused(invoke, tmp_path: Path,
+                                                           option: str, key: str) -> None:
+    value = {"--seed": "2", "--learner": "cma", "--max-steps": "3"}[option]
+    result = invoke("learn", SHIPPED[0], "--set", f"{key}=1", option, value, "--out",
+                    tmp_path / "run")
+    assert result.exit_code == 2, result.output
+    assert result.stderr == (f"{option}:1:1: {key}: also given as --set '{key}=1': one of the "
+                             "two would be ignored; give it once\n")
     assert not (tmp_path / "run").exists()
 
 
