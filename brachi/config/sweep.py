@@ -36,6 +36,13 @@ class Range(BaseModel):
     stop: Annotated[float, Field(allow_inf_nan=False, description="last value")]
     num: Annotated[int, Field(ge=1, le=100, description="number of values")]
 
+    @model_validator(mode="after")
+    def _one_value(self) -> Range:
+        if self.num == 1 and self.start != self.stop:
+            raise ValueError(f"num: 1 value is start ({self.start:g}) alone: stop "
+                             f"({self.stop:g}) would be ignored; give num >= 2, or a list")
+        return self
+
     def values(self) -> list[float]:
         return [round(float(v), 12) for v in np.linspace(self.start, self.stop, self.num)]
 
@@ -136,10 +143,24 @@ def load_sweep(path: str | Path) -> tuple[SweepSpec, Path]:
         problems.append(doc.problem("axes.seed", "each cell's seed is drawn from the sweep's "
                                     "`seed:` (`seeds:` repeats every cell): an axis on the seed "
                                     "would be overridden", key=True))
+    if "learning.learner" in spec.axes:
+        problems.append(doc.problem("axes.learning.learner", "each cell's learner is one of "
+                                    "the sweep's `learners:`: an axis on the learner would be "
+                                    "overridden; list them there", key=True))
+    for i, learner in enumerate(spec.learners):
+        if learner in spec.learners[:i]:
+            problems.append(doc.problem(f"learners.{i}", f"learner {learner!r} is listed "
+                                        "twice: its cells would be the same cells"))
+    for key, values in spec.axes.items():
+        for j, value in enumerate(values if isinstance(values, list) else []):
+            if any(type(v) is type(value) and v == value for v in values[:j]):
+                problems.append(doc.problem(f"axes.{key}.{j}", f"value {_text(value)} is "
+                                            "listed twice: its cells would be the same cells "
+                                            "(`seeds:` repeats every cell)"))
     if not base.is_file():
         problems.append(doc.problem("scenario", f"no scenario file {str(base)!r}"))
     if problems:
-        raise ConfigError(problems)
+        raise ConfigError(sorted(problems, key=lambda p: (p.line, p.col)))
     _, tree = load_scenario(base)  # the base's own errors, at its lines, not as an axis's
     for key, values in spec.axis_values().items():
         for j, value in enumerate(values):
