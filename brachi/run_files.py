@@ -251,7 +251,7 @@ STROBE_ARRAYS: dict[str, tuple[str, tuple[str | int, ...]]] = {
     "frames": ("u", ("F", "H", "W", 3)), "background": ("u", ("H", "W", 3)),
     "times": (NUMBER, ("F",)),
 }
-_KINDS = {"f": "numbers", "i": "integers", "u": "unsigned integers", "U": "text"}
+_KINDS = {NUMBER: "numbers", "iu": "integers", "U": "text", "u": "8-bit pixels (uint8)"}
 
 
 def binary_problem(file: str, path: str, message: str) -> Problem:
@@ -272,9 +272,8 @@ def check_arrays(file: str, arrays: dict[str, Any],
             continue
         array = arrays[name]
         if array.dtype.kind not in kinds:
-            want = " or ".join(dict.fromkeys(_KINDS[k] for k in kinds))
-            problems.append(binary_problem(file, name, f"must hold {want}, got dtype "
-                                           f"{array.dtype}"))
+            problems.append(binary_problem(file, name, f"must hold {_KINDS[kinds]}, got "
+                                           f"dtype {array.dtype}"))
             continue
         if kinds == "u" and array.dtype.itemsize != 1:
             problems.append(binary_problem(file, name, f"must hold 8-bit pixels (uint8), got "

@@ -4,6 +4,7 @@ removed). Resuming a finished run, or a refused resume, changes nothing either."
 
 from __future__ import annotations
 
+import io
 import json
 import re
 import shutil
@@ -11,6 +12,7 @@ import tempfile
 from collections.abc import Callable
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 from hypothesis import HealthCheck, given, settings
@@ -21,7 +23,7 @@ from brachi.jobs import JobError
 
 ROOT = Path(__file__).resolve().parents[2]
 OVERHAND = ROOT / "scenarios" / "overhand.yaml"
-PREFIX = re.compile(r"^/\S+:\d+:\d+: ")
+PREFIX = re.compile(r"^/\S+(:\d+:\d+|\.npz): ")  # an npz file's problem has no line
 
 
 def placed(problem) -> bool:
@@ -68,6 +70,12 @@ def _drop(name: str, key: str) -> Callable[[Path], None]:
     return edit
 
 
+def _drop_trial_index(folder: Path, name: str) -> None:
+    doc = json.loads((folder / "result.json").read_text())
+    del doc["trials"][-1]["error"][name]
+    (folder / "result.json").write_text(json.dumps(doc, indent=2))
+
+
 def _coefficient(folder: Path, value: str) -> None:
     text = (folder / "learned.yaml").read_text()
     (folder / "learned.yaml").write_text(re.sub(r"(\n  t3: )\S+", rf"\g<1>{value}", text))
@@ -79,18 +87,51 @@ TRIAL = ("trial", str(OVERHAND), "--coefficients", "{run}/learned.yaml")
 REPORT = ("report", "{run}")
 RESUME = ("learn", "--resume", "{run}")
 
-def _states(npz: bytes | None) -> Callable[[Path], None]:
-    """states/ as a report's capture writes it, with arrays files of `npz` bytes (None: none)."""
+def trial_arrays(**changes: object) -> dict[str, np.ndarray]:
+    """A trial's arrays as a report's capture saves them (4 samples, 2 joints, a track of 3
+    samples of the free hand, cog and com), with ``changes`` (None: that array left out)."""
+    arrays = {"time": np.arange(4) * 0.002, "set_point": np.zeros((4, 2)),
+              "planned": np.zeros((4, 2)), "actual": np.zeros((4, 2)),
+              "torque": np.zeros((4, 2)), "torque_limit": np.ones((2, 2)) * [-1, 1],
+              "joints": np.array(["elbow_l", "elbow_r"]), "track_time": np.arange(3) / 60,
+              "track_names": np.array(["hand_l", "cog", "com"]),
+              "track_points": np.zeros((3, 3, 3)), "qpos_time": np.arange(3) / 60,
+              "qpos": np.zeros((3, 5)), "catch_time": np.array(np.nan),
+              "release_time": np.array(0.5), "index": np.array(0), "seed": np.array(7)}
+    arrays.update(changes)
+    return {k: v for k, v in arrays.items() if v is not None}
+
+
+def npz(arrays: dict[str, np.ndarray]) -> bytes:
+    buffer = io.BytesIO()
+    np.savez(buffer, **arrays)
+    return buffer.getvalue()
+
+
+def _states(first: bytes | None, final: bytes | None = None,
+            strobe: bytes | None = None) -> Callable[[Path], None]:
+    """states/ as a report's capture writes it, with arrays files of these bytes (`final`:
+    the first's by default; None: no such file)."""
     def edit(folder: Path) -> None:
         (folder / "states").mkdir()
         trial = {"index": 0, "step": 1, "exact": True, "differences": {}}
         info = {"trials": {label: {**trial, "file": f"states/{label}.npz"}
-                           for label in ("first", "final")}, "skipped": {}}
+                           for label in ("first", "final")}, "skipped": {},
+                "free_hand": "hand_l", "learned_joints": {"elbow_l": ["locomotion/reach"]}}
+        if strobe is not None:
+            info["strobe"] = {"file": "states/strobe.npz", "frames": 2}
+            (folder / "states" / "strobe.npz").write_bytes(strobe)
         (folder / "states" / "states.json").write_text(json.dumps(info))
-        for label in ("first", "final"):
-            if npz is not None:
-                (folder / "states" / f"{label}.npz").write_bytes(npz)
+        for label, data in (("first", first), ("final", first if final is None else final)):
+            if data is not None:
+                (folder / "states" / f"{label}.npz").write_bytes(data)
     return edit
+
+
+GOOD_NPZ = npz(trial_arrays())
+STROBE = {"frames": np.zeros((2, 4, 6, 3), np.uint8), "background": np.zeros((4, 6, 3),
+                                                                            np.uint8),
+          "times": np.array([0.5, 0.9])}
 
 
 BROKEN = {  # what is broken -> (how, the commands that read it)
@@ -119,6 +160,23 @@ BROKEN = {  # what is broken -> (how, the commands that read it)
                             [REPORT]),
     "states.json: no arrays": (_states(None), [REPORT]),
     "states: not npz": (_states(b"PK\x03\x04 cut short"), [REPORT]),
+    "states: an array missing": (_states(npz(trial_arrays(track_time=None))), [REPORT]),
+    "states: lengths disagree": (_states(GOOD_NPZ, npz(trial_arrays(
+        torque=np.zeros((3, 2))))), [REPORT]),
+    "states: text for numbers": (_states(npz(trial_arrays(catch_time=np.array("x")))),
+                                 [REPORT]),
+    "states: the hand not tracked": (_states(npz(trial_arrays(
+        track_names=np.array(["neck", "cog", "com"])))), [REPORT]),
+    "states: strobe not RGB": (_states(GOOD_NPZ, strobe=npz({**STROBE, "frames": np.zeros(
+        (2, 4, 6), np.uint8)})), [REPORT]),
+    "states: strobe of no frames": (_states(GOOD_NPZ, strobe=npz({**STROBE, "frames": np.zeros(
+        (0, 4, 6, 3), np.uint8), "times": np.zeros(0)})), [REPORT]),
+    "states.json: learned_joints not lists": (lambda f: (_states(GOOD_NPZ)(f), _sub(
+        "states/states.json", '["locomotion/reach"]', "true")(f)), [REPORT]),
+    "result.json: a trial without an index": (lambda f: _drop_trial_index(f, "x_neck"),
+                                              [REPORT]),
+    "result.json: a bad move record": (_sub("result.json", '"success":',
+                                            '"moves": [{"move": 1}], "success":'), [REPORT]),
     "trials.jsonl: a bad line": (_sub("trials.jsonl", '"index": 1', '"index": "1"'), [RESUME]),
     "trials.jsonl: nested deep": (_write("trials.jsonl", "[" * 100_000 + "\n"), [RESUME]),
 }
@@ -326,3 +384,29 @@ def test_a_sweep_log_whose_rows_are_not_cells_is_refused(invoke, tmp_path: Path)
     assert (f"{out / 'sweep.jsonl'}:2:1: must be a JSON object (a mapping), got list"
             in result.stderr.splitlines())  # after the progress bar
     assert "Traceback" not in result.output and _snapshot(out) == before
+
+
+@pytest.mark.parametrize(("what", "expected"), [
+    ("states: an array missing", "{run}/states/first.npz: track_time: missing: a report's "
+     "capture writes it"),
+    ("states: lengths disagree", "{run}/states/final.npz: torque: must have shape (T, nu) with "
+     "T = 4 (from time), got (3, 2)"),
+    ("states: text for numbers", "{run}/states/first.npz: catch_time: must hold numbers, got "
+     "dtype <U1"),
+    ("states: the hand not tracked", "{run}/states/first.npz: track_names: has no point "
+     "'hand_l' (the report draws it)"),
+    ("states: strobe of no frames", "{run}/states/strobe.npz: frames: must have shape "
+     "(F, H, W, 3) with F >= 1, got (0, 4, 6, 3)"),
+    ("result.json: a trial without an index", "{run}/result.json:{line}:16: trials.1.error: "
+     "no value of the index 'x_neck'"),
+])
+def test_a_bad_arrays_file_or_record_names_what_is_wrong(invoke, run: Path, tmp_path: Path,
+                                                        what: str, expected: str) -> None:
+    folder = tmp_path / "run"
+    shutil.copytree(run, folder)
+    BROKEN[what][0](folder)
+    result = invoke("report", folder)
+    assert result.exit_code == 2, result.output
+    text = (folder / "result.json").read_text().splitlines()
+    line = 1 + max(i for i, t in enumerate(text) if t.strip() == '"error": {')
+    assert result.stderr.splitlines()[0] == expected.format(run=folder, line=line)

@@ -126,3 +126,32 @@ def test_a_replay_that_fails_leaves_no_folder(tmp_path: Path) -> None:
         staging.write_doc({"moves": []})
     assert [p.name for p in replay.path.iterdir()] == ["replay.json"]
     assert sorted(p.name for p in (tmp_path / "run").iterdir()) == ["replay"]
+
+
+def test_an_arrays_file_is_checked_array_by_array() -> None:
+    import numpy as np
+
+    from brachi.run_files import check_arrays
+
+    spec = {"time": ("fiu", ("T",)), "values": ("fiu", ("T", "n", 3)), "names": ("U", ("n",)),
+            "count": ("iu", ())}
+    good = {"time": np.zeros(5), "values": np.zeros((5, 2, 3)), "names": np.array(["a", "b"]),
+            "count": np.array(4)}
+    assert check_arrays("a.npz", good, spec) == []
+    bad = {"time": np.zeros(5), "values": np.zeros((4, 2, 3)), "names": np.arange(2)}
+    assert [str(p) for p in check_arrays("a.npz", bad, spec)] == [
+        "a.npz: values: must have shape (T, n, 3) with T = 5 (from time), got (4, 2, 3)",
+        "a.npz: names: must hold text, got dtype int64",
+        "a.npz: count: missing: a report's capture writes it"]
+    assert [str(p) for p in check_arrays("a.npz", {**good, "time": np.zeros(0)}, spec,
+                                         at_least={"T": 1})][:1] == [
+        "a.npz: time: must have shape (T,) with T >= 1, got (0,)"]
+
+
+def test_an_npz_file_that_is_not_one(tmp_path: Path) -> None:
+    from brachi.run_folder import read_arrays
+
+    path = tmp_path / "first.npz"
+    path.write_bytes(b"PK")
+    assert problems(read_arrays, path) == [f"{path}: not an npz file of arrays: not a zip "
+                                           "archive"]
