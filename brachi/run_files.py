@@ -30,7 +30,8 @@ from brachi.config.models import Finite, Int
 from brachi.config.yamldoc import Document, Mark, _hint, load_yaml, parse_yaml, read_bounded
 
 __all__ = ["MAX_JSON_BYTES", "Learned", "binary_problem", "check_learned", "check_result",
-           "check_states", "check_strobe_arrays", "check_trial_arrays", "load_learned",
+           "check_states", "check_strobe_arrays", "check_trial_arrays", "json_problem",
+           "load_learned",
            "parse_json", "read_json", "read_sweep_rows", "resolved_models", "state_files",
            "validate_json"]
 
@@ -100,6 +101,14 @@ def _json_places(file: str, line: int, text: str | None) -> Document | None:
         return parse_yaml(text, file, line=line) if len(text) <= 1_000_000 else None
     except (OSError, UnicodeDecodeError, ConfigError):
         return None
+
+
+def json_problem(file: str, path: str, message: str) -> Problem:
+    """A problem of the value at ``path`` of a JSON file, at its line and column (1:1 where
+    that cannot be told)."""
+    places = _json_places(file, 1, None)
+    return places.problem(path, message) if places is not None else \
+        Problem(file, 1, 1, path, message)
 
 
 class _Open(BaseModel):
@@ -374,9 +383,7 @@ def check_result(path: os.PathLike[str], data: dict[str, Any], scenario: Scenari
     wrong = [(key, f"no value of the {what} '{missing[0]}'") for key, values, wanted, what
              in places if (missing := [n for n in wanted if n not in values])]
     if wrong:
-        doc = _json_places(file, 1, None)
-        raise ConfigError([doc.problem(key, message) if doc is not None
-                           else Problem(file, 1, 1, key, message) for key, message in wrong])
+        raise ConfigError([json_problem(file, key, message) for key, message in wrong])
 
 
 class SweepRow(_Open):

@@ -49,6 +49,7 @@ from brachi.run_files import (
     check_states,
     check_strobe_arrays,
     check_trial_arrays,
+    json_problem,
     load_learned,
     parse_json,
     read_json,
@@ -151,6 +152,10 @@ class RunConfig:
     def load(self, overrides: Sequence[str], path: Path) -> tuple[Scenario, BehaviourTree]:
         """The run's scenario and tree, plus `overrides`; a bad override of the run's own is
         blamed on its config.json (`path`), one of `overrides` on --set."""
+        if not os.path.isfile(self.scenario_file):
+            raise ConfigError([json_problem(str(path), "scenario_file", f"no such file "
+                                            f"{self.scenario_file!r}: the scenario the run "
+                                            "was started with is gone (moved?)")])
         try:
             return load_scenario(self.scenario_file, [*self.overrides, *overrides],
                                  replaceable=len(self.overrides))
