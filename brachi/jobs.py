@@ -133,6 +133,9 @@ def _resume_setup(job: LearnJob) -> _Setup:
         raise JobError("--resume:1:1: --resume RUN_DIR runs on as RUN_DIR/config.json says: "
                        "give no SCENARIO, --out, --set, --seed, --max-steps, --learner or "
                        "--max-trials")
+    if not Path(job.resume).is_dir():
+        raise JobError(f"{job.resume}:1:1: not a folder: give the run folder of a `brachi "
+                       "learn` that was cut short")
     spec, tree, config, recorded = resume_run(job.resume)
     _check_finished(RunFolder(job.resume), recorded)
     _check_learner(config.learner or spec.learning.learner)
@@ -366,9 +369,13 @@ def load_any(path: Path | str) -> tuple[Scenario | None, BehaviourTree]:
     """A scenario file (it has a 'behaviour:' key) with its tree, or a behaviour file."""
     from collections.abc import Mapping
 
-    from brachi.config import load_behaviour, load_yaml
+    from brachi.config import ConfigError, load_behaviour, load_yaml
 
-    data = load_yaml(path).data
+    doc = load_yaml(path)
+    data = doc.data
+    if isinstance(data, Mapping) and "axes" in data:
+        raise ConfigError([doc.problem("axes", "a sweep file: give a behaviour file or a "
+                                       "scenario file (its `scenario:` names one)", key=True)])
     if isinstance(data, Mapping) and "behaviour" in data:
         return load_scenario(path)
     return None, load_behaviour(path)

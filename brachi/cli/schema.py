@@ -24,8 +24,11 @@ def schema(
     `# yaml-language-server: $schema=../schemas/behaviour.schema.json`. Checks that span
     files (joint names, ranges, markers) stay with `brachi check`.
     """
+    from brachi.cli.console import fail
     from brachi.config.schema import stale_schemas, write_schemas
 
+    if out.exists() and not out.is_dir():
+        fail(f"--out:1:1: '{out}' is a file: give a folder for the schemas")
     if check:
         stale = stale_schemas(out)
         for path in stale:

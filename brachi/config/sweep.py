@@ -125,6 +125,10 @@ def load_sweep(path: str | Path) -> tuple[SweepSpec, Path]:
     """The sweep file and its base scenario's path. Each axis key and value is checked
     against the scenario now, so a bad axis is reported at its line in the sweep file."""
     doc = load_yaml(path)
+    if isinstance(doc.data, dict) and "axes" not in doc.data and "behaviour" in doc.data:
+        raise ConfigError([doc.problem("behaviour", "a scenario file, not a sweep file (a "
+                                       "sweep has `axes:` and names its base `scenario:`)",
+                                       key=True)])
     spec = _validate(SweepSpec, doc)  # each problem at its value, as in a scenario file
     base = (Path(path).parent / spec.scenario)
     problems = []
