@@ -394,19 +394,21 @@ class SweepRow(_Open):
     trials: int = Field(ge=0)
 
 
-def read_sweep_rows(path: os.PathLike[str]) -> list[dict[str, Any]]:
-    """The finished cells sweep.jsonl records; a line that is not JSON (a kill cut it short)
-    is left out, its cell runs again. ConfigError at the line of a record that is JSON but
-    not a cell's."""
+def read_sweep_rows(path: os.PathLike[str],
+                    cells: Sequence[str] | None = None) -> list[dict[str, Any]]:
+    """The finished cells sweep.jsonl records; a last line a kill cut short (no newline at
+    its end) is left out, its cell runs again. ConfigError at the line of a record that is
+    not JSON, not a cell's, or (given the sweep's ``cells`` ids) of no cell of the sweep."""
     file = os.fspath(path)
     raw = read_bounded(file, MAX_JSON_BYTES, f"{MAX_JSON_BYTES // 1_000_000} MB")
     rows = []
-    for number, line in enumerate(raw.decode("utf-8", "replace").splitlines(), start=1):
-        try:
-            row = parse_json(line, file, number)
-        except ConfigError:
-            continue
+    known = None if cells is None else set(cells)
+    for number, line in enumerate(raw.decode("utf-8", "replace").split("\n")[:-1], start=1):
+        row = parse_json(line, file, number)
         validate_json(SweepRow, row, file, number, line)
+        if known is not None and row["cell"] not in known:
+            raise _problem(file, number, 1, "cell", f"{row['cell']!r} is no cell of the sweep "
+                           "(was the sweep file changed since?): resuming would mix two sweeps")
         rows.append(row)
     return rows
 

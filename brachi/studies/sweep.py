@@ -87,12 +87,15 @@ def run_sweep(spec: SweepSpec, base: Path, out: Path, executor: str = "local",
         if not resume:
             raise SweepError(f"{log_path}:1:1: {out} holds a sweep already: add --resume, or "
                              "another --out")
-        done = {row["cell"]: row for row in read_sweep_rows(log_path)}
+        done = {row["cell"]: row for row in read_sweep_rows(log_path, [c.id for c in
+                                                                      all_cells])}
     out.mkdir(parents=True, exist_ok=True)
-    ids = {c.id for c in all_cells}
-    done = {k: v for k, v in done.items() if k in ids}
     todo = [c for c in all_cells if c.id not in done]
     rows = dict(done)
+    if log_path.exists() and not (raw := log_path.read_bytes()).endswith(b"\n") and raw:
+        from brachi.run_folder import write_atomic
+
+        write_atomic(log_path, raw[: raw.rfind(b"\n") + 1])  # without the line a kill cut
     if todo:
         source = (_ray(str(base), todo, address) if executor == "ray"
                   else _local(str(base), todo, workers or os.cpu_count() or 1))

@@ -376,7 +376,8 @@ def test_a_sweep_log_whose_rows_are_not_cells_is_refused(invoke, tmp_path: Path)
     sweep.write_text(f"name: small\nscenario: {OVERHAND}\naxes:\n  ladder.spacing: [0.4]\n")
     out = tmp_path / "out"
     out.mkdir()
-    (out / "sweep.jsonl").write_text('{"cell": "a", "success": true, "trials": 3}\n[1, 2]\n'
+    (out / "sweep.jsonl").write_text('{"cell": "ladder.spacing=0.4;learner=newton;repeat=0", '
+                                     '"success": true, "trials": 3}\n[1, 2]\n'
                                      '{"cell": "b", "succ')  # the last line: cut by a kill
     before = _snapshot(out)
     result = invoke("sweep", sweep, "--out", out, "--resume")
@@ -410,3 +411,52 @@ def test_a_bad_arrays_file_or_record_names_what_is_wrong(invoke, run: Path, tmp_
     text = (folder / "result.json").read_text().splitlines()
     line = 1 + max(i for i, t in enumerate(text) if t.strip() == '"error": {')
     assert result.stderr.splitlines()[0] == expected.format(run=folder, line=line)
+
+
+def _small_sweep(tmp_path: Path) -> Path:
+    sweep = tmp_path / "small.yaml"
+    sweep.write_text(f"name: small\nscenario: {OVERHAND}\naxes:\n  ladder.spacing: [0.4, 0.42]\n")
+    return sweep
+
+
+@pytest.mark.parametrize(("log", "expected"), [
+    ('{"cell": "ladder.spacing=0.4;learner=newton;repeat=0", "success": true, "trials": 3}\n'
+     '{"cell": "ladder.spacing=0.5;learner=newton;repeat=0", "success": true, "trials": 3}\n',
+     "2:1: cell: 'ladder.spacing=0.5;learner=newton;repeat=0' is no cell of the sweep (was the "
+     "sweep file changed since?): resuming would mix two sweeps"),
+    ('{"cell": "ladder.spacing=0.4;le\n'
+     '{"cell": "ladder.spacing=0.42;learner=newton;repeat=0", "success": true, "trials": 3}\n',
+     "1:10: not JSON: Unterminated string starting at"),
+])
+def test_a_sweep_log_with_a_bad_line_before_the_last_is_refused(invoke, tmp_path: Path,
+                                                                 log: str, expected: str) -> None:
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "sweep.jsonl").write_text(log)
+    before = _snapshot(out)
+    result = invoke("sweep", _small_sweep(tmp_path), "--out", out, "--resume")
+    assert result.exit_code == 2, result.output
+    assert [line for line in result.stderr.splitlines() if line.startswith(str(out))] == [
+        f"{out / 'sweep.jsonl'}:{expected}"]
+    assert _snapshot(out) == before
+
+
+def test_resuming_a_sweep_drops_the_line_a_kill_cut_before_appending(
+        invoke, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    from brachi.studies import sweep as sweeps
+
+    def fake_cell(base: str, cell) -> dict:  # no learn run: the log is what is tested
+        return {"cell": cell.id, "overrides": dict(cell.overrides), "learner": cell.learner,
+                "seed": cell.seed, "success": False, "steps": 1, "trials": 2,
+                "bar_to_bar": None, "message": "fake", "wall_s": 0.0}
+
+    monkeypatch.setattr(sweeps, "run_cell", fake_cell)
+    out = tmp_path / "out"
+    out.mkdir()
+    first = '{"cell": "ladder.spacing=0.4;learner=newton;repeat=0", "success": true, "trials": 3}\n'
+    (out / "sweep.jsonl").write_text(first + '{"cell": "ladder.spacing=0.42;lea')
+    result = invoke("sweep", _small_sweep(tmp_path), "--out", out, "--resume", "--workers", "1")
+    assert result.exit_code in (0, 1), (result.output, result.exception)
+    lines = (out / "sweep.jsonl").read_text().splitlines(keepends=True)
+    assert lines[0] == first and len(lines) == 2
+    assert json.loads(lines[1])["cell"] == "ladder.spacing=0.42;learner=newton;repeat=0"
