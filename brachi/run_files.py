@@ -11,7 +11,7 @@ import json
 import os
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
@@ -418,10 +418,10 @@ def read_sweep_rows(path: os.PathLike[str],
 
 class _Move(BaseModel):
     model_config = ConfigDict(extra="allow", frozen=True)
-    move: Int | None = None
-    from_bar: Int | None = None
-    to_bar: Int | None = None
-    free_hand: str
+    move: Int = Field(ge=1)  # move 0 is the first's: `coefficients:`
+    from_bar: Int = Field(ge=0)
+    to_bar: Int = Field(ge=1)
+    free_hand: Literal["left", "right"]
     gap: Finite
     rise: Finite
     success: bool

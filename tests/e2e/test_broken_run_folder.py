@@ -142,6 +142,14 @@ BROKEN = {  # what is broken -> (how, the commands that read it)
     "learned.yaml: a list": (_write("learned.yaml", "- 1\n"), [REPLAY, VIEW, TRIAL]),
     "learned.yaml: bad moves": (_sub("learned.yaml", "coefficients:\n", "moves: [1]\n"
                                      "coefficients:\n"), [REPLAY, VIEW]),
+    "learned.yaml: a move of no hand": (_sub("learned.yaml", "coefficients:\n", (
+        "moves:\n- {move: 1, from_bar: 1, to_bar: 2, free_hand: up, gap: 0.4, rise: 0.0,\n"
+        "   success: true, coefficients: {r3: 1.0}}\ncoefficients:\n")), [REPLAY, VIEW]),
+    "learned.yaml: a move without its number": (_sub("learned.yaml", "coefficients:\n", (
+        "moves:\n- {from_bar: 1, to_bar: 2, free_hand: left, gap: 0.4, rise: 0.0,\n"
+        "   success: true, coefficients: {r3: 1.0}}\ncoefficients:\n")), [REPLAY, VIEW]),
+    "config.json: scenario gone": (_sub("config.json", '"scenario_file": "',
+                                        '"scenario_file": "/gone'), [REPLAY, VIEW, RESUME]),
     "config.json: truncated": (_cut("config.json"), [REPLAY, VIEW, RESUME]),
     "config.json: a list": (_write("config.json", "[1, 2]\n"), [REPLAY, VIEW, RESUME]),
     "config.json: no overrides": (_drop("config.json", "overrides"), [REPLAY, VIEW, RESUME]),
