@@ -303,6 +303,8 @@ def replay_job(source: Path | str, bars: int | None = None, out: Path | None = N
     from brachi.locomotion import ContinuousRunner
     from brachi.report.locomotion_media import VIDEO_FPS
 
+    if out is not None and Path(out).exists() and not Path(out).is_dir():
+        raise JobError(f"--out:1:1: '{out}' is a file: give a folder for replay.json")
     folder, learned_file = open_source(Path(source))
     scenario, tree, learned, moves_learned = folder.load(overrides, learned_file)
     scenario = _replay_scenario(scenario, load_ladder(ladder) if ladder is not None

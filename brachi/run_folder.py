@@ -134,7 +134,9 @@ def fresh_folder(out: Path | None, name: str, prefix: str = "") -> Path:
     """``out``, or a new ``runs/PREFIXNAME-TIME``; RunFolderError when it holds files."""
     if out is None:
         out = Path("runs") / f"{prefix}{name.replace(' ', '_')}-{datetime.now():%Y%m%d-%H%M%S}"
-    if out.exists() and (not out.is_dir() or any(out.iterdir())):
+    if out.exists() and not out.is_dir():
+        raise RunFolderError(f"{out}:1:1: '{out}' is a file: give a folder as --out")
+    if out.exists() and any(out.iterdir()):
         raise RunFolderError(f"{out}:1:1: the run folder exists and is not empty; choose "
                              "another --out")
     return out

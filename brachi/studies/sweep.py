@@ -80,6 +80,8 @@ def run_sweep(spec: SweepSpec, base: Path, out: Path, executor: str = "local",
     """Run every cell not yet in out/sweep.jsonl; write sweep.csv, sweep.json and the map."""
     from brachi.run_files import read_sweep_rows
 
+    if out.exists() and not out.is_dir():
+        raise SweepError(f"--out:1:1: '{out}' is a file: give a folder for the sweep")
     log_path = out / "sweep.jsonl"
     all_cells = cells(spec)
     done: dict[str, dict] = {}

@@ -73,3 +73,20 @@ def test_files_given_to_the_wrong_command(invoke, tmp_path: Path) -> None:
         f"--out:1:1: '{learned}' is a file: give a folder for the schemas\n")
     assert learned.read_text() == "coefficients: {r3: 1.0}\n"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["learned.yaml"]
+
+
+@pytest.mark.parametrize("command", [
+    ("replay", "{tmp}/run", "--no-video", "--out", "{file}"),
+    ("sweep", str(SWEEP), "--out", "{file}"),
+    ("learn", str(OVERHAND), "--out", "{file}"),
+    ("compare", str(OVERHAND), "--learners", "newton", "--out", "{file}"),
+])
+def test_an_out_that_is_a_file_is_refused_before_any_work(invoke, tmp_path: Path,
+                                                          command: tuple[str, ...]) -> None:
+    file = tmp_path / "taken"
+    file.write_text("mine\n")
+    result = invoke(*[a.format(tmp=tmp_path, file=file) for a in command])
+    lines = refused(result).splitlines()
+    assert any(f"'{file}' is a file" in line for line in lines), result.stderr
+    assert file.read_text() == "mine\n"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["taken"]
