@@ -409,8 +409,12 @@ def read_coefficients(path: Path | str, tree: BehaviourTree) -> dict[str, float]
     """Coefficient name -> value from the ``coefficients:`` mapping of a YAML file (a
     learned.yaml, say), read as every command reads a learned.yaml
     (`brachi.run_files.load_learned`); ConfigError naming each bad entry."""
+    from brachi.config import ConfigError, Problem
     from brachi.run_files import load_learned
 
+    if Path(path).is_dir():
+        raise ConfigError([Problem(str(path), 1, 1, "", "a folder: give a YAML file with "
+                                   f"`coefficients:`, such as {Path(path) / 'learned.yaml'}")])
     return load_learned(path, tree).coefficients
 
 

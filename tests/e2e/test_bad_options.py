@@ -90,3 +90,9 @@ def test_an_out_that_is_a_file_is_refused_before_any_work(invoke, tmp_path: Path
     assert any(f"'{file}' is a file" in line for line in lines), result.stderr
     assert file.read_text() == "mine\n"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["taken"]
+
+
+def test_coefficients_of_a_folder_name_its_learned_yaml(invoke, tmp_path: Path) -> None:
+    assert refused(invoke("trial", OVERHAND, "--coefficients", tmp_path)) == (
+        f"{tmp_path}:1:1: a folder: give a YAML file with `coefficients:`, such as "
+        f"{tmp_path / 'learned.yaml'}\n")
