@@ -613,8 +613,11 @@ def _blame_child(problems: list[Problem], doc: Document, origins: dict[str, Orig
                     continue
                 place = Problem(origin.file, origin.line, origin.col, path, "") \
                     if path.startswith("joint_groups.") else doc.problem(path, "")
-                p = replace(place, message=f"{p.message} (the {what} inherited from "
-                            f"{p.file}:{p.line})")
+                message = f"{p.message} (the {what} inherited from {p.file}:{p.line})"
+                if what == "end":  # the rule is the end's; the start is what moved
+                    message = (f"the last coordinator must start before the end "
+                               f"({doc.data['end']}, inherited from {p.file}:{p.line})")
+                p = replace(place, message=message)
                 break
         out.append(p)
     once = list(dict.fromkeys(out))
