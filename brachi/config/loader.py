@@ -413,11 +413,15 @@ def _find_field(ann: Any, node: Any, parts: Sequence[str], at: int = 0) -> tuple
             if not isinstance(node, dict) or part not in node:
                 return i, _no_key(part, prefix, node if isinstance(node, dict) else [])
             ann, node = typing.get_args(ann)[1], node[part]
-        elif origin is list:
-            size = len(node) if isinstance(node, list) else 0
-            if not (part.isdigit() and int(part) < size):
-                return i, f"no item {part} in '{'.'.join(prefix)}' ({size} items)"
-            ann, node = typing.get_args(ann)[0], node[int(part)]
+        elif origin in (list, tuple):
+            name = ".".join(prefix)
+            if not isinstance(node, list):  # the model's default, which an item cannot change
+                return i, (f"no item {part} in '{name}': the file does not give '{name}' (its "
+                           "default is used); give the whole list in the file")
+            if not (part.isdigit() and int(part) < len(node)):
+                return i, f"no item {part} in '{name}' ({len(node)} items)"
+            args = [a for a in typing.get_args(ann) if a is not Ellipsis]
+            ann, node = args[min(int(part), len(args) - 1)], node[int(part)]
         elif origin in (typing.Union, types.UnionType):
             misses = [_find_field(a, node, parts, i) for a in typing.get_args(ann)]
             return None if None in misses else misses[0]
