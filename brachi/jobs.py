@@ -133,6 +133,9 @@ def _resume_setup(job: LearnJob) -> _Setup:
         raise JobError("--resume:1:1: --resume RUN_DIR runs on as RUN_DIR/config.json says: "
                        "give no SCENARIO, --out, --set, --seed, --max-steps, --learner or "
                        "--max-trials")
+    if not Path(job.resume).is_dir():
+        raise JobError(f"{job.resume}:1:1: not a folder: give the run folder of a `brachi "
+                       "learn` that was cut short")
     spec, tree, config, recorded = resume_run(job.resume)
     _check_finished(RunFolder(job.resume), recorded)
     _check_learner(config.learner or spec.learning.learner)
@@ -300,6 +303,8 @@ def replay_job(source: Path | str, bars: int | None = None, out: Path | None = N
     from brachi.locomotion import ContinuousRunner
     from brachi.report.locomotion_media import VIDEO_FPS
 
+    if out is not None and Path(out).exists() and not Path(out).is_dir():
+        raise JobError(f"--out:1:1: '{out}' is a file: give a folder for replay.json")
     folder, learned_file = open_source(Path(source))
     scenario, tree, learned, moves_learned = folder.load(overrides, learned_file)
     scenario = _replay_scenario(scenario, load_ladder(ladder) if ladder is not None
@@ -366,9 +371,13 @@ def load_any(path: Path | str) -> tuple[Scenario | None, BehaviourTree]:
     """A scenario file (it has a 'behaviour:' key) with its tree, or a behaviour file."""
     from collections.abc import Mapping
 
-    from brachi.config import load_behaviour, load_yaml
+    from brachi.config import ConfigError, load_behaviour, load_yaml
 
-    data = load_yaml(path).data
+    doc = load_yaml(path)
+    data = doc.data
+    if isinstance(data, Mapping) and "axes" in data:
+        raise ConfigError([doc.problem("axes", "a sweep file: give a behaviour file or a "
+                                       "scenario file (its `scenario:` names one)", key=True)])
     if isinstance(data, Mapping) and "behaviour" in data:
         return load_scenario(path)
     return None, load_behaviour(path)
@@ -400,8 +409,12 @@ def read_coefficients(path: Path | str, tree: BehaviourTree) -> dict[str, float]
     """Coefficient name -> value from the ``coefficients:`` mapping of a YAML file (a
     learned.yaml, say), read as every command reads a learned.yaml
     (`brachi.run_files.load_learned`); ConfigError naming each bad entry."""
+    from brachi.config import ConfigError, Problem
     from brachi.run_files import load_learned
 
+    if Path(path).is_dir():
+        raise ConfigError([Problem(str(path), 1, 1, "", "a folder: give a YAML file with "
+                                   f"`coefficients:`, such as {Path(path) / 'learned.yaml'}")])
     return load_learned(path, tree).coefficients
 
 

@@ -45,7 +45,11 @@ from brachi.run_files import (
     ResultFile,
     StatesFile,
     TrialRecord,
+    binary_problem,
     check_states,
+    check_strobe_arrays,
+    check_trial_arrays,
+    json_problem,
     load_learned,
     parse_json,
     read_json,
@@ -104,11 +108,13 @@ def read_arrays(path: Path) -> dict[str, Any]:
     import numpy as np
 
     try:
+        if not zipfile.is_zipfile(path):
+            raise ValueError("not a zip archive")
         with np.load(path, allow_pickle=False) as data:
             return {k: data[k] for k in data.files}
     except (OSError, ValueError, EOFError, zipfile.BadZipFile) as err:
-        raise ConfigError([Problem(str(path), 1, 1, "", f"not an npz file of arrays: "
-                                   f"{getattr(err, 'strerror', None) or err}")]) from None
+        raise ConfigError([binary_problem(str(path), "", f"not an npz file of arrays: "
+                                          f"{getattr(err, 'strerror', None) or err}")]) from None
 
 
 def _image_bytes(images: Any, extension: str, **options: Any) -> bytes:
@@ -128,7 +134,9 @@ def fresh_folder(out: Path | None, name: str, prefix: str = "") -> Path:
     """``out``, or a new ``runs/PREFIXNAME-TIME``; RunFolderError when it holds files."""
     if out is None:
         out = Path("runs") / f"{prefix}{name.replace(' ', '_')}-{datetime.now():%Y%m%d-%H%M%S}"
-    if out.exists() and (not out.is_dir() or any(out.iterdir())):
+    if out.exists() and not out.is_dir():
+        raise RunFolderError(f"{out}:1:1: '{out}' is a file: give a folder as --out")
+    if out.exists() and any(out.iterdir()):
         raise RunFolderError(f"{out}:1:1: the run folder exists and is not empty; choose "
                              "another --out")
     return out
@@ -146,8 +154,13 @@ class RunConfig:
     def load(self, overrides: Sequence[str], path: Path) -> tuple[Scenario, BehaviourTree]:
         """The run's scenario and tree, plus `overrides`; a bad override of the run's own is
         blamed on its config.json (`path`), one of `overrides` on --set."""
+        if not os.path.isfile(self.scenario_file):
+            raise ConfigError([json_problem(str(path), "scenario_file", f"no such file "
+                                            f"{self.scenario_file!r}: the scenario the run "
+                                            "was started with is gone (moved?)")])
         try:
-            return load_scenario(self.scenario_file, [*self.overrides, *overrides])
+            return load_scenario(self.scenario_file, [*self.overrides, *overrides],
+                                 replaceable=len(self.overrides))
         except ConfigError as err:
             raise regroup_overrides(err, [(str(path), len(self.overrides), False),
                                           (SET, len(overrides), False)]) from None
@@ -327,9 +340,16 @@ class RunFolder:
         write_json(self.states_file, info)
 
     def read_states(self) -> dict[str, Any]:
-        """states/states.json as JSON data; ConfigError when it is missing or not one."""
+        """states/states.json as JSON data, its npz files checked (each array there, of its
+        kind and shape); ConfigError when one is missing or not one."""
         validate_json(StatesFile, data := read_json(self.states_file), str(self.states_file))
         check_states(self.states_file, data)
+        for label in ("first", "final"):
+            file = data["trials"][label]["file"]
+            check_trial_arrays(str(self / file), self.read_arrays(file), data["free_hand"])
+        if data.get("strobe") is not None:
+            file = data["strobe"]["file"]
+            check_strobe_arrays(str(self / file), self.read_arrays(file))
         return data
 
     def write_arrays(self, name: str, **arrays: Any) -> str:

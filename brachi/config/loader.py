@@ -367,6 +367,16 @@ def check_scenario(
         if name not in known:
             problems.append(doc.problem(f"coefficients.{name}", f"no behaviour names coefficient "
                                         f"'{name}'" + _hint(name, known), key=True))
+    low, high = scenario.learning.bounds
+    for name in dict.fromkeys(scenario.learning.coefficients):
+        value = scenario.coefficients.get(name, 1.0)
+        if name in known and not low <= value <= high:
+            # a learner would start from the bound instead, or a step's rail would move it
+            given = f"coefficients.{name}" in doc.values
+            what = f"{value:g}" if given else f"{value:g} (no initial value: 1)"
+            problems.append(doc.problem(f"coefficients.{name}" if given else "learning.bounds",
+                                        f"the learned coefficient '{name}' starts at {what}, "
+                                        f"outside learning.bounds [{low:g}, {high:g}]"))
     return problems
 
 
@@ -403,11 +413,15 @@ def _find_field(ann: Any, node: Any, parts: Sequence[str], at: int = 0) -> tuple
             if not isinstance(node, dict) or part not in node:
                 return i, _no_key(part, prefix, node if isinstance(node, dict) else [])
             ann, node = typing.get_args(ann)[1], node[part]
-        elif origin is list:
-            size = len(node) if isinstance(node, list) else 0
-            if not (part.isdigit() and int(part) < size):
-                return i, f"no item {part} in '{'.'.join(prefix)}' ({size} items)"
-            ann, node = typing.get_args(ann)[0], node[int(part)]
+        elif origin in (list, tuple):
+            name = ".".join(prefix)
+            if not isinstance(node, list):  # the model's default, which an item cannot change
+                return i, (f"no item {part} in '{name}': the file does not give '{name}' (its "
+                           "default is used); give the whole list in the file")
+            if not (part.isdigit() and int(part) < len(node)):
+                return i, f"no item {part} in '{name}' ({len(node)} items)"
+            args = [a for a in typing.get_args(ann) if a is not Ellipsis]
+            ann, node = args[min(int(part), len(args) - 1)], node[int(part)]
         elif origin in (typing.Union, types.UnionType):
             misses = [_find_field(a, node, parts, i) for a in typing.get_args(ann)]
             return None if None in misses else misses[0]
@@ -432,23 +446,35 @@ def _put(data: Any, parts: Sequence[str], value: Any) -> None:
 
 
 def apply_overrides(
-    doc: Document, overrides: Sequence[str], model: type[BaseModel] = Scenario
+    doc: Document, overrides: Sequence[str], model: type[BaseModel] = Scenario,
+    replaceable: int = 0,
 ) -> Document:
     """``doc`` with each ``KEY=VALUE`` override applied, positions ``--set:N:col``.
 
     KEY is a dotted path naming a field of ``model`` (present in the file or defaulted) or an
-    existing dict key or list index; VALUE is one YAML scalar, read with the file's rules.
+    existing dict key or list index; VALUE is one YAML scalar, read with the file's rules. A
+    KEY given twice is an error (one of the two would be ignored), except that the first
+    ``replaceable`` overrides (a run's own, say) may be replaced by later ones.
     """
     if not overrides:
         return doc
     out = Document(doc.file, copy.deepcopy(doc.data), dict(doc.values), dict(doc.keys))
     problems = []
+    given: dict[tuple[str, ...], str] = {}
     for n, text in enumerate(overrides, start=1):
         key, eq, raw = text.partition("=")
         if not eq:
             problems.append(Problem(SET, n, 1, "", f"expected KEY=VALUE, got {text!r}"))
             continue
         parts = key.split(".")
+        if n > replaceable:
+            twice = next((t for k, t in given.items() if k[:len(parts)] == tuple(parts)
+                          or tuple(parts[:len(k)]) == k), None)
+            if twice is not None:
+                problems.append(Problem(SET, n, 1, key, f"also given as --set {twice!r}: one of "
+                                        "the two would be ignored; give it once"))
+                continue
+            given[tuple(parts)] = text
         miss = _find_field(model, out.data, parts)
         if miss:
             col = 1 + sum(len(p) + 1 for p in parts[: miss[0]])
@@ -508,6 +534,7 @@ def _resolve(path: str, stack: tuple[str, ...] = ()) -> tuple[
     if parent is None:
         origins = origins_of(doc)
     else:
+        _raise(_not_behaviour(doc, parent))
         parent_doc, _, parent_origins = _resolve(parent, (*stack, doc.file))
         child = doc.file
         doc, origins = merge(parent_doc, parent_origins, doc)
@@ -522,23 +549,83 @@ def _resolve(path: str, stack: tuple[str, ...] = ()) -> tuple[
     return doc, tree, origins
 
 
+def _not_behaviour(doc: Document, parent: str) -> list[Problem]:
+    """The problem of an ``extends`` that names a scenario or sweep file (which has no tree
+    to start from), at the child's ``extends``."""
+    data = load_yaml(parent).data
+    if not isinstance(data, dict):
+        return []
+    kind = ("a sweep file (it has 'axes:')" if "axes" in data else
+            "a scenario file (it has 'behaviour:')" if "behaviour" in data else None)
+    return [] if kind is None else [doc.problem(
+        "extends", f"'{doc.data['extends']}' is {kind}, not a behaviour file: extends names "
+        "a behaviour file (the one a scenario's 'behaviour:' names)")]
+
+
+def _inputs(path: str, message: str, data: Any) -> list[tuple[str, str]]:
+    """(path, what) of the values besides ``path`` whose change can break the check that
+    reported ``message`` at ``path`` in a merged behaviour document ``data``: a behaviour's
+    joint groups (its own, or its coordinator's others' for a joint driven twice), the window a
+    timing onset must lie in (its coordinator's start, the next one's or ``end``), the
+    coordinator start before a start out of order, the last start before ``end``."""
+    coords = data.get("coordinators") if isinstance(data, dict) else None
+    coords = coords if isinstance(coords, dict) else {}
+    names = list(coords)
+    parts = path.split(".")
+
+    def start(name: str) -> str:
+        return f"coordinators.{name}.start"
+
+    def groups(cname: str, bnames: list[str]) -> list[tuple[str, str]]:
+        behaviours = coords.get(cname, {}).get("behaviours") if isinstance(
+            coords.get(cname), dict) else None
+        found = [behaviours[b].get("group") for b in bnames if isinstance(behaviours, dict)
+                 and isinstance(behaviours.get(b), dict)]
+        return [(f"joint_groups.{g}", "behaviour") for g in dict.fromkeys(found)
+                if isinstance(g, str)]
+
+    if parts == ["end"] and names:
+        return [(start(names[-1]), "end")]
+    if len(parts) == 3 and parts[0] == "coordinators" and parts[2] == "start" \
+            and parts[1] in names and names.index(parts[1]) > 0:
+        return [(start(names[names.index(parts[1]) - 1]), "start")]
+    if len(parts) < 4 or parts[0] != "coordinators" or parts[2] != "behaviours":
+        return []
+    cname, bname = parts[1], parts[3]
+    if "lies outside the window of coordinator" in message and cname in names:
+        i = names.index(cname)
+        after = start(names[i + 1]) if i + 1 < len(names) else "end"
+        return [(start(cname), "behaviour"), (after, "behaviour")]
+    if "would be driven by both" in message:
+        behaviours = coords.get(cname, {}).get("behaviours") if isinstance(
+            coords.get(cname), dict) else None
+        return groups(cname, list(behaviours) if isinstance(behaviours, dict) else [])
+    return groups(cname, [bname])
+
+
 def _blame_child(problems: list[Problem], doc: Document, origins: dict[str, Origin],
                  child: str) -> list[Problem]:
-    """A behaviour inherited whole, broken by the joint group the child file redefined: the
-    problem at the child's group, where the change has to be made."""
+    """A rule an inherited part of the tree keeps, broken by what the child file changed (a
+    joint group it redefined, a coordinator start or ``end`` it moved): the problem at the
+    child's value, where the change has to be made, saying what was inherited."""
     out = []
     for p in problems:
-        parts = p.path.split(".")
-        node: Any = doc.data
-        for key in [*parts[:4], "group"] if parts[0] == "coordinators" else []:
-            node = node.get(key) if isinstance(node, dict) else None
-        origin = origins.get(f"joint_groups.{node}") if isinstance(node, str) else None
-        group = node
-        if p.file != child and origin is not None and origin.file == child:
-            p = Problem(origin.file, origin.line, origin.col, f"joint_groups.{group}",
-                        f"{p.message} (the behaviour inherited from {p.file}:{p.line})")
+        if p.file != child:
+            for path, what in _inputs(p.path, p.message, doc.data):
+                origin = origins.get(path)
+                if origin is None or origin.file != child:
+                    continue
+                place = Problem(origin.file, origin.line, origin.col, path, "") \
+                    if path.startswith("joint_groups.") else doc.problem(path, "")
+                message = f"{p.message} (the {what} inherited from {p.file}:{p.line})"
+                if what == "end":  # the rule is the end's; the start is what moved
+                    message = (f"the last coordinator must start before the end "
+                               f"({doc.data['end']}, inherited from {p.file}:{p.line})")
+                p = replace(place, message=message)
+                break
         out.append(p)
-    return sorted(out, key=lambda p: (p.file != child, p.line, p.col))
+    once = list(dict.fromkeys(out))
+    return sorted(once, key=lambda p: (p.file != child, p.line, p.col))
 
 
 def load_behaviour_with_origins(
@@ -569,11 +656,12 @@ def _missing(doc: Document, named: str) -> list[Problem]:
 
 
 def load_scenario(
-    path: str | os.PathLike[str], overrides: Sequence[str] = ()
+    path: str | os.PathLike[str], overrides: Sequence[str] = (), replaceable: int = 0,
 ) -> tuple[Scenario, BehaviourTree]:
-    """A scenario file with ``--set`` overrides applied, and the behaviour file it names
-    (a path relative to the scenario file), both validated and cross-checked."""
-    doc = apply_overrides(load_yaml(path), overrides)
+    """A scenario file with ``--set`` overrides applied (the first ``replaceable`` of them
+    may be given again, see `apply_overrides`), and the behaviour file it names (a path
+    relative to the scenario file), both validated and cross-checked."""
+    doc = apply_overrides(load_yaml(path), overrides, replaceable=replaceable)
     try:
         scenario = _validate(Scenario, doc)
     except ConfigError as err:  # a broken behaviour path is one more of the file's errors
