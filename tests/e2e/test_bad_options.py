@@ -60,8 +60,9 @@ def test_replay_may_replace_an_override_of_the_run(tmp_path: Path) -> None:
 
 
 def test_files_given_to_the_wrong_command(invoke, tmp_path: Path) -> None:
+    axes = SWEEP.read_text().splitlines().index("axes:") + 1  # the line of its own key
     assert refused(invoke("tree", SWEEP)).startswith(
-        f"{SWEEP}:9:1: axes: a sweep file: give a behaviour file or a scenario file")
+        f"{SWEEP}:{axes}:1: axes: a sweep file: give a behaviour file or a scenario file")
     assert refused(invoke("sweep", OVERHAND, "--out", tmp_path / "s")).startswith(
         f"{OVERHAND}:6:1: behaviour: a scenario file, not a sweep file")
     learned = tmp_path / "learned.yaml"
