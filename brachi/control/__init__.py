@@ -11,6 +11,7 @@ from brachi.control.trajectory import (
     desired_trajectories,
     joint_sources,
     moved_onset,
+    timing_range,
     timing_warp,
 )
 
@@ -25,5 +26,6 @@ __all__ = [
     "joint_sources",
     "moved_onset",
     "resolve_coefficients",
+    "timing_range",
     "timing_warp",
 ]

@@ -33,6 +33,7 @@ __all__ = [
     "desired_trajectories",
     "joint_sources",
     "moved_onset",
+    "timing_range",
     "timing_warp",
 ]
 
@@ -81,6 +82,24 @@ def moved_onset(t0: float, t1: float, onset: float, tk: float) -> tuple[float, f
     tau = min(max(float(onset), lo), hi)
     s = min(max(t0 + tk * (tau - t0), lo), hi)
     return tau, s
+
+
+def timing_range(tree: BehaviourTree, name: str) -> tuple[float, float]:
+    """The timing coefficient `name`'s values that `moved_onset` takes as they are: beyond
+    them the moved onset is clamped at the window's margin, so a larger (or smaller) value
+    does nothing more. The intersection over the behaviours it times; (0, inf) if none."""
+    low, high = 0.0, float("inf")
+    windows = tree.windows()
+    for cname, coord in tree.coordinators.items():
+        t0, t1 = windows[cname]
+        margin = ONSET_MARGIN * (t1 - t0)
+        for behaviour in coord.behaviours.values():
+            if behaviour.timing != name:
+                continue
+            tau = min(max(t0 + behaviour.onset_time, t0 + margin), t1 - margin)
+            low = max(low, margin / (tau - t0))
+            high = min(high, (t1 - margin - t0) / (tau - t0))
+    return low, high
 
 
 def timing_warp(t: ArrayLike, t0: float, t1: float, onset: float, tk: float) -> np.ndarray:

@@ -23,7 +23,8 @@ class Problem:
 
     start: initial coefficients (dimensionless); target: p*, one value per index (m or rad);
     tolerance: per index, the error scale (m or rad) that makes the indices comparable;
-    alpha: probe perturbation; bounds: every coefficient stays in [low, high]; max_change:
+    alpha: probe perturbation; bounds: every coefficient stays in [low, high] (numbers, or
+    arrays of one bound per coefficient); max_change:
     largest change of a coefficient in one step; seed: for learners that draw random numbers;
     names: the coefficients' names, for notes (optional); jacobian: W (indices x
     coefficients) measured before, on a problem like this one, for learners that keep one
@@ -34,7 +35,7 @@ class Problem:
     target: np.ndarray
     tolerance: np.ndarray
     alpha: float = 0.05
-    bounds: tuple[float, float] = (0.25, 2.5)
+    bounds: tuple[float | np.ndarray, float | np.ndarray] = (0.25, 2.5)
     max_change: float = 0.5
     seed: int = 0
     names: tuple[str, ...] = ()

@@ -41,7 +41,7 @@ class CMALearner(BestSoFar):
         super().__init__(problem)
         rng = np.random.default_rng(np.random.SeedSequence([problem.seed, 0xC4A]))
         options = {
-            "bounds": [problem.bounds[0], problem.bounds[1]],
+            "bounds": [np.broadcast_to(b, problem.start.shape).tolist() for b in problem.bounds],
             "seed": np.nan,  # cma then leaves numpy's global state alone
             "randn": lambda lam, n: rng.standard_normal((lam, n)),
             "verbose": -9, "verb_log": 0, "verb_disp": 0,

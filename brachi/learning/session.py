@@ -21,7 +21,7 @@ import numpy as np
 from brachi.config.errors import ConfigError
 from brachi.config.errors import Problem as ConfigProblem
 from brachi.config.models import BehaviourTree, Scenario
-from brachi.control import resolve_coefficients
+from brachi.control import resolve_coefficients, timing_range
 from brachi.learning import make_learner
 from brachi.learning.base import Point, Problem
 from brachi.learning.loop import drive
@@ -92,7 +92,7 @@ def learn(scenario: Scenario, tree: BehaviourTree, out: Path | None = None,
     start = (runner.coefficients() if runner is not None
              else resolve_coefficients(scenario, tree))
     problem = problem_of(scenario, np.array([start[n] for n in names], float), names,
-                         jacobian, name)
+                         jacobian, name, tree)
     agent = make_learner(name, problem)
     budget = default_budget(scenario) if max_trials is None else max_trials
     t_start = time.perf_counter()
@@ -205,16 +205,24 @@ def default_budget(scenario: Scenario) -> int:
 
 
 def problem_of(scenario: Scenario, start: np.ndarray, names: Sequence[str] = (),
-               jacobian: np.ndarray | None = None, learner: str | None = None) -> Problem:
+               jacobian: np.ndarray | None = None, learner: str | None = None,
+               tree: BehaviourTree | None = None) -> Problem:
     """The learner's view of a scenario: p*, tolerances, alpha (`learner`'s own, if
-    learning.alphas gives one), bounds, max change, seed."""
+    learning.alphas gives one), bounds, max change, seed. With the `tree`, a timing
+    coefficient's bounds also keep it where it moves its onset (`timing_range`): beyond,
+    the onset would stay clamped at its window's margin and the value say what it does not."""
     spec = scenario.learning
+    low = np.full(len(names), float(spec.bounds[0]))
+    high = np.full(len(names), float(spec.bounds[1]))
+    for j, name in enumerate(names if tree is not None else ()):
+        lo, hi = timing_range(tree, name)
+        low[j], high[j] = max(low[j], lo), min(high[j], hi)
     return Problem(
         start=start,
         target=np.array([s.target for s in scenario.indices.values()], float),
         tolerance=np.array([s.tolerance for s in scenario.indices.values()], float),
         alpha=spec.alphas.get(learner or spec.learner, spec.alpha),
-        bounds=(float(spec.bounds[0]), float(spec.bounds[1])),
+        bounds=(low, high) if names else (float(spec.bounds[0]), float(spec.bounds[1])),
         max_change=spec.max_change, seed=scenario.seed, names=tuple(names), jacobian=jacobian)
 
 

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -339,3 +341,19 @@ def test_fast_enough_per_trial() -> None:
     t = np.arange(3000) * 0.002
     out = desired_trajectories(tree, joints, {"t1": 1.2, "r": 0.8}, t)
     assert out.shape == (3000, 20)  # speed is measured in benchmarks/, not here
+
+
+def test_a_timing_coefficient_moves_its_onset_only_within_its_range() -> None:
+    from brachi.config import load_scenario
+    from brachi.control import moved_onset, timing_range
+
+    _, tree = load_scenario(Path(__file__).resolve().parents[2] / "scenarios" / "overhand.yaml")
+    low, high = timing_range(tree, "t3")  # leg stretch: onset 0.98 s into a 2 s window
+    assert low == pytest.approx(0.04 / 0.98) and high == pytest.approx(1.96 / 0.98)
+    t0, t1 = tree.windows()["locomotion"]
+    onset = t0 + 0.98
+    inside = [moved_onset(t0, t1, onset, tk)[1] for tk in (low, 1.0, high)]
+    assert inside == sorted(inside) and len(set(inside)) == 3
+    assert moved_onset(t0, t1, onset, high * 1.2)[1] == pytest.approx(inside[2])  # clamped
+    assert moved_onset(t0, t1, onset, low / 2)[1] == pytest.approx(inside[0])
+    assert timing_range(tree, "r3") == (0.0, float("inf"))  # no behaviour's timing

@@ -508,3 +508,26 @@ def test_a_learner_probes_with_its_own_alpha_when_the_scenario_gives_one() -> No
     first = make_learner("jacobian", problem_of(scenario, start, learner="jacobian")).propose()
     assert [p.x[p.coefficient] - 1.0 for p in first if p.role == "probe"] == pytest.approx(
         [0.2] * 5)
+
+
+def test_a_learned_timing_coefficient_is_bounded_where_it_still_moves_its_onset() -> None:
+    from brachi.config import load_scenario
+    from brachi.control import timing_range
+    from brachi.learning.base import step_within
+    from brachi.learning.session import problem_of
+
+    root = Path(__file__).resolve().parents[2]
+    scenario, tree = load_scenario(root / "scenarios" / "overhand.yaml")
+    names = scenario.learning.coefficients
+    problem = problem_of(scenario, np.ones(len(names)), names, tree=tree)
+    low, high = problem.bounds
+    j = names.index("t3")
+    assert high[j] == pytest.approx(timing_range(tree, "t3")[1])
+    assert high[j] < scenario.learning.bounds[1]
+    assert low[j] == scenario.learning.bounds[0]  # the scenario's bound is the tighter there
+    assert high[names.index("r3")] == scenario.learning.bounds[1]
+    r = np.ones(len(names))
+    r[j] = 1.8
+    x, acted = step_within(r, 0.4 * np.eye(len(names))[j], problem)  # to 2.2: past the range
+    assert x[j] == pytest.approx(high[j]) and any("t3" in line and "bound" in line
+                                                   for line in acted)
