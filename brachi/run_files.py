@@ -28,6 +28,7 @@ from brachi.config.loader import (
 )
 from brachi.config.models import Finite, Int
 from brachi.config.yamldoc import Document, Mark, _hint, load_yaml, parse_yaml, read_bounded
+from brachi.control import timing_range
 
 __all__ = ["MAX_JSON_BYTES", "Learned", "binary_problem", "check_learned", "check_result",
            "check_states", "check_strobe_arrays", "check_trial_arrays", "json_problem",
@@ -465,9 +466,17 @@ def check_learned(doc: Document, tree: BehaviourTree) -> list[Problem]:
                 problems.append(doc.problem(path, f"no behaviour names coefficient '{name}'"
                                             + _hint(name, known), key=True))
             elif (name in timing and isinstance(value, int | float)
-                  and not isinstance(value, bool) and value <= 0):
-                problems.append(doc.problem(path, f"timing coefficient '{name}' must be above "
-                                            f"0 (Eq. 2), got {value:g}"))
+                  and not isinstance(value, bool)):
+                low, high = timing_range(tree, name)
+                if value <= 0:
+                    problems.append(doc.problem(path, f"timing coefficient '{name}' must be "
+                                                f"above 0 (Eq. 2), got {value:g}"))
+                elif not low <= value <= high:
+                    problems.append(doc.problem(
+                        path, f"timing coefficient '{name}' {value:g} would move its onset past "
+                        f"its window's margin, where Eq. 2 holds it (acting as "
+                        f"{min(max(value, low), high):.4g}): give a value in "
+                        f"[{low:.4g}, {high:.4g}]"))
     return problems
 
 

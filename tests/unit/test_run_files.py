@@ -99,6 +99,9 @@ def test_result_json_of_a_finished_run_needs_its_trials(tmp_path: Path) -> None:
     ("coefficients: {t3: 1}\nmoves:\n  - {free_hand: right, gap: 0.4, rise: 0, success: true,"
      " coefficients: {t4: -1}, move: 1, from_bar: 1, to_bar: 2}\n",
      "3:77: moves.0.coefficients.t4: timing coefficient 't4' must be above 0 (Eq. 2), got -1"),
+    ("coefficients: {t3: 2.3}\n",
+     "1:20: coefficients.t3: timing coefficient 't3' 2.3 would move its onset past its "
+     "window's margin, where Eq. 2 holds it (acting as 2): give a value in [0.04082, 2]"),
     ("- 1\n", "1:1: the file must be a mapping of keys such as 'name: ...', got a list"),
     ("scenario: x\n", "1:1: coefficients: field required"),
 ])
