@@ -1,14 +1,18 @@
 """One trial: coefficients in; motion, catch and performance indices out.
 
-The compiled model of the Composer task is built once per `TrialRunner` and stepped with
-`mujoco.mj_step` directly: desired trajectories are computed up front as one array, so a
-physics step costs a copy of 20 set-points, the step, and a cheap grip check. Markers are
-recorded only at the physics steps the 60 Hz tracker interpolates between (two per tracker
-sample), which gives the tracker exactly the samples a full record would.
+The compiled model of the Composer task is built once per `TrialRunner`. The desired
+trajectories are computed up front as one array; the default engine ("c",
+`brachi.sim.chunks`) steps the physics with `mujoco.rollout` in chunks between grip events
+and reads what the trial records from sensors, the "python" engine (`brachi.sim.stepper`)
+calls `mj_step` once per step with the grip check after each: both give the same result to
+the bit. Markers are recorded only at the physics steps the 60 Hz tracker interpolates
+between (two per tracker sample), which gives the tracker exactly the samples a full record
+would.
 """
 
 from __future__ import annotations
 
+import copy
 import math
 from dataclasses import dataclass, field
 
@@ -20,13 +24,17 @@ from brachi.config.models import BehaviourTree, Scenario
 from brachi.control import desired_trajectories, resolve_coefficients
 from brachi.measure import indices
 from brachi.measure.tracking import Record, Track, sample, sample_times
+from brachi.sim.chunks import ChunkStepper, Rollouts
 from brachi.sim.cog_model import cog_model
-from brachi.sim.grip import NO_BAR, CatchMeter, GripState
+from brachi.sim.grip import NO_BAR, CatchMeter, Grips, GripState
 from brachi.sim.robot import HAND_OF, SIDES
+from brachi.sim.sensors import COM, FORCE, LINVEL, POS, XAXIS, columns, site_columns
 from brachi.sim.stepper import Stepper
 from brachi.sim.task import PREFIX, Brachiation, actuated_joints
 
 CATCH_LATE = 0.1  # s after the last coordinator's window a catch still counts
+ENGINES = ("c", "python")  # mujoco.rollout in chunks; one mj_step call a step
+NEAR_TIE = 1e-9  # relative: squared distances this close to a chunk's least are recomputed
 
 
 @dataclass
@@ -110,10 +118,15 @@ class TrialResult:
 
 class TrialRunner:
     """Runs trials of one scenario and behaviour tree on one compiled model: its own, or a
-    Composer environment's `task` and `physics` (`brachi.episode` steps a trial that way)."""
+    Composer environment's `task` and `physics` (`brachi.episode` steps a trial that way).
+    engine: "c" or "python" (see the module's docstring); `clone()` gives a runner for
+    another thread."""
 
     def __init__(self, scenario: Scenario, tree: BehaviourTree, task: Brachiation | None = None,
-                 physics: mjcf.Physics | None = None) -> None:
+                 physics: mjcf.Physics | None = None, engine: str = "c") -> None:
+        if engine not in ENGINES:
+            raise ValueError(f"engine must be one of {', '.join(ENGINES)}, got {engine!r}")
+        self.engine = engine
         self.scenario = scenario
         self.tree = tree
         self.task = Brachiation(scenario) if task is None else task
@@ -150,6 +163,33 @@ class TrialRunner:
         self._tracked = tracked_steps(self.times, scenario.tracker.rate).tolist()
         late = np.flatnonzero(self.times > self.window[1] + CATCH_LATE)
         self._window_step = int(late[0]) if late.size else self.n_steps + 1
+        self._tracked_at = np.flatnonzero(self._tracked)
+        self._sensor_columns()
+        self._rollouts: Rollouts | None = None
+
+    def _sensor_columns(self) -> None:
+        """Where the C engine finds what the trial records (`brachi.sim.sensors`)."""
+        model = self.model
+        self._site_cols = site_columns(model, POS, self.markers)
+        self._com_cols = columns(model, COM)
+        self._force_cols = np.concatenate([columns(model, f"{FORCE}{a.name.removeprefix(PREFIX)}")
+                                           for a in (model.actuator(i) for i in range(model.nu))])
+        self._free_pos = columns(model, f"{POS}grip_{self.free}")
+        self._free_vel = columns(model, f"{LINVEL}{self.free}")
+        self._free_x = int(columns(model, f"{XAXIS}{self.free}")[0])
+        qpos = mujoco.mj_stateSize(model, mujoco.mjtState.mjSTATE_TIME)
+        self._qpos_cols = qpos + self.model.jnt_qposadr[self.model.actuator_trnid[:, 0]]
+        self._qvel_cols = qpos + model.nq + self._dof
+
+    def clone(self) -> TrialRunner:
+        """A runner of the same trials on its own copy of the compiled model and data (a grip
+        writes the model's eq_data): one for each thread that runs trials."""
+        twin = copy.copy(self)
+        twin.physics = self.physics.copy(share_model=False)
+        twin.model, twin.data = twin.physics.model.ptr, twin.physics.data.ptr
+        twin.grips = Grips(twin.model, PREFIX, self.scenario.ladder, self.scenario.grip)
+        twin._rollouts = None
+        return twin
 
     def coefficients(self, *values: dict[str, float] | None) -> dict[str, float]:
         """Every coefficient of the tree: 1, the scenario's initial values, then each of
@@ -167,7 +207,13 @@ class TrialRunner:
         """
         coeffs = self.coefficients(values)
         desired = desired_trajectories(self.tree, self.joints, coeffs, self.times)
-        with Stepper(self.model, self.data, self.grips) as stepper:
+        if self.engine == "c":
+            if self._rollouts is None:
+                self._rollouts = Rollouts(self.model, self.n_steps)
+            stepper = ChunkStepper(self.model, self.data, self.grips, self._rollouts)
+        else:
+            stepper = Stepper(self.model, self.data, self.grips)
+        with stepper:
             state = stepper.hang(self.scenario, dict(zip(self.joints, desired[0], strict=True)))
             schedule = TrialSchedule(self, stepper, desired, keep)
             last = stepper.run(self.n_steps, schedule)  # a failure ends it early: its
@@ -308,6 +354,62 @@ class TrialSchedule:
         elif i >= runner._window_step or (self.stepper.none_held and i > self.release_step):
             self.stepper.stop = i + 1  # the window closed without a catch, or it fell: a
             # legitimate miss whose indices are still measured
+
+    # -- the chunked loop's side (`brachi.sim.chunks.ChunkSchedule`) ---------------------
+    def horizon(self, i: int) -> int:
+        """The first step after i where `controls` opens a grip or `after_step` stops the
+        trial without a grip event; i + 1 while the catch is metered or nothing is held."""
+        if (self.meter is not None and not self.meter.done) or self.stepper.none_held:
+            return i + 1
+        ends = [self.runner.n_steps]
+        ends += [s for s in (self.release_step, self.rear_release_step) if s is not None and s > i]
+        if self.catch_step is None:
+            ends.append(self.runner._window_step + 1)
+        return max(min(ends), i + 1)
+
+    def block(self, a: int, b: int) -> np.ndarray:
+        return self.desired[a:b] if self.catch_step is None else self.desired[self.catch_step]
+
+    def take(self, a: int, b: int, states: np.ndarray, sensors: np.ndarray) -> None:
+        """`record` and `after_step` of steps a .. b - 1 with no grip event, from rollout's
+        states and sensor data (row k - a: after and during step k)."""
+        runner = self.runner
+        if b - a > 1:
+            before = sensors[:b - a - 1]  # what step k's record reads was computed in k - 1
+            self.torque[a + 1:b] = before[:, runner._force_cols]
+            if self.actual is not None:
+                self.actual[a + 1:b] = states[:b - a - 1, runner._qpos_cols]
+            at = runner._tracked_at
+            ks = at[np.searchsorted(at, a + 1):np.searchsorted(at, b)]
+            if ks.size:
+                k, rows = self.k, before[ks - a - 1]
+                self.sites[k:k + ks.size] = rows[:, runner._site_cols]
+                self.com[k:k + ks.size] = rows[:, runner._com_cols]
+                self.steps[k:k + ks.size] = ks
+                self.k = k + ks.size
+        np.maximum(self.speed, np.abs(states[:, runner._qvel_cols]).max(axis=0), out=self.speed)
+        lo = max(a, self.release_step)
+        if self.catch_step is not None or lo >= b:
+            return
+        self._nearest(sensors[lo - a:])
+        if b - 1 >= runner._window_step:
+            self.stepper.stop = b
+
+    def _nearest(self, rows: np.ndarray) -> None:
+        """after_step's approach update over these sensor rows: a squared distance the same
+        to the bit as the loop's (its `**` is C pow), at the first row where it is least."""
+        runner = self.runner
+        bar_y, bar_z = runner.target_bar
+        pos = rows[:, runner._free_pos]
+        dy, dz = pos[:, 1] - bar_y, pos[:, 2] - bar_z
+        rough = dy * dy + dz * dz  # within an ulp or two of the loop's
+        least = rough.min()
+        for r in np.flatnonzero(rough <= least * (1 + NEAR_TIE)):
+            gap = (pos[r, 1] - bar_y) ** 2 + (pos[r, 2] - bar_z) ** 2
+            if gap < self.nearest:
+                self.nearest = gap
+                self.approach_speed = float(np.linalg.norm(rows[r, runner._free_vel]))
+                self.misaligned = math.acos(min(1.0, abs(float(rows[r, runner._free_x]))))
 
     def approach(self, result: TrialResult) -> None:
         """The approach and catch measures and peak joint speeds, into `result`."""

@@ -12,6 +12,7 @@ from brachi.config.models import Scenario
 from brachi.sim.grip import NO_BAR, SLIP_TIME_CONSTANT, Grips, GripState, add_grip_constraints
 from brachi.sim.ladder import Ladder
 from brachi.sim.robot import HAND_OF, SIDES, GorillaII
+from brachi.sim.sensors import add_engine_sensors
 
 PREFIX = "gorilla_ii/"
 
@@ -31,6 +32,7 @@ class Brachiation(composer.Task):
         self._arena.add_free_entity(self._robot)
         self._robot.observables.enable_all()
         add_grip_constraints(self._arena.mjcf_model, self._robot)
+        add_engine_sensors(self._arena.mjcf_model, self._robot)
         self._posture = dict(posture or {})
         self.set_timesteps(control_timestep=scenario.trial.timestep,
                            physics_timestep=scenario.trial.timestep)
