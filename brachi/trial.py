@@ -166,6 +166,7 @@ class TrialRunner:
         self._tracked_at = np.flatnonzero(self._tracked)
         self._sensor_columns()
         self._rollouts: Rollouts | None = None
+        self.steps_in_c = 0
 
     def _sensor_columns(self) -> None:
         """Where the C engine finds what the trial records (`brachi.sim.sensors`)."""
@@ -221,6 +222,7 @@ class TrialRunner:
         result = self.measure(coeffs, desired, schedule, state, stepper.failure, seed, keep,
                               last)
         result.warnings = list(stepper.warnings)
+        self.steps_in_c = getattr(stepper, "rolled", 0)  # of the last trial, rolled back ones too
         return result
 
     def measure(self, coeffs, desired, schedule: TrialSchedule, state: GripState, failure,

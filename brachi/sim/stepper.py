@@ -15,10 +15,15 @@ velocity) with the reason in `failure`. What differs between callers lives in th
         state = stepper.hang(scenario, posture)
         last = stepper.run(n, schedule)            # the last step recorded
     stepper.failure, stepper.warnings
+
+MuJoCo has one warning handler for the process; while any Stepper is open it is `_dispatch`,
+which hands a warning to the Stepper open on the thread that raised it, so trials on several
+threads each keep their own warnings.
 """
 
 from __future__ import annotations
 
+import threading
 from typing import Protocol
 
 import mujoco
@@ -57,13 +62,15 @@ class Stepper:
         self._previous = None
 
     def __enter__(self) -> Stepper:
-        self._previous = mujoco.get_mju_user_warning()
         self.warnings = []
-        mujoco.set_mju_user_warning(self.warnings.append)
+        self._previous = getattr(_sink, "collect", None)
+        _sink.collect = self.warnings.append
+        _Handler.enter()
         return self
 
     def __exit__(self, *exc) -> None:
-        mujoco.set_mju_user_warning(self._previous)
+        _sink.collect = self._previous
+        _Handler.exit()
 
     def hang(self, scenario: Scenario, posture: dict[str, float],
              armed: dict[str, int] | None = None) -> GripState:
@@ -105,6 +112,42 @@ class Stepper:
                 self.failure = f"simulation diverged at t={data.time:.3f} s"
                 break
         return i
+
+
+_sink = threading.local()  # .collect: the open Stepper's warnings.append, on this thread
+
+
+def _dispatch(message: str) -> None:
+    collect = getattr(_sink, "collect", None)
+    if collect is not None:
+        collect(message)
+    elif _Handler.previous is not None:  # a thread with no Stepper open
+        _Handler.previous(message)
+
+
+class _Handler:
+    """MuJoCo's warning handler is `_dispatch` while any Stepper is open, in any thread;
+    the one before comes back when the last closes."""
+
+    lock = threading.Lock()
+    users = 0
+    previous = None
+
+    @classmethod
+    def enter(cls) -> None:
+        with cls.lock:
+            if cls.users == 0:
+                cls.previous = mujoco.get_mju_user_warning()
+                mujoco.set_mju_user_warning(_dispatch)
+            cls.users += 1
+
+    @classmethod
+    def exit(cls) -> None:
+        with cls.lock:
+            cls.users -= 1
+            if cls.users == 0:
+                mujoco.set_mju_user_warning(cls.previous)
+                cls.previous = None
 
 
 class LoadSense:

@@ -1,0 +1,130 @@
+"""The C engine (`mujoco.rollout` in chunks, `brachi.sim.chunks`) gives the Python step loop's
+trials to the bit: every field of every TrialResult, histories and track included."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from brachi.config import load_scenario
+from brachi.learning.session import learn
+from brachi.measure.tracking import Track
+from brachi.trial import TrialResult, TrialRunner
+
+ROOT = Path(__file__).resolve().parents[2]
+OVERHAND = ROOT / "scenarios" / "overhand.yaml"
+SIDEHAND = ROOT / "scenarios" / "sidehand.yaml"
+
+
+def runners(path: Path, overrides: list[str]) -> tuple[TrialRunner, TrialRunner]:
+    scenario, tree = load_scenario(path, overrides)
+    return TrialRunner(scenario, tree), TrialRunner(scenario, tree, engine="python")
+
+
+@pytest.fixture(scope="module")
+def overhand() -> tuple[TrialRunner, TrialRunner]:
+    return runners(OVERHAND, ["tracker.noise=0.002"])
+
+
+@pytest.fixture(scope="module")
+def sidehand() -> tuple[TrialRunner, TrialRunner]:
+    return runners(SIDEHAND, [])
+
+
+@pytest.fixture(scope="module")
+def learned_sidehand(sidehand: tuple[TrialRunner, TrialRunner]) -> dict[str, float]:
+    fast, _ = sidehand
+    result = learn(fast.scenario, fast.tree, runner=fast)
+    assert result.success
+    return result.coefficients
+
+
+def identical(a: object, b: object) -> bool:
+    """Equal to the bit: floats by value (NaN equal to NaN), arrays elementwise with their
+    shapes, tracks sample by sample."""
+    if isinstance(a, Track) and isinstance(b, Track):
+        return identical(a.time, b.time) and identical(dict(a.points), dict(b.points))
+    if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
+        return (isinstance(a, np.ndarray) and isinstance(b, np.ndarray) and a.shape == b.shape
+                and np.array_equal(a, b, equal_nan=True))
+    if isinstance(a, dict) and isinstance(b, dict):
+        return a.keys() == b.keys() and all(identical(a[k], b[k]) for k in a)
+    if isinstance(a, list | tuple) and isinstance(b, list | tuple):
+        return len(a) == len(b) and all(identical(x, y) for x, y in zip(a, b, strict=True))
+    if isinstance(a, float) and isinstance(b, float) and math.isnan(a) and math.isnan(b):
+        return True
+    return type(a) is type(b) and a == b
+
+
+def assert_identical(fast: TrialResult, slow: TrialResult) -> None:
+    for f in dataclasses.fields(TrialResult):
+        assert identical(getattr(fast, f.name), getattr(slow, f.name)), f.name
+
+
+@pytest.mark.parametrize("learned", [False, True])
+def test_overhand_trials_are_the_loops_to_the_bit(overhand, learned_overhand,
+                                                  learned: bool) -> None:
+    fast, slow = overhand
+    values = learned_overhand.coefficients if learned else {}
+    a, b = fast.run(values, seed=3, keep=True), slow.run(values, seed=3, keep=True)
+    assert a.caught == learned and a.held == learned  # the untuned trial misses
+    assert_identical(a, b)
+    # most of the physics ran in C (a rollback runs a few steps twice)
+    assert fast.steps_in_c > 0.9 * (len(a.actual) - 1) and slow.steps_in_c == 0
+
+
+def test_a_sidehand_catch_is_the_loops_to_the_bit(sidehand, learned_sidehand) -> None:
+    fast, slow = sidehand
+    for values in ({}, learned_sidehand):
+        a, b = fast.run(values, seed=1, keep=True), slow.run(values, seed=1, keep=True)
+        assert_identical(a, b)
+    assert a.caught and a.held and len(a.events) == 3  # free hand: open, close; rear: open
+
+
+def test_near_misses_and_a_slip_are_the_loops(overhand, learned_overhand) -> None:
+    """Coefficients around the learned ones (catches and misses), and a grip too weak to
+    hold: its slip cuts a chunk at a held hand's load."""
+    fast, slow = overhand
+    rng = np.random.default_rng(7)
+    base = learned_overhand.coefficients
+    outcomes = set()
+    for _ in range(4):
+        values = {k: v * float(rng.uniform(0.95, 1.05)) for k, v in base.items()}
+        a, b = fast.run(values, seed=2, keep=True), slow.run(values, seed=2, keep=True)
+        assert_identical(a, b)
+        outcomes.add(a.caught)
+    weak_fast, weak_slow = runners(OVERHAND, ["grip.hold_force=120"])
+    a, b = weak_fast.run(base, keep=True), weak_slow.run(base, keep=True)
+    assert any(e[1] == "slip" for e in a.events)
+    assert_identical(a, b)
+
+
+@pytest.mark.parametrize("factor", [1000.0, 300.0])  # MuJoCo's warning; a joint too fast
+def test_a_diverging_trial_is_the_loops(factor: float) -> None:
+    fast, slow = runners(OVERHAND, [])
+    for r in (fast, slow):
+        r.model.actuator_gainprm[:, 0] *= factor
+        r.model.actuator_biasprm[:, 1] *= factor
+        r.model.actuator_forcerange[:] *= factor
+    a, b = fast.run(keep=True), slow.run(keep=True)
+    assert a.failure is not None and a.failure.startswith("simulation diverged at t=")
+    assert_identical(a, b)
+
+
+def test_a_clone_runs_on_its_own_model(overhand, learned_overhand) -> None:
+    fast, _ = overhand
+    twin = fast.clone()
+    assert twin.model is not fast.model and twin.data is not fast.data
+    a = twin.run(learned_overhand.coefficients, seed=3)
+    b = fast.run(learned_overhand.coefficients, seed=3)
+    assert a.caught and a.summary() == b.summary()
+
+
+def test_an_unknown_engine_is_refused() -> None:
+    scenario, tree = load_scenario(OVERHAND)
+    with pytest.raises(ValueError, match="engine must be one of c, python"):
+        TrialRunner(scenario, tree, engine="fortran")
