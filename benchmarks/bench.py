@@ -1,23 +1,29 @@
 """How fast brachi runs, from one run of this script: `python benchmarks/bench.py`.
 
-1. The trial engine against MuJoCo's own stepping on the same compiled model: a bare loop
+1. The trial engines against MuJoCo's own stepping on the same compiled model: a bare loop
    `data.ctrl[:] = u[i]; mj_step(model, data)` replays a trial's control sequence and grip
    events (the same physics: the final states are compared bit for bit), against
-   `TrialRunner.run` (set-points, grip checks, markers, tracker and indices included).
+   `TrialRunner.run` whole (set-points, grip checks, markers, tracker and indices) with the
+   C engine (`mujoco.rollout` in chunks) and with the Python step loop, on the untuned trial
+   (a miss) and the learned one (a catch).
 2. The trials of a learning step (step 1 of over-hand: the current point and its 5 probes)
-   on one trial runner against `--workers` runners (this process and worker processes,
-   started and warm before timing).
-3. `brachi learn scenarios/overhand.yaml --no-report` as a subprocess, wall time.
+   on one trial runner against `--workers` runners (this thread and worker threads).
+3. `brachi learn scenarios/overhand.yaml --no-report` as a subprocess, wall time, with the
+   default workers and with `--workers 1`.
 4. Peak memory (max resident set size) of this process and of its largest child.
 
-Timings are medians over `--rounds` repetitions, taken in turn so that a change of machine
-load hits both sides alike. Measure on a quiet machine: the load average is printed.
+Timings are medians over `--rounds` repetitions, the sides compared taken in turn so that a
+change of machine load hits them alike; the load average is printed. `--json FILE` writes
+the figures, with engine_ratio (C engine / bare loop, the lower of the two trials; above 1:
+faster), threads_speedup (the step's trials on `--workers` threads against one),
+learn_default_s and learn_workers1_s (median wall s).
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import resource
 import statistics
@@ -70,24 +76,29 @@ def raw_replay(runner: TrialRunner, trial: TrialResult) -> tuple[float, int, np.
     return time.perf_counter() - t0, steps, data.qpos.copy()
 
 
-def engine_vs_raw(runner: TrialRunner, values: dict[str, float] | None, rounds: int) -> dict:
-    trial = runner.run(values, seed=0, keep=True)
-    raw, eng, same = [], [], True
+def engine_vs_raw(fast: TrialRunner, slow: TrialRunner, values: dict[str, float] | None,
+                  rounds: int) -> dict:
+    """Steps/s of the bare loop, the C engine (`fast`) and the Python loop (`slow`)."""
+    trial = slow.run(values, seed=0, keep=True)
+    raw, c, py, same = [], [], [], True
     for _ in range(rounds):
-        seconds, steps, qpos = raw_replay(runner, trial)
+        seconds, steps, qpos = raw_replay(slow, trial)
         raw.append(steps / seconds)
-        t0 = time.perf_counter()
-        runner.run(values, seed=0)
-        eng.append(steps / (time.perf_counter() - t0))
-        same = same and bool(np.array_equal(qpos, runner.data.qpos))
+        for runner, rates in ((fast, c), (slow, py)):
+            t0 = time.perf_counter()
+            result = runner.run(values, seed=0)
+            rates.append(steps / (time.perf_counter() - t0))
+            same = same and bool(np.array_equal(qpos, runner.data.qpos)) and \
+                result.summary() == trial.summary()
     return {"steps": steps, "caught": trial.caught, "raw": statistics.median(raw),
-            "engine": statistics.median(eng),
-            "ratio": statistics.median(e / r for e, r in zip(eng, raw, strict=True)),
+            "c": statistics.median(c), "python": statistics.median(py),
+            "ratio": statistics.median(e / r for e, r in zip(c, raw, strict=True)),
+            "python_ratio": statistics.median(e / r for e, r in zip(py, raw, strict=True)),
             "same_state": same}
 
 
 def step_trials(scenario, tree, workers: int, rounds: int) -> dict:
-    """Step 1 of the paper's rule: its trials on one runner, then on `workers`."""
+    """Step 1 of the paper's rule: its trials on one runner, then on `workers` threads."""
     names = list(scenario.learning.coefficients)
     problem = problem_of(scenario, np.ones(len(names)), names)
     points = make_learner("newton", problem).propose()
@@ -117,6 +128,21 @@ def step_trials(scenario, tree, workers: int, rounds: int) -> dict:
             "same": same}
 
 
+def learn_walls(rounds: int) -> tuple[dict, dict]:
+    """`learn_wall` with the default workers and with one, taken in turn; the medians."""
+    runs: dict[int | None, list[dict]] = {None: [], 1: []}
+    for _ in range(rounds):
+        for workers, done in runs.items():
+            done.append(learn_wall(workers))
+    out = []
+    for done in runs.values():
+        walls = [r["wall_s"] for r in done]
+        out.append({**done[0], "wall_s": statistics.median(walls), "walls": walls,
+                    "learn_s": statistics.median(r["learn_s"] or math.nan for r in done),
+                    "same": all(r["coefficients"] == done[0]["coefficients"] for r in done)})
+    return out[0], out[1]
+
+
 def learn_wall(workers: int | None) -> dict:
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "run"
@@ -137,35 +163,46 @@ def main() -> None:
     parser.add_argument("--workers", type=int, default=os.cpu_count() or 1,
                         help="trial runners for the parallel step (default: the cores)")
     parser.add_argument("--rounds", type=int, default=7, help="repetitions per timing")
+    parser.add_argument("--learn-rounds", type=int, default=5,
+                        help="repetitions of each `brachi learn` run")
+    parser.add_argument("--json", type=Path, metavar="FILE", help="write the figures here")
     args = parser.parse_args()
     print(f"machine: {os.cpu_count()} cores, load average {os.getloadavg()[0]:.2f} "
           f"{os.getloadavg()[1]:.2f} {os.getloadavg()[2]:.2f}; mujoco {mujoco.__version__}")
 
-    learned = learn_wall(None)
-    serial_learn = learn_wall(1)
+    learned, serial_learn = learn_walls(args.learn_rounds)
     scenario, tree = load_scenario(OVERHAND)
-    runner = TrialRunner(scenario, tree)
-    print("\ntrial engine against a bare mj_step loop (same model, controls, grip events):")
-    for label, values in (("untuned trial (misses)", None),
-                          ("learned trial (catches)", learned["coefficients"])):
-        r = engine_vs_raw(runner, values, args.rounds)
-        print(f"  {label:<24} {r['steps']} steps: raw {r['raw']:8.0f} steps/s, engine "
-              f"{r['engine']:8.0f} steps/s, ratio {r['ratio']:.2f}"
-              f"{'' if r['same_state'] else '  (final states differ!)'}")
+    fast, slow = TrialRunner(scenario, tree), TrialRunner(scenario, tree, engine="python")
+    print("\ntrial engines against a bare mj_step loop (same model, controls, grip events):")
+    engines = {}
+    for key, label, values in (("untuned", "untuned trial (misses)", None),
+                               ("learned", "learned trial (catches)", learned["coefficients"])):
+        r = engines[key] = engine_vs_raw(fast, slow, values, args.rounds)
+        print(f"  {label:<24} {r['steps']} steps: bare loop {r['raw']:6.0f} steps/s; C engine "
+              f"{r['c']:6.0f}, {r['ratio']:.2f} x; Python loop engine {r['python']:6.0f}, "
+              f"{r['python_ratio']:.2f} x{'' if r['same_state'] else '  (results differ!)'}")
     s = step_trials(scenario, tree, args.workers, args.rounds)
-    print(f"\nthe {s['trials']} trials of over-hand step 1: 1 worker {s['one_s']:.3f} s, "
-          f"{s['workers']} workers {s['many_s']:.3f} s, speedup {s['speedup']:.2f} x"
+    print(f"\nthe {s['trials']} trials of over-hand step 1: 1 thread {s['one_s']:.3f} s, "
+          f"{s['workers']} threads {s['many_s']:.3f} s, speedup {s['speedup']:.2f} x"
           f"{'' if s['same'] else '  (results differ!)'}"
-          f"{'' if s['ready'] else '  (workers not ready!)'}; workers ready after "
-          f"{s['start_s']:.2f} s")
-    print("\nbrachi learn scenarios/overhand.yaml --no-report (subprocess):")
+          f"{'' if s['ready'] else '  (workers not ready!)'}")
+    print(f"\nbrachi learn scenarios/overhand.yaml --no-report (subprocess, median of "
+          f"{args.learn_rounds}):")
     for label, r in (("default workers", learned), ("--workers 1", serial_learn)):
         print(f"  {label:<16} exit {r['exit']}, {r['wall_s']:.2f} s wall (learning "
-              f"{r['learn_s']:.2f} s, {r['trials']} trials, success {r['success']})")
+              f"{r['learn_s']:.2f} s, {r['trials']} trials, success {r['success']})"
+              f"{'' if r['same'] else '  (runs differ!)'}")
     me = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     kids = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
     print(f"\npeak memory: this process {me:.0f} MB, largest child {kids:.0f} MB")
     print(f"load average after: {os.getloadavg()[0]:.2f}")
+    if args.json:
+        doc = {"engine_ratio": min(r["ratio"] for r in engines.values()),
+               "threads_speedup": s["speedup"], "learn_default_s": learned["wall_s"],
+               "learn_workers1_s": serial_learn["wall_s"], "engines": engines, "step": s,
+               "learn": {"default": learned, "workers1": serial_learn},
+               "load_average": os.getloadavg(), "mujoco": mujoco.__version__}
+        args.json.write_text(json.dumps(doc, indent=2) + "\n")
 
 
 if __name__ == "__main__":

@@ -27,6 +27,7 @@ from brachi.measure.tracking import Record, Track, sample, sample_times
 from brachi.sim.chunks import ChunkStepper, Rollouts
 from brachi.sim.cog_model import cog_model
 from brachi.sim.grip import NO_BAR, CatchMeter, Grips, GripState
+from brachi.sim.prefix import Prefix, fingerprint
 from brachi.sim.robot import HAND_OF, SIDES
 from brachi.sim.sensors import COM, FORCE, LINVEL, POS, XAXIS, columns, site_columns
 from brachi.sim.stepper import Stepper
@@ -166,7 +167,9 @@ class TrialRunner:
         self._tracked_at = np.flatnonzero(self._tracked)
         self._sensor_columns()
         self._rollouts: Rollouts | None = None
-        self.steps_in_c = 0
+        self._prefix: Prefix | None = None
+        self.reuse_prefix = True  # the C engine starts a trial from the last one's release
+        self.steps_in_c = self.steps_reused = 0  # of the last trial
 
     def _sensor_columns(self) -> None:
         """Where the C engine finds what the trial records (`brachi.sim.sensors`)."""
@@ -189,7 +192,7 @@ class TrialRunner:
         twin.physics = self.physics.copy(share_model=False)
         twin.model, twin.data = twin.physics.model.ptr, twin.physics.data.ptr
         twin.grips = Grips(twin.model, PREFIX, self.scenario.ladder, self.scenario.grip)
-        twin._rollouts = None
+        twin._rollouts = twin._prefix = None
         return twin
 
     def coefficients(self, *values: dict[str, float] | None) -> dict[str, float]:
@@ -217,13 +220,36 @@ class TrialRunner:
         with stepper:
             state = stepper.hang(self.scenario, dict(zip(self.joints, desired[0], strict=True)))
             schedule = TrialSchedule(self, stepper, desired, keep)
-            last = stepper.run(self.n_steps, schedule)  # a failure ends it early: its
-            # samples are then not used
+            if self.engine == "c":
+                last = self._run_c(stepper, schedule, desired, keep)
+            else:  # a failure ends it early: its samples are then not used
+                last = stepper.run(self.n_steps, schedule)
         result = self.measure(coeffs, desired, schedule, state, stepper.failure, seed, keep,
                               last)
         result.warnings = list(stepper.warnings)
         self.steps_in_c = getattr(stepper, "rolled", 0)  # of the last trial, rolled back ones too
         return result
+
+    def _run_c(self, stepper: ChunkStepper, schedule: TrialSchedule, desired: np.ndarray,
+               keep: bool) -> int:
+        """The C engine's run, from the previous trial's state at the free hand's release when
+        everything up to it is the same (`brachi.sim.prefix`), else from the start, kept."""
+        n, release = self.n_steps, schedule.release_step
+        self.steps_reused = 0
+        if not self.reuse_prefix or not 0 < release < n:
+            return stepper.run(n, schedule)
+        model_bytes = fingerprint(self.model)
+        prefix = self._prefix
+        if prefix is not None and prefix.matches(model_bytes, desired) and (
+                not keep or prefix.schedule["actual"] is not None):
+            prefix.restore(stepper, schedule)
+            self.steps_reused = release
+            return stepper.run(n, schedule, start=release)
+        last = stepper.run(n, schedule, until=release)
+        if not stepper.paused:
+            return last
+        self._prefix = Prefix.save(release, model_bytes, desired, stepper, schedule)
+        return stepper.run(n, schedule, start=release)
 
     def measure(self, coeffs, desired, schedule: TrialSchedule, state: GripState, failure,
                 seed, keep, last) -> TrialResult:
@@ -412,6 +438,25 @@ class TrialSchedule:
                 self.nearest = gap
                 self.approach_speed = float(np.linalg.norm(rows[r, runner._free_vel]))
                 self.misaligned = math.acos(min(1.0, abs(float(rows[r, runner._free_x]))))
+
+    # -- a trial's first steps kept for the next (`brachi.sim.prefix`) ------------------
+    def save_prefix(self) -> dict:
+        """What this schedule recorded so far (paused before the release, nothing caught)."""
+        k, i = self.k, self.release_step
+        return {"k": k, "sites": self.sites[:k].copy(), "com": self.com[:k].copy(),
+                "steps": self.steps[:k].copy(), "torque": self.torque[:i].copy(),
+                "actual": None if self.actual is None else self.actual[:i].copy(),
+                "speed": self.speed.copy(), "nearest": self.nearest}
+
+    def load_prefix(self, saved: dict) -> None:
+        k, i = saved["k"], self.release_step
+        self.k = k
+        self.sites[:k], self.com[:k], self.steps[:k] = saved["sites"], saved["com"], saved["steps"]
+        self.torque[:i] = saved["torque"]
+        if self.actual is not None:
+            self.actual[:i] = saved["actual"]
+        self.speed[:] = saved["speed"]
+        self.nearest = saved["nearest"]
 
     def approach(self, result: TrialResult) -> None:
         """The approach and catch measures and peak joint speeds, into `result`."""

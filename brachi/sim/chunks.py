@@ -156,20 +156,30 @@ class ChunkStepper(Stepper):
         super().__init__(model, data, grips)
         self.buffers = buffers
         self.rolled = 0  # steps rolled out in C (rolled back ones included)
+        self.paused = False
         self._jaws = _Jaws(model, self)
 
-    def run(self, n: int, schedule: ChunkSchedule) -> int:
-        """As `Stepper.run`."""
+    def run(self, n: int, schedule: ChunkSchedule, start: int = 0,
+            until: int | None = None) -> int:
+        """As `Stepper.run`, from step `start` (0, where this stepper paused, or where a
+        restored `brachi.sim.prefix.Prefix` ends); with `until`, the run pauses (`paused`)
+        on reaching that step, before recording it."""
         data = self.data
-        self.stop, self.failure = n, None
+        if not self.paused:
+            self.stop, self.failure = n, None
+        self.paused = False
         python_until = 0  # steps before this one run in Python
-        i = 0
+        i = start
         while True:
+            if i == until:
+                self.paused = True
+                return i
             schedule.record(i)
             if i >= self.stop or i == n:
                 return i
             data.ctrl[:] = schedule.controls(i)
-            end = min(schedule.horizon(i), self.stop, n, i + self._cap())
+            end = min(schedule.horizon(i), self.stop, n, i + self._cap(),
+                      n if until is None or until <= i else until)
             if i < python_until or end - i < MIN_CHUNK:
                 if not self._python_step(i, schedule):
                     return i
@@ -223,7 +233,7 @@ class ChunkStepper(Stepper):
         control[:, model.nu:] = data.eq_active
         self._rollout(k)
         states, sensors = b.states[0, :k], b.sensors[0, :k]
-        if any(w.number for w in data.warning):  # in Python: the warning and all
+        if data.warning.number.any():  # in Python: the warning and all
             self._restore(heard)
             return (i + 1, end) if self._python_step(i, schedule) else (-i - 1, 0)
         first, loads = self._jaws.first(sensors)
@@ -250,7 +260,6 @@ class ChunkStepper(Stepper):
     def _restore(self, heard: int) -> None:
         """Back to the state saved before the chunk, its warnings forgotten."""
         mujoco.mj_setState(self.model, self.data, self.buffers.saved, INTEGRATION)
-        for w in self.data.warning:
-            w.number = 0
+        self.data.warning.number[:] = 0
         del self.warnings[heard:]
 

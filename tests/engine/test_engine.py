@@ -73,8 +73,30 @@ def test_overhand_trials_are_the_loops_to_the_bit(overhand, learned_overhand,
     a, b = fast.run(values, seed=3, keep=True), slow.run(values, seed=3, keep=True)
     assert a.caught == learned and a.held == learned  # the untuned trial misses
     assert_identical(a, b)
-    # most of the physics ran in C (a rollback runs a few steps twice)
-    assert fast.steps_in_c > 0.9 * (len(a.actual) - 1) and slow.steps_in_c == 0
+    # most of the physics ran in C or was the previous trial's (a rollback runs a few twice)
+    assert fast.steps_in_c + fast.steps_reused > 0.9 * (len(a.actual) - 1)
+    assert slow.steps_in_c == slow.steps_reused == 0
+
+
+def test_a_trial_starts_from_the_last_ones_release_only_when_it_is_the_same(
+        learned_overhand) -> None:
+    """The steps before the free hand's release are the same in every trial of a run: the
+    C engine starts the next trial from there. A changed model starts afresh."""
+    scenario, tree = load_scenario(OVERHAND, ["tracker.noise=0.002"])
+    warm, cold = TrialRunner(scenario, tree), TrialRunner(scenario, tree)
+    cold.reuse_prefix = False
+    learned = learned_overhand.coefficients
+    warm.run({}, keep=True)
+    assert warm.steps_reused == 0
+    a, b = warm.run(learned, seed=4, keep=True), cold.run(learned, seed=4, keep=True)
+    release = round(warm.locomotion_start / warm.dt)
+    assert warm.steps_reused == release and cold.steps_reused == 0
+    assert warm.steps_in_c < cold.steps_in_c - release + 100
+    assert_identical(a, b)
+    for r in (warm, cold):
+        r.model.actuator_gainprm[3, 0] *= 1.01
+    a, b = warm.run(learned, seed=4), cold.run(learned, seed=4)
+    assert warm.steps_reused == 0 and a.summary() == b.summary()
 
 
 def test_a_sidehand_catch_is_the_loops_to_the_bit(sidehand, learned_sidehand) -> None:
