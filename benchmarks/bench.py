@@ -80,6 +80,7 @@ def engine_vs_raw(fast: TrialRunner, slow: TrialRunner, values: dict[str, float]
                   rounds: int) -> dict:
     """Steps/s of the bare loop, the C engine (`fast`) and the Python loop (`slow`)."""
     trial = slow.run(values, seed=0, keep=True)
+    fast.reuse_prefix = False  # every run from the start, as the other two
     raw, c, py, same = [], [], [], True
     for _ in range(rounds):
         seconds, steps, qpos = raw_replay(slow, trial)
@@ -97,17 +98,18 @@ def engine_vs_raw(fast: TrialRunner, slow: TrialRunner, values: dict[str, float]
             "same_state": same}
 
 
-def step_trials(scenario, tree, workers: int, rounds: int) -> dict:
-    """Step 1 of the paper's rule: its trials on one runner, then on `workers` threads."""
+def step_trials(scenario, tree, workers: int, rounds: int, reuse: bool) -> dict:
+    """Step 1 of the paper's rule: its trials on one runner, then on `workers` threads;
+    reuse: each runner starts a trial from the previous one's release (learning does)."""
     names = list(scenario.learning.coefficients)
     problem = problem_of(scenario, np.ones(len(names)), names)
     points = make_learner("newton", problem).propose()
     jobs = [(i, dict(zip(names, p.x.tolist(), strict=True)), trial_seed(scenario.seed, i))
             for i, p in enumerate(points)]
-    t0 = time.perf_counter()
-    pool = TrialPool(scenario, tree, workers)
+    runner = TrialRunner(scenario, tree)
+    runner.reuse_prefix = reuse  # the worker threads' clones copy it
+    pool = TrialPool(scenario, tree, workers, runner=runner)
     ready = pool.wait_ready()
-    start_s = time.perf_counter() - t0
     try:
         serial, parallel = [], []
         same = True
@@ -122,7 +124,7 @@ def step_trials(scenario, tree, workers: int, rounds: int) -> dict:
             same = same and [r.summary() for r in one] == [r.summary() for r in many]
     finally:
         pool.close()
-    return {"trials": len(jobs), "workers": workers, "ready": ready, "start_s": start_s,
+    return {"trials": len(jobs), "workers": workers, "ready": ready, "reuse": reuse,
             "one_s": statistics.median(serial), "many_s": statistics.median(parallel),
             "speedup": statistics.median(s / p for s, p in zip(serial, parallel, strict=True)),
             "same": same}
@@ -181,11 +183,13 @@ def main() -> None:
         print(f"  {label:<24} {r['steps']} steps: bare loop {r['raw']:6.0f} steps/s; C engine "
               f"{r['c']:6.0f}, {r['ratio']:.2f} x; Python loop engine {r['python']:6.0f}, "
               f"{r['python_ratio']:.2f} x{'' if r['same_state'] else '  (results differ!)'}")
-    s = step_trials(scenario, tree, args.workers, args.rounds)
-    print(f"\nthe {s['trials']} trials of over-hand step 1: 1 thread {s['one_s']:.3f} s, "
-          f"{s['workers']} threads {s['many_s']:.3f} s, speedup {s['speedup']:.2f} x"
-          f"{'' if s['same'] else '  (results differ!)'}"
-          f"{'' if s['ready'] else '  (workers not ready!)'}")
+    steps = {}
+    for reuse, label in ((False, "each from the start"), (True, "from the last release")):
+        s = steps[reuse] = step_trials(scenario, tree, args.workers, args.rounds, reuse)
+        print(f"\nthe {s['trials']} trials of over-hand step 1 ({label}): 1 thread "
+              f"{s['one_s']:.3f} s, {s['workers']} threads {s['many_s']:.3f} s, speedup "
+              f"{s['speedup']:.2f} x{'' if s['same'] else '  (results differ!)'}"
+              f"{'' if s['ready'] else '  (workers not ready!)'}")
     print(f"\nbrachi learn scenarios/overhand.yaml --no-report (subprocess, median of "
           f"{args.learn_rounds}):")
     for label, r in (("default workers", learned), ("--workers 1", serial_learn)):
@@ -198,8 +202,11 @@ def main() -> None:
     print(f"load average after: {os.getloadavg()[0]:.2f}")
     if args.json:
         doc = {"engine_ratio": min(r["ratio"] for r in engines.values()),
-               "threads_speedup": s["speedup"], "learn_default_s": learned["wall_s"],
-               "learn_workers1_s": serial_learn["wall_s"], "engines": engines, "step": s,
+               "threads_speedup": steps[False]["speedup"],
+               "threads_speedup_reusing": steps[True]["speedup"],
+               "learn_default_s": learned["wall_s"],
+               "learn_workers1_s": serial_learn["wall_s"], "engines": engines,
+               "step": {"cold": steps[False], "reusing": steps[True]},
                "learn": {"default": learned, "workers1": serial_learn},
                "load_average": os.getloadavg(), "mujoco": mujoco.__version__}
         args.json.write_text(json.dumps(doc, indent=2) + "\n")

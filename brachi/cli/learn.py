@@ -48,7 +48,7 @@ MaxTrialsOption = Annotated[int | None, typer.Option(
 NoReportOption = Annotated[bool, typer.Option(
     "--no-report", help="Do not write report.html and report.md.")]
 WorkersOption = Annotated[int | None, typer.Option(
-    min=1, max=256, help="Trials run at once (this process and worker processes); default: "
+    min=1, max=256, help="Trials run at once (this thread and worker threads); default: "
     "the cores. Results do not depend on it.", show_default=False)]
 ResumeOption = Annotated[Path | None, typer.Option(
     "--resume", metavar="RUN_DIR", help="Continue a killed run in RUN_DIR (with its "

@@ -79,7 +79,7 @@ def learn(scenario: Scenario, tree: BehaviourTree, out: Path | None = None,
     trials.jsonl (a line per trial, flushed), then result.json and learned.yaml into `out`
     when given; `meta` (run metadata) goes into result.json as is.
 
-    workers: trial runners at once, this process's included (see `brachi.learning.pool`); a
+    workers: trial runners at once, this thread's included (see `brachi.learning.pool`); a
     given `runner` runs every trial here. resume: the trials a killed run recorded
     (`RunFolder.read_trials`): they are not run again but fed to the learner, each checked against
     the point the learner proposes (ConfigError on a mismatch); trials.jsonl in `out` keeps
