@@ -233,11 +233,12 @@ class TrialRunner:
     def _run_c(self, stepper: ChunkStepper, schedule: TrialSchedule, desired: np.ndarray,
                keep: bool) -> int:
         """The C engine's run, from the previous trial's state at the free hand's release when
-        everything up to it is the same (`brachi.sim.prefix`), else from the start, kept."""
+        everything up to it is the same (`brachi.sim.prefix`), else from the start, kept;
+        every step simulated while MuJoCo's control callback is set (a recording)."""
         n, release = self.n_steps, schedule.release_step
         self.steps_reused = 0
-        if not self.reuse_prefix or not 0 < release < n:
-            return stepper.run(n, schedule)
+        if not self.reuse_prefix or not 0 < release < n or mujoco.get_mjcb_control():
+            return stepper.run(n, schedule)  # (a control callback watches every step)
         model_bytes = fingerprint(self.model)
         prefix = self._prefix
         if prefix is not None and prefix.matches(model_bytes, desired) and (

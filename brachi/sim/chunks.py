@@ -139,11 +139,13 @@ class _Jaws:
         magnitude = np.sqrt((f[:, 0] * f[:, 0] + f[:, 1] * f[:, 1]) + f[:, 2] * f[:, 2])
         value = self.stepper.state.load[side]
         out: list[float] = []
-        for row, m in enumerate(magnitude.tolist()):
-            if value + blend * (m - value) > limit:
-                return out, row
-            value += blend * (m - value)
-            out.append(value)
+        keep = out.append
+        for m in magnitude.tolist():
+            value = value + blend * (m - value)  # GripCheck's `value += ...`, in floats
+            keep(value)
+        over = np.flatnonzero(np.array(out) > limit) if out else []
+        if len(over):
+            return out[:int(over[0])], int(over[0])
         return out, len(rows)
 
 
