@@ -32,6 +32,7 @@ NO_BAR = -1
 SLIP_TIME_CONSTANT = 0.02  # s
 CATCH_LOAD_FRACTION = 1 / 3
 CATCH_WINDOW = 0.1  # s from the jaw's trigger while the hand settles: catch work is counted
+EQUALITY = int(mujoco.mjtConstraint.mjCNSTR_EQUALITY)  # an int: numpy compares an enum slowly
 
 
 def bar_axes(ladder: LadderSpec) -> np.ndarray:
@@ -167,8 +168,11 @@ class CatchMeter:
 
     def step(self, data: mujoco.MjData) -> None:
         n = data.nefc
-        rows = (data.efc_type[:n] == mujoco.mjtConstraint.mjCNSTR_EQUALITY) & np.isin(
-            data.efc_id[:n], self.eq_ids)
+        ids = data.efc_id[:n]
+        mine = ids == self.eq_ids[0]
+        for eq_id in self.eq_ids[1:]:  # np.isin's mask, without its cost (50 us a step)
+            mine |= ids == eq_id
+        rows = (data.efc_type[:n] == EQUALITY) & mine
         # efc_vel = J qvel and qfrc = J' efc_force: power on the robot is their product
         self.work += float(data.efc_force[:n][rows] @ data.efc_vel[:n][rows]) * self.dt
         force = data.sensordata[self.adr:self.adr + 3]
