@@ -42,6 +42,7 @@ class TrialPool:
         self._taken: set[int] = set()
         self._running: set[tuple[int, int]] = set()  # (batch, key) a worker runs
         self._done: dict[int, TrialResult] = {}
+        self._failed: set[int] = set()  # keys a worker's trial raised on, this batch
         self._closing = False
         self.by_workers = 0  # trials whose results came from a worker
 
@@ -76,6 +77,7 @@ class TrialPool:
             self._order = [job[0] for job in jobs]
             self._taken = set()
             self._done = {}
+            self._failed = set()
             self._lock.notify_all()
 
     def result(self, key: int) -> TrialResult:
@@ -126,12 +128,14 @@ class TrialPool:
             with self._lock:
                 self._running.discard((batch, key))
                 if batch == self._batch:
-                    if result is None:
+                    if result is None:  # the caller's to run; no worker tries it again
                         self._taken.discard(key)
+                        self._failed.add(key)
                     else:
                         self._done[key] = result
                         self.by_workers += 1
                 self._lock.notify_all()
 
     def _next(self) -> int | None:
-        return next((k for k in reversed(self._order) if k not in self._taken), None)
+        return next((k for k in reversed(self._order)
+                     if k not in self._taken and k not in self._failed), None)

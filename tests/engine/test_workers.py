@@ -181,3 +181,36 @@ def test_one_and_two_workers_give_the_same_run(tmp_path: Path,
     # the worker ran some of the trials (how many depends on which of the two runners is the
     # quicker on the machine at hand)
     assert len(WarmPool.made) == 1 and WarmPool.made[0].by_workers >= 1
+
+
+class _Runner:
+    """A stand-in for TrialRunner: `clone()` gives the workers' runners."""
+
+    def __init__(self, fails: bool) -> None:
+        self.fails, self.ran = fails, []
+
+    def clone(self) -> _Runner:
+        twin = _Runner(fails=True)
+        _Runner.clones.append(twin)
+        return twin
+
+    def run(self, values: dict, seed: int) -> Any:
+        self.ran.append(seed)
+        if self.fails:
+            raise RuntimeError("a worker's trial failed")
+        return ("here", seed)
+
+    clones: list[_Runner] = []
+
+
+def test_a_trial_that_fails_on_a_worker_runs_in_the_caller_once() -> None:
+    caller = _Runner(fails=False)
+    jobs = [(i, {}, 10 + i) for i in range(4)]
+    with TrialPool(None, None, 2, runner=caller) as pool:
+        pool.start(jobs)
+        got = [pool.result(i) for i, _, _ in jobs]
+    assert got == [("here", 10 + i) for i in range(4)] and pool.by_workers == 0
+    assert pool.workers == 1  # closed
+    worker = _Runner.clones[-1]
+    assert len(worker.ran) == len(set(worker.ran))  # no trial tried twice on a worker
+    assert sorted(caller.ran) == [10, 11, 12, 13]
