@@ -167,7 +167,7 @@ class TrialRunner:
         self._tracked_at = np.flatnonzero(self._tracked)
         self._sensor_columns()
         self._rollouts: Rollouts | None = None
-        self._prefix: Prefix | None = None
+        self._prefix: list[Prefix | None] = [None]  # shared with this runner's clones
         self.reuse_prefix = True  # the C engine starts a trial from the last one's release
         self.steps_in_c = self.steps_reused = 0  # of the last trial
 
@@ -185,14 +185,21 @@ class TrialRunner:
         self._qpos_cols = qpos + self.model.jnt_qposadr[self.model.actuator_trnid[:, 0]]
         self._qvel_cols = qpos + model.nq + self._dof
 
+    @property
+    def starts_warm(self) -> bool:
+        """Whether a trial here may start from a kept release state (`brachi.sim.prefix`):
+        the C engine with `reuse_prefix`."""
+        return self.engine == "c" and self.reuse_prefix
+
     def clone(self) -> TrialRunner:
         """A runner of the same trials on its own copy of the compiled model and data (a grip
-        writes the model's eq_data): one for each thread that runs trials."""
+        writes the model's eq_data): one for each thread that runs trials. It shares the
+        kept release state: a `Prefix` is only read once made, and checked before use."""
         twin = copy.copy(self)
         twin.physics = self.physics.copy(share_model=False)
         twin.model, twin.data = twin.physics.model.ptr, twin.physics.data.ptr
         twin.grips = Grips(twin.model, PREFIX, self.scenario.ladder, self.scenario.grip)
-        twin._rollouts = twin._prefix = None
+        twin._rollouts = None  # its own buffers; the kept first steps are shared (read only)
         return twin
 
     def coefficients(self, *values: dict[str, float] | None) -> dict[str, float]:
@@ -240,7 +247,7 @@ class TrialRunner:
         if not self.reuse_prefix or not 0 < release < n or mujoco.get_mjcb_control():
             return stepper.run(n, schedule)  # (a control callback watches every step)
         model_bytes = fingerprint(self.model)
-        prefix = self._prefix
+        prefix = self._prefix[0]
         if prefix is not None and prefix.matches(model_bytes, desired) and (
                 not keep or prefix.schedule["actual"] is not None):
             prefix.restore(stepper, schedule)
@@ -249,7 +256,7 @@ class TrialRunner:
         last = stepper.run(n, schedule, until=release)
         if not stepper.paused:
             return last
-        self._prefix = Prefix.save(release, model_bytes, desired, stepper, schedule)
+        self._prefix[0] = Prefix.save(release, model_bytes, desired, stepper, schedule)
         return stepper.run(n, schedule, start=release)
 
     def measure(self, coeffs, desired, schedule: TrialSchedule, state: GripState, failure,

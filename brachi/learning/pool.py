@@ -8,6 +8,10 @@ ends: the caller runs its trials from the front, in the order the learn loop tak
 while each idle worker takes the last trial nobody has started. A trial is a pure function
 of its coefficients and seed, so who runs it does not change its result: a run with any
 number of workers equals the serial run.
+
+With the C engine's kept release state (`brachi.sim.prefix`), a trial's first 2440 steps
+are simulated once per run: a worker takes its first trial only once the caller has run one
+(the clones share what it kept), so threads add no work a serial run would not do.
 """
 
 from __future__ import annotations
@@ -44,6 +48,7 @@ class TrialPool:
         self._done: dict[int, TrialResult] = {}
         self._failed: set[int] = set()  # keys a worker's trial raised on, this batch
         self._closing = False
+        self._caller_ran = 0  # trials the caller ran
         self.by_workers = 0  # trials whose results came from a worker
 
     @property
@@ -91,7 +96,12 @@ class TrialPool:
                 return self._done.pop(key)
             self._taken.add(key)  # nobody runs it: run it here
             _, values, seed = self._jobs[key]
-        return self.runner.run(values, seed=seed)
+        try:
+            return self.runner.run(values, seed=seed)
+        finally:
+            with self._lock:
+                self._caller_ran += 1
+                self._lock.notify_all()
 
     def close(self) -> None:
         """Stop the workers (one running a trial nobody needs any more finishes it first)."""
@@ -110,11 +120,14 @@ class TrialPool:
 
     def _serve(self, runner: TrialRunner) -> None:
         """A worker: run the last trial of the batch nobody has started, until closed."""
+        warm = not runner.starts_warm  # else wait for the caller's first trial's kept state
         while True:
             with self._lock:
                 key = None
-                while not self._closing and (key := self._next()) is None:
+                while not self._closing and (
+                        not (warm or self._caller_ran) or (key := self._next()) is None):
                     self._lock.wait()
+                warm = True
                 if self._closing:
                     return
                 batch = self._batch

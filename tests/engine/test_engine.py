@@ -138,12 +138,15 @@ def test_a_diverging_trial_is_the_loops(factor: float) -> None:
 
 
 def test_a_clone_runs_on_its_own_model(overhand, learned_overhand) -> None:
-    fast, _ = overhand
+    """A clone steps its own model and data, and starts from the state its original kept."""
+    fast, slow = overhand
+    fast.run({}, seed=3)
     twin = fast.clone()
     assert twin.model is not fast.model and twin.data is not fast.data
-    a = twin.run(learned_overhand.coefficients, seed=3)
-    b = fast.run(learned_overhand.coefficients, seed=3)
-    assert a.caught and a.summary() == b.summary()
+    a = twin.run(learned_overhand.coefficients, seed=3, keep=True)
+    assert twin.steps_reused == round(fast.locomotion_start / fast.dt)
+    assert_identical(a, slow.run(learned_overhand.coefficients, seed=3, keep=True))
+    assert a.caught
 
 
 def test_an_unknown_engine_is_refused() -> None:

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import math
+import threading
 from pathlib import Path
 from typing import Any
 
@@ -184,7 +185,11 @@ def test_one_and_two_workers_give_the_same_run(tmp_path: Path,
 
 
 class _Runner:
-    """A stand-in for TrialRunner: `clone()` gives the workers' runners."""
+    """A stand-in for TrialRunner: `clone()` gives the workers' runners, whose trials raise;
+    the caller's first trial waits until a worker's has raised."""
+
+    starts_warm = False
+    failed = threading.Event()
 
     def __init__(self, fails: bool) -> None:
         self.fails, self.ran = fails, []
@@ -197,7 +202,9 @@ class _Runner:
     def run(self, values: dict, seed: int) -> Any:
         self.ran.append(seed)
         if self.fails:
+            _Runner.failed.set()
             raise RuntimeError("a worker's trial failed")
+        assert _Runner.failed.wait(timeout=30)
         return ("here", seed)
 
     clones: list[_Runner] = []
@@ -210,7 +217,6 @@ def test_a_trial_that_fails_on_a_worker_runs_in_the_caller_once() -> None:
         pool.start(jobs)
         got = [pool.result(i) for i, _, _ in jobs]
     assert got == [("here", 10 + i) for i in range(4)] and pool.by_workers == 0
-    assert pool.workers == 1  # closed
     worker = _Runner.clones[-1]
-    assert len(worker.ran) == len(set(worker.ran))  # no trial tried twice on a worker
-    assert sorted(caller.ran) == [10, 11, 12, 13]
+    assert worker.ran and len(worker.ran) == len(set(worker.ran))  # none tried twice there
+    assert sorted(caller.ran) == [10, 11, 12, 13]  # the caller ran the failed one too
