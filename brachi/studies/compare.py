@@ -105,6 +105,18 @@ def _run_job(job: tuple) -> dict:
     return run_one(*job)
 
 
+SLOW_FIRST = ("bo", "cma")  # the longest runs: bo fits a Gaussian process every trial
+
+
+def _longest_first(jobs: Sequence[tuple]) -> list[int]:
+    """The jobs' indices with the slow learners' runs first, so that a pool does not end
+    waiting on one of them (each record keeps its place: the doc does not change)."""
+    def rank(i: int) -> int:
+        learner = jobs[i][2]
+        return SLOW_FIRST.index(learner) if learner in SLOW_FIRST else len(SLOW_FIRST)
+    return sorted(range(len(jobs)), key=rank)
+
+
 def compare(scenario: Scenario, tree: BehaviourTree, learners: Sequence[str], seeds: int,
             noise: str = "on", budget: int = 60, workers: int = 2,
             on_run: Callable[[dict], None] | None = None) -> dict:
@@ -122,7 +134,7 @@ def compare(scenario: Scenario, tree: BehaviourTree, learners: Sequence[str], se
     if workers > 1 and len(jobs) > 1:
         with ProcessPoolExecutor(max_workers=min(workers, len(jobs)),
                                  mp_context=get_context("spawn")) as pool:
-            futures = {pool.submit(_run_job, job): i for i, job in enumerate(jobs)}
+            futures = {pool.submit(_run_job, jobs[i]): i for i in _longest_first(jobs)}
             for future in as_completed(futures):
                 runs[futures[future]] = record = future.result()
                 if on_run is not None:

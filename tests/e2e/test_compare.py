@@ -11,6 +11,7 @@ from brachi.cli.compare import compare_table
 from brachi.config import load_scenario
 from brachi.studies.compare import (
     NOISE,
+    _longest_first,
     compare,
     cost_spread,
     markdown_table,
@@ -92,6 +93,14 @@ def test_the_table_and_the_figure_show_the_new_columns(tmp_path: Path) -> None:
     assert low[0] <= mid[0] <= high[0]
     plot_costs(doc, tmp_path / "compare.png")
     assert (tmp_path / "compare.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_the_pool_gets_the_slow_learners_runs_first() -> None:
+    jobs = [(None, None, name, seed) for name in ("newton", "cma", "damped", "bo")
+            for seed in (0, 1)]
+    order = [jobs[i][2:] for i in _longest_first(jobs)]
+    assert order == [("bo", 0), ("bo", 1), ("cma", 0), ("cma", 1), ("newton", 0),
+                     ("newton", 1), ("damped", 0), ("damped", 1)]
 
 
 def test_a_run_variant_sets_its_seed_and_noise() -> None:
