@@ -7,7 +7,9 @@
    C engine (`mujoco.rollout` in chunks) and with the Python step loop, on the untuned trial
    (a miss) and the learned one (a catch).
 2. The trials of a learning step (step 1 of over-hand: the current point and its 5 probes)
-   on one trial runner against `--workers` runners (this thread and worker threads).
+   on one trial runner against `--workers` runners (this thread and worker threads), each
+   trial from the start (`threads_speedup`) and each from the last trial's release state
+   (`threads_speedup_reusing`, as learning runs them).
 3. `brachi learn scenarios/overhand.yaml --no-report` as a subprocess, wall time, with the
    default workers and with `--workers 1`.
 4. Peak memory (max resident set size) of this process and of its largest child.
