@@ -332,11 +332,21 @@ def check_scenario(
         problems.extend(p for p in found if p is not None)
     if tree is None:
         return problems
+    from brachi.control.trajectory import timing_range
+
     timing = timing_names(tree)
     for name, value in scenario.coefficients.items():
-        if name in timing and value <= 0:
+        if name not in timing:
+            continue
+        low, high = timing_range(tree, name)  # past it Eq. 2 holds the onset at the margin
+        if value <= 0:
             problems.append(doc.problem(f"coefficients.{name}", f"timing coefficient "
                                         f"'{name}' must be above 0 (Eq. 2), got {value:g}"))
+        elif not low <= value <= high:
+            problems.append(doc.problem(
+                f"coefficients.{name}", f"timing coefficient '{name}' {value:g} would move its "
+                f"onset past its window's margin, where Eq. 2 holds it: give a value in "
+                f"[{low:.4g}, {high:.4g}]"))
     low = scenario.learning.bounds[0]
     learned_timing = [n for n in scenario.learning.coefficients if n in timing]
     if learned_timing and low <= 0:
@@ -377,26 +387,6 @@ def check_scenario(
             problems.append(doc.problem(f"coefficients.{name}" if given else "learning.bounds",
                                         f"the learned coefficient '{name}' starts at {what}, "
                                         f"outside learning.bounds [{low:g}, {high:g}]"))
-    problems += _timings_held(scenario, tree, doc)
-    return problems
-
-
-def _timings_held(scenario: Scenario, tree: BehaviourTree, doc: Document) -> list[Problem]:
-    """A timing coefficient's initial value moves its onset no further than the window's
-    margin (past it Eq. 2 holds the onset there, and the value says what does not run)."""
-    from brachi.control.trajectory import timing_range
-
-    problems = []
-    timing = timing_names(tree)
-    for name, value in scenario.coefficients.items():
-        if name not in timing or value <= 0:
-            continue  # an unknown name or a value of 0 and below: said elsewhere
-        low, high = timing_range(tree, name)
-        if not low <= value <= high:
-            problems.append(doc.problem(
-                f"coefficients.{name}", f"timing coefficient '{name}' {value:g} would move its "
-                f"onset past its window's margin, where Eq. 2 holds it: give a value in "
-                f"[{low:.4g}, {high:.4g}]"))
     return problems
 
 

@@ -66,7 +66,7 @@ class TrialPool:
             self._threads.append(thread)
             thread.start()
 
-    def wait_ready(self, timeout: float = 60.0) -> bool:
+    def wait_ready(self) -> bool:
         """Start the workers; whether all are ready (a thread is at once: its runner is the
         caller's model copied)."""
         self.spawn()

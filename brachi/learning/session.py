@@ -212,8 +212,8 @@ def problem_of(scenario: Scenario, start: np.ndarray, names: Sequence[str] = (),
     coefficient's bounds also keep it where it moves its onset (`timing_range`): beyond,
     the onset would stay clamped at its window's margin and the value say what it does not."""
     spec = scenario.learning
-    low = np.full(len(names), float(spec.bounds[0]))
-    high = np.full(len(names), float(spec.bounds[1]))
+    low = np.full(start.size, float(spec.bounds[0]))
+    high = np.full(start.size, float(spec.bounds[1]))
     for j, name in enumerate(names if tree is not None else ()):
         lo, hi = timing_range(tree, name)
         low[j], high[j] = max(low[j], lo), min(high[j], hi)
@@ -222,7 +222,7 @@ def problem_of(scenario: Scenario, start: np.ndarray, names: Sequence[str] = (),
         target=np.array([s.target for s in scenario.indices.values()], float),
         tolerance=np.array([s.tolerance for s in scenario.indices.values()], float),
         alpha=spec.alphas.get(learner or spec.learner, spec.alpha),
-        bounds=(low, high) if names else (float(spec.bounds[0]), float(spec.bounds[1])),
+        bounds=(low, high),
         max_change=spec.max_change, seed=scenario.seed, names=tuple(names), jacobian=jacobian)
 
 
