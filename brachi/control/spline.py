@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy.interpolate import CubicSpline
 
 __all__ = ["Primitive"]
 
@@ -43,8 +42,11 @@ class Primitive:
         knot_y.flags.writeable = False
         self._times = knot_t
         self._values = knot_y
-        self._spline = CubicSpline(knot_t, knot_y, axis=0, bc_type="clamped", extrapolate=False)
-        self._velocity = self._spline.derivative()
+        self._coeffs = _clamped_cubic(knot_t, knot_y)
+        # d/ds of c0 s^3 + c1 s^2 + c2 s + c3, the coefficients scaled as a polynomial's are
+        self._velocity_coeffs = self._coeffs[:-1] * np.array([3.0, 2.0, 1.0]).reshape(
+            (3,) + (1,) * (self._coeffs.ndim - 1)
+        )
 
     @property
     def times(self) -> np.ndarray:
@@ -69,13 +71,16 @@ class Primitive:
     def __call__(self, t: ArrayLike) -> np.ndarray:
         """Spline value (rad) at times ``t`` (s), holding the end values outside the knots."""
         # Clipping to the knot range holds the end values exactly: a spline passes its knots.
-        return self._spline(np.clip(np.asarray(t, dtype=float), self._times[0], self._times[-1]))
+        tt = np.clip(np.asarray(t, dtype=float), self._times[0], self._times[-1])
+        return _evaluate(self._coeffs, self._times, tt)
 
     def derivative(self, t: ArrayLike) -> np.ndarray:
         """Spline velocity (rad/s) at times ``t`` (s); zero outside the knot range."""
         tt = np.asarray(t, dtype=float)
         inside = (tt >= self._times[0]) & (tt <= self._times[-1])
-        v = self._velocity(np.clip(tt, self._times[0], self._times[-1]))
+        v = _evaluate(
+            self._velocity_coeffs, self._times, np.clip(tt, self._times[0], self._times[-1])
+        )
         return np.where(self._expand(inside), v, 0.0)
 
     def baseline(self, t: ArrayLike) -> np.ndarray:
@@ -100,3 +105,84 @@ class Primitive:
             f"Primitive({self._times.size} knots, {channels} channel(s), "
             f"t in [{self.start:g}, {self.end:g}] s)"
         )
+
+
+# The spline's numbers are SciPy's `CubicSpline(bc_type="clamped")` and `PPoly` to the bit
+# (tests/control/test_spline.py compares them), computed here because importing
+# scipy.interpolate costs half a second of every command's start.
+
+
+def _clamped_cubic(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """Piecewise-cubic coefficients, shape (4, K - 1) + y.shape[1:], highest power first, of
+    the spline through (x, y) with zero slope at both ends."""
+    dx = np.diff(x)
+    dxr = dx.reshape((dx.shape[0],) + (1,) * (y.ndim - 1))
+    slope = np.diff(y, axis=0) / dxr
+    n = x.size
+    # The knots' slopes s: a tridiagonal system, row i weighing s[i-1], s[i], s[i+1].
+    diag = np.ones(n)
+    diag[1:-1] = 2 * (dx[:-1] + dx[1:])
+    upper = np.zeros(n - 1)
+    upper[1:] = dx[:-1]
+    lower = np.zeros(n - 1)
+    lower[:-1] = dx[1:]
+    rhs = np.zeros((n,) + y.shape[1:])
+    rhs[1:-1] = 3 * (dxr[1:] * slope[:-1] + dxr[:-1] * slope[1:])
+    s = _tridiagonal_solve(lower, diag, upper, rhs.reshape(n, -1)).reshape(rhs.shape)
+    t = (s[:-1] + s[1:] - 2 * slope) / dxr
+    return np.stack((t / dxr, (slope - s[:-1]) / dxr - t, s[:-1], y[:-1]))
+
+
+def _tridiagonal_solve(
+    lower: np.ndarray, diag: np.ndarray, upper: np.ndarray, rhs: np.ndarray
+) -> np.ndarray:
+    """x with A x = rhs (rhs (n, m)), A tridiagonal: Gaussian elimination with partial
+    pivoting, LAPACK's dgtsv step for step (the solver SciPy's spline calls)."""
+    dl, d, du = [float(v) for v in lower], [float(v) for v in diag], [float(v) for v in upper]
+    b = np.array(rhs, dtype=float)
+    n = len(d)
+    for i in range(n - 1):
+        if abs(d[i]) >= abs(dl[i]):
+            if d[i] == 0.0:
+                raise ValueError("knot times give a singular spline system")
+            fact = dl[i] / d[i]
+            d[i + 1] = d[i + 1] - fact * du[i]
+            b[i + 1] = b[i + 1] - fact * b[i]
+            if i < n - 2:
+                dl[i] = 0.0
+        else:  # rows i and i + 1 swap
+            fact = d[i] / dl[i]
+            d[i] = dl[i]
+            temp = d[i + 1]
+            d[i + 1] = du[i] - fact * temp
+            if i < n - 2:
+                dl[i] = du[i + 1]
+                du[i + 1] = -fact * dl[i]
+            du[i] = temp
+            row = b[i].copy()
+            b[i] = b[i + 1]
+            b[i + 1] = row - fact * b[i + 1]
+    if d[n - 1] == 0.0:
+        raise ValueError("knot times give a singular spline system")
+    b[n - 1] = b[n - 1] / d[n - 1]
+    if n > 1:
+        b[n - 2] = (b[n - 2] - du[n - 2] * b[n - 1]) / d[n - 2]
+    for i in range(n - 3, -1, -1):
+        b[i] = (b[i] - du[i] * b[i + 1] - dl[i] * b[i + 2]) / d[i]
+    return b
+
+
+def _evaluate(coeffs: np.ndarray, x: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """The piecewise cubic at times t inside [x[0], x[-1]]: the piece x[i] <= t < x[i+1] (the
+    last piece closed), its powers of s = t - x[i] summed from the constant up as PPoly does."""
+    piece = np.clip(np.searchsorted(x, t, side="right") - 1, 0, x.size - 2)
+    s = t - x[piece]
+    s = s.reshape(s.shape + (1,) * (coeffs.ndim - 2))
+    c = coeffs[:, piece]
+    res = 0.0 + c[-1] * 1.0
+    z = s
+    for k in range(coeffs.shape[0] - 2, -1, -1):
+        res = res + c[k] * z
+        if k > 0:
+            z = z * s
+    return res

@@ -23,6 +23,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from brachi.measure.butterworth import butter, filtfilt
+
 __all__ = [
     "COG",
     "COM",
@@ -337,9 +339,12 @@ def sample(
         pos = _interp(record.time, t, record.sites[name])
         if noise > 0:
             pos = pos + rng.normal(0.0, noise, size=pos.shape)
-        if cutoff is not None:
-            pos = low_pass(pos, cutoff, rate)
         points[name] = pos
+    if cutoff is not None and points:
+        # One pass over all markers' columns: each column is filtered on its own.
+        filtered = low_pass(np.concatenate(list(points.values()), axis=1), cutoff, rate)
+        widths = np.cumsum([p.shape[1] for p in points.values()])[:-1]
+        points = dict(zip(points, np.split(filtered, widths, axis=1), strict=True))
     if cog_model is not None:
         points[COG] = cog_model.estimate(points)
     points[COM] = _interp(record.time, t, record.com)
@@ -350,17 +355,13 @@ def low_pass(samples: np.ndarray, cutoff: float, rate: float) -> np.ndarray:
     """`samples` (time along axis 0) through a 2nd-order Butterworth low-pass at `cutoff` Hz,
     run forward and back (no lag, as an offline motion-capture filter). Tracks too short
     for the filter's padding are returned as they are."""
-    from scipy.signal import filtfilt  # scipy.signal costs most of a second to import
-
     b, a = _butterworth(cutoff, rate)
     if len(samples) <= 3 * max(len(a), len(b)):
         return samples
-    return filtfilt(b, a, samples, axis=0)
+    return filtfilt(b, a, samples)
 
 
 @functools.cache
 def _butterworth(cutoff: float, rate: float) -> tuple[np.ndarray, np.ndarray]:
     """The 2nd-order low-pass's coefficients, designed once for each cut-off and rate."""
-    from scipy.signal import butter
-
     return butter(2, cutoff / (rate / 2))

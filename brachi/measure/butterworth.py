@@ -1,0 +1,108 @@
+"""The tracker's zero-phase low-pass: a digital Butterworth filter run forward and back.
+
+The numbers are SciPy's `signal.butter(N, Wn)` and `signal.filtfilt(b, a, x, axis=0)` (odd
+padding of 3 * max(len(a), len(b)) samples, steady-state initial conditions) to the bit, step
+for step (tests/measure/test_butterworth.py compares them): importing scipy.signal costs
+most of a second of every command's start, the filter itself a few lines.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["butter", "filtfilt"]
+
+
+def butter(order: int, wn: float) -> tuple[np.ndarray, np.ndarray]:
+    """Numerator b and denominator a of the order-`order` digital low-pass with cut-off `wn`
+    (a fraction of the Nyquist frequency, 0 < wn < 1): the analogue prototype's poles, the
+    cut-off pre-warped, the bilinear transform."""
+    if not 0.0 < wn < 1.0:
+        raise ValueError(f"cut-off must be inside (0, 1) of the Nyquist frequency, got {wn!r}")
+    wn_ = np.asarray(wn, dtype=np.float64)
+    m = np.arange(-order + 1, order, 2, dtype=np.float64)
+    poles = -np.exp(1j * np.pi * m / (2 * order))
+    fs = 2.0
+    warped = float(2 * fs * np.tan(np.pi * wn_ / fs))
+    poles = warped * poles
+    gain = 1.0 * warped**order
+    fs2 = 2.0 * fs
+    poles_z = (fs2 + poles) / (fs2 - poles)
+    zeros_z = -np.ones(order)
+    gain_z = gain * np.real(np.prod(fs2 - np.asarray([], dtype=np.float64)) / np.prod(fs2 - poles))
+    b = np.multiply(np.atleast_1d(np.asarray(gain_z, dtype=np.float64)), _poly(zeros_z))
+    return b, _poly(poles_z)
+
+
+def _poly(roots: np.ndarray) -> np.ndarray:
+    """Coefficients of the monic polynomial with these roots, highest power first; real when
+    the complex roots come in conjugate pairs."""
+    a = np.ones((1,), dtype=roots.dtype)
+    one = np.ones_like(roots[0])
+    for root in roots:
+        a = np.convolve(a, np.stack((one, -root)), mode="full")
+    if np.iscomplexobj(a):
+        r = np.asarray(roots, dtype=np.complex128)
+        if np.all(np.sort(np.imag(r)) == np.sort(np.imag(np.conj(r)))):
+            a = np.asarray(np.real(a), copy=True)
+    return a
+
+
+def filtfilt(b: np.ndarray, a: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """`x` (time along axis 0) filtered forward, then backward: no phase lag. Both ends are
+    padded by odd reflection of 3 * max(len(a), len(b)) samples, and each pass starts from
+    the filter's steady state for its first sample."""
+    x = np.asarray(x, dtype=np.float64)
+    edge = 3 * max(len(a), len(b))
+    if x.shape[0] <= edge:
+        raise ValueError(f"the track must be longer than the padding, {edge} samples")
+    ext = np.concatenate(
+        (2 * x[0:1] - x[edge:0:-1], x, 2 * x[-1:] - x[-2 : -(edge + 2) : -1]), axis=0
+    )
+    zi = _steady_state(b, a).reshape((-1,) + (1,) * (x.ndim - 1))
+    y = _lfilter(b, a, ext, zi * ext[0:1])
+    y = _lfilter(b, a, y[::-1], zi * y[-1:])[::-1]
+    return y[edge:-edge]
+
+
+def _steady_state(b: np.ndarray, a: np.ndarray) -> np.ndarray:
+    """The filter's delay state for a step input of 1, held since forever."""
+    b, a = np.atleast_1d(b), np.atleast_1d(a)
+    if a[0] != 1.0:
+        b, a = b / a[0], a / a[0]
+    n = max(a.shape[0], b.shape[0])
+    a = np.concatenate((a, np.zeros(n - a.shape[0])))
+    b = np.concatenate((b, np.zeros(n - b.shape[0])))
+    companion = np.zeros((n - 1, n - 1))
+    companion[0, :] = -a[1:] / (1.0 * a[0:1])
+    companion[np.arange(1, n - 1), np.arange(0, n - 2)] = 1
+    return np.linalg.solve(np.eye(n - 1) - companion.T, b[1:] - a[1:] * b[0])
+
+
+def _lfilter(b: np.ndarray, a: np.ndarray, x: np.ndarray, zi: np.ndarray) -> np.ndarray:
+    """Direct form II transposed along axis 0 from delay state `zi`, as SciPy's C loop runs
+    it: coefficients normalised by a[0], then per sample y = z[0] + b[0] x,
+    z[j - 1] = z[j] + x b[j] - y a[j], z[-1] = x b[-1] - y a[-1], each operation rounded in
+    that order (the products of x are taken for all samples at once: the same numbers)."""
+    n = max(len(a), len(b))
+    b = np.concatenate((np.asarray(b, float), np.zeros(n - len(b)))) / a[0]
+    a = np.concatenate((np.asarray(a, float), np.zeros(n - len(a)))) / a[0]
+    if n == 1:
+        return x * b[0]
+    shape = x.shape
+    x, zi = x.reshape(shape[0], -1), zi.reshape(zi.shape[0], -1)
+    xb = [x * float(bj) for bj in b]
+    a_ = [float(v) for v in a]
+    z = [np.array(row, dtype=np.float64) for row in zi]
+    y = np.empty_like(x)
+    ya = np.empty_like(x[0])
+    for k in range(x.shape[0]):
+        yn = y[k]
+        np.add(z[0], xb[0][k], out=yn)
+        for j in range(1, n - 1):
+            np.multiply(yn, a_[j], out=ya)
+            np.add(z[j], xb[j][k], out=z[j - 1])
+            np.subtract(z[j - 1], ya, out=z[j - 1])
+        np.multiply(yn, a_[n - 1], out=ya)
+        np.subtract(xb[n - 1][k], ya, out=z[n - 2])
+    return y.reshape(shape)
