@@ -115,13 +115,13 @@ def json_problem(file: str, path: str, message: str) -> Problem:
 class _Open(BaseModel):
     """A record: the fields readers rely on are checked; the others are kept as they are."""
 
-    model_config = ConfigDict(extra="allow", strict=True)
+    model_config = ConfigDict(extra="allow", strict=True, defer_build=True)
 
 
 class ConfigFile(BaseModel):
     """config.json: how a learn run was started."""
 
-    model_config = ConfigDict(extra="forbid", strict=True)
+    model_config = ConfigDict(extra="forbid", strict=True, defer_build=True)
     scenario_file: str
     overrides: list[str]
     learner: str | None = None
@@ -418,7 +418,7 @@ def read_sweep_rows(path: os.PathLike[str],
 
 
 class _Move(BaseModel):
-    model_config = ConfigDict(extra="allow", frozen=True)
+    model_config = ConfigDict(extra="allow", frozen=True, defer_build=True)
     move: Int = Field(ge=1)  # move 0 is the first's: `coefficients:`
     from_bar: Int = Field(ge=0)
     to_bar: Int = Field(ge=1)
@@ -433,7 +433,7 @@ class _LearnedFile(BaseModel):
     """learned.yaml, or any YAML file with a ``coefficients:`` mapping (`brachi trial
     --coefficients`)."""
 
-    model_config = ConfigDict(extra="allow", frozen=True)
+    model_config = ConfigDict(extra="allow", frozen=True, defer_build=True)
     coefficients: dict[str, Finite]
     moves: list[_Move] = []
 

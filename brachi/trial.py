@@ -14,6 +14,8 @@ from __future__ import annotations
 
 import copy
 import math
+import threading
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import mujoco
@@ -169,6 +171,8 @@ class TrialRunner:
         self._rollouts: Rollouts | None = None
         self._prefix: list[Prefix | None] = [None]  # shared with this runner's clones
         self.reuse_prefix = True  # the C engine starts a trial from the last one's release
+        self.on_prefix: Callable[[], None] | None = None  # told when a release state is kept
+        self.abandon: threading.Event | None = None  # set: the C engine stops the trial
         self.steps_in_c = self.steps_reused = 0  # of the last trial
 
     def _sensor_columns(self) -> None:
@@ -222,6 +226,7 @@ class TrialRunner:
             if self._rollouts is None:
                 self._rollouts = Rollouts(self.model, self.n_steps)
             stepper = ChunkStepper(self.model, self.data, self.grips, self._rollouts)
+            stepper.abandon = self.abandon
         else:
             stepper = Stepper(self.model, self.data, self.grips)
         with stepper:
@@ -257,6 +262,8 @@ class TrialRunner:
         if not stepper.paused:
             return last
         self._prefix[0] = Prefix.save(release, model_bytes, desired, stepper, schedule)
+        if self.on_prefix is not None:
+            self.on_prefix()
         return stepper.run(n, schedule, start=release)
 
     def measure(self, coeffs, desired, schedule: TrialSchedule, state: GripState, failure,

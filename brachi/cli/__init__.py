@@ -10,7 +10,11 @@ need them, so ``--help`` and ``check`` stay quick. Nothing outside this package 
 
 from __future__ import annotations
 
-from typing import Annotated
+import atexit
+import os
+import sys
+import threading
+from typing import Annotated, NoReturn
 
 import typer
 
@@ -68,4 +72,31 @@ for _module in COMMANDS:
 
 def main() -> None:
     """Entry point of the ``brachi`` console script."""
-    app()
+    try:
+        app()
+    except SystemExit as done:
+        _exit(done.code)
+
+
+def _exit(code: object) -> NoReturn:
+    """End the process with `code` (SystemExit's): the exit handlers run and the output is
+    flushed, then the process ends without tearing its modules down one by one (MuJoCo's,
+    dm_control's and pydantic's take a few tenths of a second, longer than many a command).
+    Every file a command writes is closed when it returns. With a thread still running (a
+    library's), the interpreter ends as usual."""
+    if threading.active_count() > 1:
+        sys.exit(code)
+    if code is None:
+        status = 0
+    elif isinstance(code, int):
+        status = code
+    else:
+        print(code, file=sys.stderr)
+        status = 1
+    atexit._run_exitfuncs()
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError):  # a closed pipe: nothing more can be said
+            pass
+    os._exit(status)

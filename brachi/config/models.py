@@ -35,7 +35,7 @@ Name = Annotated[str, Field(min_length=1, pattern=r"^[A-Za-z_][A-Za-z0-9_ ]*$")]
 
 
 class Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True, strict=False)
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=False, defer_build=True)
 
 
 # --------------------------------------------------------------------------- behaviour tree
@@ -45,7 +45,7 @@ class Knot(Strict):
     """One cubic-spline knot: a time (s from the coordinator's start) and an angle (rad) per
     channel of the behaviour's joint group."""
 
-    model_config = ConfigDict(extra="allow", frozen=True)
+    model_config = ConfigDict(extra="allow", frozen=True, defer_build=True)
 
     t: Finite = Field(description="knot time, s from the coordinator's start")
 

@@ -10,8 +10,11 @@ of its coefficients and seed, so who runs it does not change its result: a run w
 number of workers equals the serial run.
 
 With the C engine's kept release state (`brachi.sim.prefix`), a trial's first 2440 steps
-are simulated once per run: a worker takes its first trial only once the caller has run one
-(the clones share what it kept), so threads add no work a serial run would not do.
+are simulated once per run: a worker takes its first trial only once the caller's first
+trial has kept its state at the release (the clones share it), and runs it from there while
+the caller's goes on; threads add no work a serial run would not do, but for the trial a
+worker may have started that nobody needs when the run ends: closing the pool stops it at
+its next chunk.
 """
 
 from __future__ import annotations
@@ -37,6 +40,7 @@ class TrialPool:
         if workers < 1:
             raise ValueError(f"workers must be at least 1, got {workers}")
         self.runner = runner or TrialRunner(scenario, tree)
+        self.runner.on_prefix = self._prefix_kept
         self._count = workers - 1
         self._threads: list[threading.Thread] = []
         self._lock = threading.Condition()
@@ -49,6 +53,8 @@ class TrialPool:
         self._failed: set[int] = set()  # keys a worker's trial raised on, this batch
         self._closing = False
         self._caller_ran = 0  # trials the caller ran
+        self._prefix = False  # the caller's runner kept a release state
+        self._abandon = threading.Event()  # set on close: a worker's trial stops early
         self.by_workers = 0  # trials whose results came from a worker
 
     @property
@@ -61,7 +67,9 @@ class TrialPool:
         if self._threads or self._count == 0:
             return
         for n in range(self._count):
-            thread = threading.Thread(target=self._serve, args=(self.runner.clone(),),
+            twin = self.runner.clone()
+            twin.on_prefix, twin.abandon = None, self._abandon
+            thread = threading.Thread(target=self._serve, args=(twin,),
                                       daemon=True, name=f"brachi-trials-{n + 1}")
             self._threads.append(thread)
             thread.start()
@@ -104,9 +112,11 @@ class TrialPool:
                 self._lock.notify_all()
 
     def close(self) -> None:
-        """Stop the workers (one running a trial nobody needs any more finishes it first)."""
+        """Stop the workers; a trial one still runs, which nobody needs any more, stops at
+        its next chunk."""
         with self._lock:
             self._closing = True
+            self._abandon.set()
             self._lock.notify_all()
         for thread in self._threads:
             thread.join()
@@ -120,12 +130,13 @@ class TrialPool:
 
     def _serve(self, runner: TrialRunner) -> None:
         """A worker: run the last trial of the batch nobody has started, until closed."""
-        warm = not runner.starts_warm  # else wait for the caller's first trial's kept state
+        warm = not runner.starts_warm  # else wait for the caller's first kept state
         while True:
             with self._lock:
                 key = None
                 while not self._closing and (
-                        not (warm or self._caller_ran) or (key := self._next()) is None):
+                        not (warm or self._prefix or self._caller_ran)
+                        or (key := self._next()) is None):
                     self._lock.wait()
                 warm = True
                 if self._closing:
@@ -148,6 +159,13 @@ class TrialPool:
                         self._done[key] = result
                         self.by_workers += 1
                 self._lock.notify_all()
+
+    def _prefix_kept(self) -> None:
+        """The caller's trial reached the free hand's release and kept the state there: the
+        workers may start theirs from it while the caller's goes on."""
+        with self._lock:
+            self._prefix = True
+            self._lock.notify_all()
 
     def _next(self) -> int | None:
         return next((k for k in reversed(self._order)

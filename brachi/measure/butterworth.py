@@ -82,27 +82,24 @@ def _steady_state(b: np.ndarray, a: np.ndarray) -> np.ndarray:
 def _lfilter(b: np.ndarray, a: np.ndarray, x: np.ndarray, zi: np.ndarray) -> np.ndarray:
     """Direct form II transposed along axis 0 from delay state `zi`, as SciPy's C loop runs
     it: coefficients normalised by a[0], then per sample y = z[0] + b[0] x,
-    z[j - 1] = z[j] + x b[j] - y a[j], z[-1] = x b[-1] - y a[-1], each operation rounded in
-    that order (the products of x are taken for all samples at once: the same numbers)."""
+    z[j - 1] = (z[j] + x b[j]) - y a[j], z[-1] = x b[-1] - y a[-1], each operation rounded
+    in that order. The products of x are taken for all samples at once, and a sample's sums
+    and differences each in one numpy call (the same numbers: three calls a sample)."""
     n = max(len(a), len(b))
     b = np.concatenate((np.asarray(b, float), np.zeros(n - len(b)))) / a[0]
     a = np.concatenate((np.asarray(a, float), np.zeros(n - len(a)))) / a[0]
     if n == 1:
         return x * b[0]
     shape = x.shape
-    x, zi = x.reshape(shape[0], -1), zi.reshape(zi.shape[0], -1)
-    xb = [x * float(bj) for bj in b]
-    a_ = [float(v) for v in a]
-    z = [np.array(row, dtype=np.float64) for row in zi]
-    y = np.empty_like(x)
-    ya = np.empty_like(x[0])
-    for k in range(x.shape[0]):
-        yn = y[k]
-        np.add(z[0], xb[0][k], out=yn)
-        for j in range(1, n - 1):
-            np.multiply(yn, a_[j], out=ya)
-            np.add(z[j], xb[j][k], out=z[j - 1])
-            np.subtract(z[j - 1], ya, out=z[j - 1])
-        np.multiply(yn, a_[n - 1], out=ya)
-        np.subtract(xb[n - 1][k], ya, out=z[n - 2])
-    return y.reshape(shape)
+    # work[k, j] = x[k] b[j]; adding the delays makes row 0 the output y[k] and rows
+    # 1 .. n - 2 the sums z[j] + x b[j]; row n - 1 stays x b[n - 1].
+    work = x.reshape(shape[0], 1, -1) * b[:, None]
+    a_col = a[1:, None]
+    z = np.array(zi, dtype=np.float64).reshape(n - 1, -1)
+    ya = np.empty_like(z)
+    for row in work:
+        head = row[:-1]
+        np.add(z, head, out=head)
+        np.multiply(a_col, row[0], out=ya)
+        np.subtract(row[1:], ya, out=z)
+    return work[:, 0].reshape(shape)

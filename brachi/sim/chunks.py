@@ -31,6 +31,7 @@ A schedule for this loop has, besides `Schedule`'s three methods:
 
 from __future__ import annotations
 
+import threading
 from typing import Protocol
 
 import mujoco
@@ -159,6 +160,7 @@ class ChunkStepper(Stepper):
         self.buffers = buffers
         self.rolled = 0  # steps rolled out in C (rolled back ones included)
         self.paused = False
+        self.abandon: threading.Event | None = None  # set: stop at the next chunk, failed
         self._jaws = _Jaws(model, self)
 
     def run(self, n: int, schedule: ChunkSchedule, start: int = 0,
@@ -190,6 +192,9 @@ class ChunkStepper(Stepper):
             i, python_until = self._chunk(i, end, schedule)
             if i < 0:
                 return -i - 1
+            if self.abandon is not None and self.abandon.is_set():
+                self.failure = "abandoned: nobody needs this trial any more"
+                return i
 
     def _cap(self) -> int:
         """The longest chunk now: short while an open jaw could close (a catch cuts a chunk

@@ -220,3 +220,64 @@ def test_a_trial_that_fails_on_a_worker_runs_in_the_caller_once() -> None:
     worker = _Runner.clones[-1]
     assert worker.ran and len(worker.ran) == len(set(worker.ran))  # none tried twice there
     assert sorted(caller.ran) == [10, 11, 12, 13]  # the caller ran the failed one too
+
+
+def _watched(runner: TrialRunner, started: threading.Event, results: list) -> None:
+    """Make the workers' runners (clones of `runner`) tell when a trial starts and keep what
+    each trial returned."""
+    clone = runner.clone
+
+    def watched_clone() -> TrialRunner:
+        twin = clone()
+        run = twin.run
+
+        def run_and_tell(*args: Any, **kwargs: Any) -> Any:
+            started.set()
+            results.append(result := run(*args, **kwargs))
+            results.append(twin.steps_reused)
+            return result
+
+        twin.run = run_and_tell
+        return twin
+
+    runner.clone = watched_clone
+
+
+def test_a_worker_starts_from_the_callers_release_state_while_the_callers_trial_goes_on(
+) -> None:
+    scenario, tree = load_scenario(OVERHAND)
+    runner, started, worker_results = TrialRunner(scenario, tree), threading.Event(), []
+    _watched(runner, started, worker_results)
+    jobs = [(0, {}, 0), (1, {"r6": 1.05}, 1)]
+    with TrialPool(scenario, tree, 2, runner=runner) as pool:
+        kept, seen = runner.on_prefix, []
+
+        def hold_on() -> None:  # the caller's trial waits at its release for the worker's
+            kept()
+            seen.append(started.wait(timeout=60))
+
+        runner.on_prefix = hold_on
+        pool.start(jobs)
+        got = [pool.result(k) for k, _, _ in jobs]
+    assert seen == [True] and pool.by_workers == 1
+    release = int(round(runner.locomotion_start / runner.dt))
+    assert worker_results[1] == release  # the worker's trial began at the kept release state
+    alone = TrialRunner(scenario, tree)
+    assert [r.summary() for r in got] == [alone.run(v, seed=s).summary() for _, v, s in jobs]
+
+
+def test_closing_the_pool_stops_a_workers_trial_nobody_needs() -> None:
+    scenario, tree = load_scenario(OVERHAND)
+    runner, started, worker_results = TrialRunner(scenario, tree), threading.Event(), []
+    _watched(runner, started, worker_results)
+    # the worker's trial swings differently from the start (r1: the leg swing before the
+    # release), so it runs all its steps while the caller's goes on from its release
+    jobs = [(0, {}, 0), (1, {"r1": 1.05}, 1)]
+    pool = TrialPool(scenario, tree, 2, runner=runner)
+    pool.start(jobs)
+    first = pool.result(0)
+    pool.close()
+    assert first.failure is None and started.is_set()
+    abandoned, reused = worker_results
+    assert reused == 0 and abandoned.failure.startswith("abandoned")
+    assert abandoned.catch_time is None and not abandoned.caught
