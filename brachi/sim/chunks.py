@@ -121,8 +121,13 @@ class _Jaws:
                 & (np.abs(rows[:, self.xaxis[side]]) >= self.alignment)
                 & (np.einsum("ij,ij->i", v, v) <= self.speed2))
         could = np.zeros(len(rows), dtype=bool)
+        # a bar farther than the reach from every row's grip site cannot be closed on
+        lo_y, hi_y = p[:, 1].min() - self.reach, p[:, 1].max() + self.reach
+        lo_z, hi_z = p[:, 2].min() - self.reach, p[:, 2].max() + self.reach
         for bar, (y, zb) in enumerate(self.grips.bars):
             if bar == state.released[side] or (armed is not None and armed[side] != bar):
+                continue
+            if not (lo_y <= y <= hi_y and lo_z <= zb <= hi_z):
                 continue
             oy, oz = y - p[:, 1], zb - p[:, 2]
             could |= (near & (np.hypot(oy, oz) <= self.reach)
