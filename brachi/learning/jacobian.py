@@ -35,7 +35,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from brachi.learning.base import BestSoFar, Point, Problem, step_within
-from brachi.learning.newton import ProbeBatch, bounded_step
+from brachi.learning.newton import ProbeBatch, bounded_step_in_box
 from brachi.learning.secant import batch_jacobian, broyden_update, take_batch
 
 
@@ -66,11 +66,15 @@ class JacobianLearner(BestSoFar):
             return [Point(self.best_x.copy(), "current")]
         self.steps += 1
         e = self.problem.target - self.best_p
-        dr, lam = bounded_step(self.W, e, self.problem.tolerance, self.radius)
+        dr, lam, held = bounded_step_in_box(self.W, e, self.problem, self.best_x,
+                                            self.radius)
         if lam is not None:
             self.notes.append(f"step {self.steps}: W^-1 e would move a coefficient more than "
                               f"{self.radius:g}; took the damped step that moves none more "
                               f"(damping {lam:.3g} |W/tol|^2)")
+        for j in held:
+            self.notes.append(f"step {self.steps}: the step would take {self.problem.name(j)} "
+                              f"past its bound; held at the bound, the others solved again")
         x, acted = step_within(self.best_x, dr, self.problem)
         self.notes.extend(f"step {self.steps}: {line}" for line in acted)
         if np.array_equal(x, self.best_x):

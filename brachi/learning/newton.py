@@ -101,6 +101,40 @@ def bounded_step(W: np.ndarray, e: np.ndarray, tolerance: np.ndarray,
     return np.linalg.solve(gram + high * scale * eye, rhs), high
 
 
+def bounded_step_in_box(W: np.ndarray, e: np.ndarray, problem: Problem, r: np.ndarray,
+                        radius: float) -> tuple[np.ndarray, float | None, list[int]]:
+    """`bounded_step` from r with the bounds inside the solve (an active set).
+
+    Clipping r + dr to the bounds after the solve keeps the other coefficients' changes,
+    which were chosen together with the clipped one's full change: what they were to
+    compensate does not happen. Instead a coefficient the step would take past its bound is
+    held at that bound, its move there counted in the error, and the step is solved again
+    for the free coefficients; until no free one crosses. Returns dr (r + dr inside the
+    bounds), the damping of the last solve (None: the Newton step fitted) and the indices
+    held at a bound (none: the same step as `bounded_step`).
+    """
+    low, high = (np.broadcast_to(np.asarray(b, float), r.shape) for b in problem.bounds)
+    dr = np.zeros(r.size)
+    held: list[int] = []
+    lam = None
+    while len(held) < r.size:
+        free = [j for j in range(r.size) if j not in held]
+        rest = e - W[:, held] @ dr[held]
+        d_free, lam = bounded_step(W[:, free], rest, problem.tolerance, radius)
+        crossed = [(j, d) for j, d in zip(free, d_free, strict=True)
+                   if not low[j] <= r[j] + d <= high[j]]
+        if not crossed:
+            dr[free] = d_free
+            break
+        for j, d in crossed:
+            bound = high[j] if r[j] + d > high[j] else low[j]
+            dr[j] = bound - r[j]
+            while not low[j] <= r[j] + dr[j] <= high[j]:  # rounding: r + dr inside
+                dr[j] = np.nextafter(dr[j], 0.0)
+            held.append(j)
+    return dr, lam, sorted(held)
+
+
 class ProbeBatch:
     """The paper's trials around r: r itself, then r + alpha e_j for j < n - 1 (Eqs. 7, 14-18).
 
@@ -272,9 +306,14 @@ class NewtonLearner:
             else:
                 self.radius = min(problem.max_change, 2 * self.radius)
         self.last_cost = cost
-        if float(np.max(np.abs(step.dr))) <= self.radius:
+        inside = np.array_equal(problem.clip(self.r + step.dr), self.r + step.dr)
+        if float(np.max(np.abs(step.dr))) <= self.radius and inside:
             return step.dr  # the paper's rule as it is
-        dr, lam = bounded_step(step.W, problem.target - p, problem.tolerance, self.radius)
+        dr, lam, held = bounded_step_in_box(step.W, problem.target - p, problem, self.r,
+                                            self.radius)
+        for j in held:
+            self.notes.append(f"step {self.step}: the step would take {problem.name(j)} "
+                              f"past its bound; held at the bound, the others solved again")
         if lam is not None:
             j = int(np.argmax(np.abs(step.dr)))
             self.notes.append(f"step {self.step}: W^-1 e would move {problem.name(j)} by "
