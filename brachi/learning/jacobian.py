@@ -8,10 +8,13 @@ for robot juggling does (Ploeger and Peters), correcting it from every trial it 
   W = P R^-1 through the origin; or, given `Problem.jacobian` (another move's W), the start
   point alone, W kept;
 - then every step is ONE trial from the best point r (role "current"):
-  dr = `bounded_step(W, e, tolerance, radius)` with e = p* - p(r), the Newton step W^-1 e
-  when it moves no coefficient more than the radius (max_change at first), else the
-  Levenberg-Marquardt step of that size; r + dr kept inside the bounds. After the trial,
-  Broyden's rank-1 update makes W agree with the step taken (`secant.broyden_update`);
+  dr = `bounded_step_in_box(W, e, problem, r, radius)` with e = p* - p(r), the Newton step
+  W^-1 e when it moves no coefficient more than the radius (max_change at first), else the
+  Levenberg-Marquardt step of that size; a coefficient the step would take past its bound is
+  held at the bound and the step solved again for the others (clipping afterwards would keep
+  the others' changes, chosen as if the clipped one had moved: at +15 % bar spacing `t3`
+  sits at its lower bound and every clipped step missed). After the trial, Broyden's rank-1
+  update makes W agree with the step taken (`secant.broyden_update`);
 - fallback: a step whose cost (`Problem.cost`) is not below the best point's is a model that
   no longer holds. The learner measures a fresh W around the best point (a new `ProbeBatch`
   there) and halves the radius, so that the step from an unchanged point and an unchanged W

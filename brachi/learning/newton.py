@@ -215,7 +215,9 @@ class NewtonLearner:
 
     Safety rails: a step that would move a coefficient more than max_change (less after
     the cost rose: `_within_radius`) is replaced by the damped step of that size, r stays
-    inside the bounds, and a damped least-squares step replaces W^-1 e when R or W is
+    inside the bounds (a coefficient the step would take past its bound is held there and
+    the step solved again for the others: `bounded_step_in_box`; the paper's step as it is
+    when it crosses none), and a damped least-squares step replaces W^-1 e when R or W is
     ill-conditioned (a note says so). Failed trials: a failed probe is run again with half
     its offset, twice at most, then left out (W from the other trials, a damped
     least-squares step); when the trial at r fails, r goes back to the previous step's point
@@ -290,7 +292,8 @@ class NewtonLearner:
         self.notes.extend(f"step {self.step}: {line}" for line in acted)
 
     def _within_radius(self, step: NewtonStep, p: np.ndarray) -> np.ndarray:
-        """W^-1 e when it moves no coefficient more than the radius, else `bounded_step`.
+        """W^-1 e when it moves no coefficient more than the radius and leaves r + dr inside
+        the bounds, else `bounded_step_in_box`.
 
         The radius starts at max_change; it halves when the current point's cost rose since
         the last step (the linear model was trusted too far) and doubles back after a fall.

@@ -335,6 +335,32 @@ def test_jacobian_steps_never_move_a_coefficient_more_than_max_change() -> None:
     assert any("took the damped step" in note for note in learner.notes)
 
 
+def test_jacobian_holds_a_coefficient_at_the_bound_its_step_would_cross() -> None:
+    # the root wants coefficient 1 beyond its upper bound: the learner ends at the bound with
+    # the others re-solved, says so, and never steps outside the bounds
+    beyond = R_STAR.copy()
+    beyond[0] = 2.9
+    problem = Problem(start=np.ones(N), target=linear(beyond), tolerance=np.full(N, 1e-3),
+                      alpha=0.05, bounds=(0.25, 2.5), max_change=0.5)
+    learner = make_learner("jacobian", problem)
+    asked: list[Point] = []
+
+    def evaluate(index: int, step: int, point: Point) -> tuple[np.ndarray, bool]:
+        asked.append(point)
+        return linear(point.x), False
+
+    drive(learner, evaluate, 30)
+    assert all(np.all((p.x >= 0.25) & (p.x <= 2.5)) for p in asked if p.role == "current")
+    assert any("the step would take coefficient 1 past its bound; held at the bound"
+               in note for note in learner.notes)
+    assert learner.estimate[0] == pytest.approx(2.5)
+    # the others: the least-squares answer with coefficient 1 at its bound
+    S = 1 / problem.tolerance
+    rest = np.linalg.lstsq(S[:, None] * W_TRUE[:, 1:], S * (problem.target - 2.5 * W_TRUE[:, 0]),
+                           rcond=None)[0]
+    np.testing.assert_allclose(learner.estimate[1:], rest, atol=1e-6)
+
+
 def test_jacobian_takes_a_failed_step_again_with_half_the_radius() -> None:
     learner = make_learner("jacobian", problem_for(linear))
     batch = learner.propose()

@@ -9,6 +9,7 @@ from brachi.learning.newton import (
     NewtonLearner,
     SingularStep,
     bounded_step,
+    bounded_step_in_box,
     newton_step,
     probe_points,
 )
@@ -118,6 +119,30 @@ def test_the_bounded_step_keeps_its_size_and_fixes_more_than_a_scaled_newton_ste
     small, none = bounded_step(W, e, tol, radius=1e3)
     assert none is None  # it fits: the Newton step
     np.testing.assert_allclose(small, newton)
+
+
+def test_the_step_in_the_box_holds_a_coefficient_at_its_bound_and_solves_for_the_others() -> None:
+    # r1 sits at its upper bound and the step wants it higher: clipping after the solve
+    # keeps r2's change, chosen as if r1 moved; the step in the box solves for r2 alone
+    W = np.array([[1.0, 0.5], [0.2, 1.0]])
+    tol = np.array([0.1, 0.1])
+    problem = Problem(start=np.ones(2), target=np.zeros(2), tolerance=tol,
+                      bounds=(0.25, 2.5), max_change=0.5)
+    r = np.array([2.5, 1.0])
+    e = np.array([0.3, 0.0])
+    free, _ = bounded_step(W, e, tol, radius=0.5)
+    assert r[0] + free[0] > 2.5  # the free step crosses r1's bound
+    clipped, _ = step_within(r, free, problem)
+    dr, lam, held = bounded_step_in_box(W, e, problem, r, radius=0.5)
+    assert held == [0] and dr[0] == 0.0 and lam is None
+    # r2 alone: the least-squares change of r2 for e with r1 fixed
+    expect = np.linalg.lstsq(W[:, [1]] / tol[:, None], e / tol, rcond=None)[0][0]
+    assert dr[1] == pytest.approx(expect)
+    left = lambda d: float(np.linalg.norm((e - W @ d) / tol))  # noqa: E731
+    assert left(dr) < left(clipped - r)
+    # inside the box it is the bounded step itself
+    inside, lam2, none = bounded_step_in_box(W, e, problem, np.ones(2), radius=0.5)
+    assert none == [] and np.array_equal(inside, bounded_step(W, e, tol, radius=0.5)[0])
 
 
 def test_a_cost_that_rises_halves_the_step_size_and_says_so() -> None:
