@@ -74,3 +74,17 @@ def test_overhand_learns_when_the_task_changes(override: str, tmp_path: Path) ->
     last = doc["trials"][-1]
     assert last["held"] and all(last["within_tolerance"].values())
     assert np.isfinite(last["cost"])
+
+
+@pytest.mark.slow
+def test_jacobian_learns_the_widest_spacing_of_the_robustness_set(tmp_path: Path) -> None:
+    """Spacing +15 % (0.46 m), noise off, within the sweep's 25 trials: the kick's timing t3
+    sits at its lower bound there, and the step is solved with it held at that bound."""
+    scenario, tree = load_scenario(OVERHAND, ["ladder.spacing=0.46"])
+    result = learn(scenario, tree, tmp_path, learner="jacobian")
+    doc = json.loads((tmp_path / "result.json").read_text())
+    assert result.n_trials <= 25 and doc["success"], doc["message"]
+    last = doc["trials"][-1]
+    assert last["role"] == "current" and last["held"] and all(last["within_tolerance"].values())
+    assert any("t3 past its bound; held at the bound" in note for note in doc["notes"])
+    assert last["coefficients"]["t3"] == pytest.approx(0.25)
