@@ -101,6 +101,40 @@ def bounded_step(W: np.ndarray, e: np.ndarray, tolerance: np.ndarray,
     return np.linalg.solve(gram + high * scale * eye, rhs), high
 
 
+def bounded_step_in_box(W: np.ndarray, e: np.ndarray, problem: Problem, r: np.ndarray,
+                        radius: float) -> tuple[np.ndarray, float | None, list[int]]:
+    """`bounded_step` from r with the bounds inside the solve (an active set).
+
+    Clipping r + dr to the bounds after the solve keeps the other coefficients' changes,
+    which were chosen together with the clipped one's full change: what they were to
+    compensate does not happen. Instead a coefficient the step would take past its bound is
+    held at that bound, its move there counted in the error, and the step is solved again
+    for the free coefficients; until no free one crosses. Returns dr (r + dr inside the
+    bounds), the damping of the last solve (None: the Newton step fitted) and the indices
+    held at a bound (none: the same step as `bounded_step`).
+    """
+    low, high = (np.broadcast_to(np.asarray(b, float), r.shape) for b in problem.bounds)
+    dr = np.zeros(r.size)
+    held: list[int] = []
+    lam = None
+    while len(held) < r.size:
+        free = [j for j in range(r.size) if j not in held]
+        rest = e - W[:, held] @ dr[held]
+        d_free, lam = bounded_step(W[:, free], rest, problem.tolerance, radius)
+        crossed = [(j, d) for j, d in zip(free, d_free, strict=True)
+                   if not low[j] <= r[j] + d <= high[j]]
+        if not crossed:
+            dr[free] = d_free
+            break
+        for j, d in crossed:
+            bound = high[j] if r[j] + d > high[j] else low[j]
+            dr[j] = bound - r[j]
+            while not low[j] <= r[j] + dr[j] <= high[j]:  # rounding: r + dr inside
+                dr[j] = np.nextafter(dr[j], 0.0)
+            held.append(j)
+    return dr, lam, sorted(held)
+
+
 class ProbeBatch:
     """The paper's trials around r: r itself, then r + alpha e_j for j < n - 1 (Eqs. 7, 14-18).
 
@@ -181,7 +215,9 @@ class NewtonLearner:
 
     Safety rails: a step that would move a coefficient more than max_change (less after
     the cost rose: `_within_radius`) is replaced by the damped step of that size, r stays
-    inside the bounds, and a damped least-squares step replaces W^-1 e when R or W is
+    inside the bounds (a coefficient the step would take past its bound is held there and
+    the step solved again for the others: `bounded_step_in_box`; the paper's step as it is
+    when it crosses none), and a damped least-squares step replaces W^-1 e when R or W is
     ill-conditioned (a note says so). Failed trials: a failed probe is run again with half
     its offset, twice at most, then left out (W from the other trials, a damped
     least-squares step); when the trial at r fails, r goes back to the previous step's point
@@ -256,7 +292,8 @@ class NewtonLearner:
         self.notes.extend(f"step {self.step}: {line}" for line in acted)
 
     def _within_radius(self, step: NewtonStep, p: np.ndarray) -> np.ndarray:
-        """W^-1 e when it moves no coefficient more than the radius, else `bounded_step`.
+        """W^-1 e when it moves no coefficient more than the radius and leaves r + dr inside
+        the bounds, else `bounded_step_in_box`.
 
         The radius starts at max_change; it halves when the current point's cost rose since
         the last step (the linear model was trusted too far) and doubles back after a fall.
@@ -272,9 +309,14 @@ class NewtonLearner:
             else:
                 self.radius = min(problem.max_change, 2 * self.radius)
         self.last_cost = cost
-        if float(np.max(np.abs(step.dr))) <= self.radius:
+        inside = np.array_equal(problem.clip(self.r + step.dr), self.r + step.dr)
+        if float(np.max(np.abs(step.dr))) <= self.radius and inside:
             return step.dr  # the paper's rule as it is
-        dr, lam = bounded_step(step.W, problem.target - p, problem.tolerance, self.radius)
+        dr, lam, held = bounded_step_in_box(step.W, problem.target - p, problem, self.r,
+                                            self.radius)
+        for j in held:
+            self.notes.append(f"step {self.step}: the step would take {problem.name(j)} "
+                              f"past its bound; held at the bound, the others solved again")
         if lam is not None:
             j = int(np.argmax(np.abs(step.dr)))
             self.notes.append(f"step {self.step}: W^-1 e would move {problem.name(j)} by "
