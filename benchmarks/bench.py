@@ -5,7 +5,9 @@
    events (the same physics: the final states are compared bit for bit), against
    `TrialRunner.run` whole (set-points, grip checks, markers, tracker and indices) with the
    C engine (`mujoco.rollout` in chunks) and with the Python step loop, on the untuned trial
-   (a miss) and the learned one (a catch).
+   (a miss) and the learned one (a catch). Beside the whole trial, the C engine's step loop
+   alone (`ChunkStepper.run`: rollout, grip checks, records) and its rollout calls alone,
+   each against the bare loop: how much of a trial's time is MuJoCo's.
 2. The trials of a learning step (step 1 of over-hand: the current point and its 5 probes)
    on one trial runner against `--workers` runners (this thread and worker threads), each
    trial from the start (`threads_speedup`) and each from the last trial's release state
@@ -42,6 +44,7 @@ from brachi.config import load_scenario
 from brachi.learning import make_learner
 from brachi.learning.pool import TrialPool
 from brachi.learning.session import problem_of, trial_seed
+from brachi.sim.chunks import ChunkStepper
 from brachi.sim.task import hang
 from brachi.trial import TrialResult, TrialRunner
 
@@ -78,26 +81,58 @@ def raw_replay(runner: TrialRunner, trial: TrialResult) -> tuple[float, int, np.
     return time.perf_counter() - t0, steps, data.qpos.copy()
 
 
+class _Clock:
+    """Seconds spent in a method of a class while installed (`with _Clock(cls, name):`)."""
+
+    def __init__(self, cls: type, name: str) -> None:
+        self.cls, self.name, self.seconds = cls, name, 0.0
+        self.original = getattr(cls, name)
+
+    def __enter__(self) -> _Clock:
+        original = self.original
+
+        def timed(*args, **kwargs):
+            t0 = time.perf_counter()
+            try:
+                return original(*args, **kwargs)
+            finally:
+                self.seconds += time.perf_counter() - t0
+
+        setattr(self.cls, self.name, timed)
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        setattr(self.cls, self.name, self.original)
+
+
 def engine_vs_raw(fast: TrialRunner, slow: TrialRunner, values: dict[str, float] | None,
                   rounds: int) -> dict:
-    """Steps/s of the bare loop, the C engine (`fast`) and the Python loop (`slow`)."""
+    """Steps/s of the bare loop, the C engine (`fast`) and the Python loop (`slow`); the C
+    engine's step loop alone and its rollout calls alone, as a rate of the trial's steps."""
     trial = slow.run(values, seed=0, keep=True)
     fast.reuse_prefix = False  # every run from the start, as the other two
-    raw, c, py, same = [], [], [], True
+    raw, c, py, loop, calls, same = [], [], [], [], [], True
     for _ in range(rounds):
         seconds, steps, qpos = raw_replay(slow, trial)
         raw.append(steps / seconds)
         for runner, rates in ((fast, c), (slow, py)):
-            t0 = time.perf_counter()
-            result = runner.run(values, seed=0)
-            rates.append(steps / (time.perf_counter() - t0))
+            with _Clock(ChunkStepper, "run") as stepping, _Clock(ChunkStepper, "_rollout") as ro:
+                t0 = time.perf_counter()
+                result = runner.run(values, seed=0)
+                rates.append(steps / (time.perf_counter() - t0))
+            if runner is fast:
+                loop.append(steps / stepping.seconds)
+                calls.append(steps / ro.seconds)
             same = same and bool(np.array_equal(qpos, runner.data.qpos)) and \
                 result.summary() == trial.summary()
+
+    def ratio(rates: list[float]) -> float:
+        return statistics.median(e / r for e, r in zip(rates, raw, strict=True))
+
     return {"steps": steps, "caught": trial.caught, "raw": statistics.median(raw),
             "c": statistics.median(c), "python": statistics.median(py),
-            "ratio": statistics.median(e / r for e, r in zip(c, raw, strict=True)),
-            "python_ratio": statistics.median(e / r for e, r in zip(py, raw, strict=True)),
-            "same_state": same}
+            "ratio": ratio(c), "python_ratio": ratio(py), "step_loop_ratio": ratio(loop),
+            "rollout_ratio": ratio(calls), "same_state": same}
 
 
 def step_trials(scenario, tree, workers: int, rounds: int, reuse: bool) -> dict:
@@ -185,6 +220,8 @@ def main() -> None:
         print(f"  {label:<24} {r['steps']} steps: bare loop {r['raw']:6.0f} steps/s; C engine "
               f"{r['c']:6.0f}, {r['ratio']:.2f} x; Python loop engine {r['python']:6.0f}, "
               f"{r['python_ratio']:.2f} x{'' if r['same_state'] else '  (results differ!)'}")
+        print(f"  {'':<24} the C engine's step loop alone {r['step_loop_ratio']:.2f} x, its "
+              f"rollout calls alone {r['rollout_ratio']:.2f} x the bare loop")
     steps = {}
     for reuse, label in ((False, "each from the start"), (True, "from the last release")):
         s = steps[reuse] = step_trials(scenario, tree, args.workers, args.rounds, reuse)

@@ -367,8 +367,9 @@ def resolved_models(path: os.PathLike[str], data: dict[str, Any],
 
 
 def check_result(path: os.PathLike[str], data: dict[str, Any], scenario: Scenario) -> None:
-    """result.json agrees with the run's scenario: its coefficients, every trial's and every
-    later move's give a value to each learned coefficient, and every trial's performance,
+    """result.json agrees with the run's scenario: its coefficients and every trial's give a
+    value to each learned coefficient, every later move's to each coefficient the later moves
+    learn (`continuous.coefficients`), and every trial's performance,
     error and within_tolerance one to each index. At the mapping's place in the file."""
     file = os.fspath(path)
     names = scenario.learning.coefficients
@@ -379,7 +380,8 @@ def check_result(path: os.PathLike[str], data: dict[str, Any], scenario: Scenari
     places += [(f"trials.{i}.{key}", t[key], list(scenario.indices), "index")
                for i, t in enumerate(trials)
                for key in ("performance", "error", "within_tolerance")]
-    places += [(f"moves.{i}.coefficients", m["coefficients"], names, "learned coefficient")
+    later = scenario.continuous.coefficients or names  # what the moves after the first learn
+    places += [(f"moves.{i}.coefficients", m["coefficients"], later, "learned coefficient")
                for i, m in enumerate(data.get("moves") or [])]
     wrong = [(key, f"no value of the {what} '{missing[0]}'") for key, values, wanted, what
              in places if (missing := [n for n in wanted if n not in values])]

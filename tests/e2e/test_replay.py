@@ -127,3 +127,11 @@ def test_sidehand_continuous_locomotion_makes_at_least_two_moves(tmp_path: Path)
     assert replay.exit_code == 0, replay.output
     doc = json.loads((out / "replay" / "replay.json").read_text())
     assert doc["moves_completed"] == 3 and not doc["fell"]
+
+
+def test_a_run_with_later_moves_makes_its_report(run_dir: Path) -> None:
+    # the later moves learn other coefficients than the first (no t4): their records are
+    # checked against those
+    result = CliRunner().invoke(app, ["report", str(run_dir)])
+    assert result.exit_code == 0, result.output
+    assert (run_dir / "report.html").is_file()
