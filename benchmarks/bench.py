@@ -11,7 +11,9 @@
 2. The trials of a learning step (step 1 of over-hand: the current point and its 5 probes)
    on one trial runner against `--workers` runners (this thread and worker threads), each
    trial from the start (`threads_speedup`) and each from the last trial's release state
-   (`threads_speedup_reusing`, as learning runs them).
+   (`threads_speedup_reusing`, as learning runs them); and the machine's own ceiling for
+   that, the same number of bare rollouts (no Python between steps) on one thread against
+   as many threads (`bare_threads_speedup`).
 3. `brachi learn scenarios/overhand.yaml --no-report` as a subprocess, wall time, with the
    default workers and with `--workers 1`.
 4. Peak memory (max resident set size) of this process and of its largest child.
@@ -34,11 +36,13 @@ import statistics
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 from pathlib import Path
 
 import mujoco
 import numpy as np
+from mujoco import rollout
 
 from brachi.config import load_scenario
 from brachi.learning import make_learner
@@ -167,6 +171,43 @@ def step_trials(scenario, tree, workers: int, rounds: int, reuse: bool) -> dict:
             "same": same}
 
 
+def bare_threads(runner: TrialRunner, workers: int, rounds: int, steps: int = 3000) -> dict:
+    """The machine's own ceiling for `step_trials`: `workers` rollouts of `steps` steps from
+    the hang, each on its own model copy, with no Python between steps, one after another on
+    one thread against all at once on `workers` threads."""
+    runners = [runner] + [runner.clone() for _ in range(workers - 1)]
+    jobs = []
+    for r in runners:
+        model, data = r.model, r.data
+        hang(model, data, r.grips, r.scenario, {})
+        size = mujoco.mj_stateSize(model, mujoco.mjtState.mjSTATE_FULLPHYSICS)
+        init = np.empty((1, size))
+        mujoco.mj_getState(model, data, init[0], mujoco.mjtState.mjSTATE_FULLPHYSICS)
+        jobs.append((model, data, init, np.tile(data.ctrl, (1, steps, 1)),
+                     np.empty((1, steps, size)), np.empty((1, steps, model.nsensordata))))
+
+    def roll(job: tuple) -> None:
+        model, data, init, ctrl, state, sensors = job
+        rollout.Rollout(nthread=0).rollout([model], [data], init, ctrl, nstep=steps,
+                                           state=state, sensordata=sensors, skip_checks=True)
+
+    serial, parallel = [], []
+    for _ in range(rounds):
+        t0 = time.perf_counter()
+        for job in jobs:
+            roll(job)
+        serial.append(time.perf_counter() - t0)
+        threads = [threading.Thread(target=roll, args=(job,)) for job in jobs]
+        t0 = time.perf_counter()
+        for thread in threads:
+            thread.start()
+        for thread in threads:
+            thread.join()
+        parallel.append(time.perf_counter() - t0)
+    return {"workers": workers, "steps": steps,
+            "speedup": statistics.median(s / p for s, p in zip(serial, parallel, strict=True))}
+
+
 def learn_walls(rounds: int) -> tuple[dict, dict]:
     """`learn_wall` with the default workers and with one, taken in turn; the medians."""
     runs: dict[int | None, list[dict]] = {None: [], 1: []}
@@ -229,6 +270,9 @@ def main() -> None:
               f"{s['one_s']:.3f} s, {s['workers']} threads {s['many_s']:.3f} s, speedup "
               f"{s['speedup']:.2f} x{'' if s['same'] else '  (results differ!)'}"
               f"{'' if s['ready'] else '  (workers not ready!)'}")
+    bare = bare_threads(TrialRunner(scenario, tree), args.workers, args.rounds)
+    print(f"\nthe machine's ceiling: {bare['workers']} bare rollouts of {bare['steps']} steps "
+          f"(no Python), one thread against {bare['workers']}: speedup {bare['speedup']:.2f} x")
     print(f"\nbrachi learn scenarios/overhand.yaml --no-report (subprocess, median of "
           f"{args.learn_rounds}):")
     for label, r in (("default workers", learned), ("--workers 1", serial_learn)):
@@ -243,6 +287,7 @@ def main() -> None:
         doc = {"engine_ratio": min(r["ratio"] for r in engines.values()),
                "threads_speedup": steps[False]["speedup"],
                "threads_speedup_reusing": steps[True]["speedup"],
+               "bare_threads_speedup": bare["speedup"],
                "learn_default_s": learned["wall_s"],
                "learn_workers1_s": serial_learn["wall_s"], "engines": engines,
                "step": {"cold": steps[False], "reusing": steps[True]},
