@@ -13,6 +13,18 @@ errors), takes the error measured there, e = p* - p_best, and uses the fitted sl
   grows to at most 4^3 times its start: with a noisy tracker a lucky best trial would
   otherwise make every later step look worse and shrink the steps to nothing.
 
+`damped` given a W measured before (`Problem.jacobian`: in `brachi learn`'s later moves, the
+fit of the last move learned) with fewer indices than coefficients probes only the
+directions that W responds to: its right singular vectors (W scaled by the tolerances) whose
+singular value is at least `span` (0.2) of the largest, the directions a damped step moves
+at least 80 % of the way along (sigma^2 / (sigma^2 + lambda) with lambda's start). The
+simplex is then the start and one probe a direction (mostly 1 to 3 of them, against n), the
+fit lives on the directions probed (W = A B^T, B their orthonormal basis; what a trial moved
+off them, a bound's clip, is not fitted) and so do the steps. The first step that does not
+lower the error probes the other directions around the best trial (a note) and the fit
+covers all n from then on. Without such a W, or with as many indices as coefficients, the
+simplex is the one above.
+
 Noise averages out as trials accumulate: the fit uses all of them. A failed trial (no
 finite performance) is left out of the fit; after a failed step the next one from the best
 trial is half as long (halving again while they fail, back to full length after a trial that
@@ -33,8 +45,10 @@ class AffineLearner:
     """Least-squares affine model over all trials; `damped=True` for the LM variant."""
 
     def __init__(self, problem: Problem, damped: bool = False, mu: float = 1e-2,
-                 grow: float = 4.0, cut: float = 3.0, max_growth: float = 4.0**3) -> None:
+                 grow: float = 4.0, cut: float = 3.0, max_growth: float = 4.0**3,
+                 span: float = 0.2) -> None:
         self.problem = problem
+        self.span = span
         self.damped = damped
         self.name = "damped" if damped else "affine"
         self.mu, self.grow, self.cut, self.max_growth = mu, grow, cut, max_growth
@@ -47,6 +61,15 @@ class AffineLearner:
         self.steps = 0
         self.notes: list[str] = []
         self.stopped: str | None = None
+        self.basis: np.ndarray | None = None  # n x k: the directions probed (given a W)
+        self.rest: np.ndarray | None = None  # n x (n - k): the directions not probed yet
+        self.widen = False  # probe `rest` next: a step did not lower the error
+        self.fitted: np.ndarray | None = None  # W of the fit the last step came from
+
+    @property
+    def W(self) -> np.ndarray | None:
+        """W (indices x coefficients) of the fit the last step came from; None before one."""
+        return None if self.fitted is None else self.fitted.copy()
 
     @property
     def estimate(self) -> np.ndarray:
@@ -57,9 +80,22 @@ class AffineLearner:
         if not self.xs:
             r = self.problem.start.astype(float)
             a = self.problem.alpha
+            if self.damped and self._directions():
+                return [Point(r.copy(), "current"),
+                        *(Point(self._probe(r, v), "probe") for v in self.basis.T)]
             return [Point(r.copy(), "current"), *(
                 Point(r + a * np.eye(r.size)[j], "probe", j) for j in range(r.size))]
+        if self.widen:
+            self.widen = False
+            x, rest = self.xs[self.best], self.rest
+            self.basis, self.rest = np.column_stack([self.basis, rest]), None
+            self.notes.append(
+                f"step {self.steps}: the step did not lower the error; probed the "
+                f"{rest.shape[1]} other direction{'s' if rest.shape[1] > 1 else ''} around "
+                "the best trial (the last move's W responds little to them)")
+            return [Point(self._probe(x, v), "probe") for v in rest.T]
         W, _ = self.model()
+        self.fitted = W
         x = self.xs[self.best]
         e = self.problem.target - self.ps[self.best]
         dr = self._damped_step(W, e) if self.damped else self._newton_step(W, e)
@@ -94,9 +130,40 @@ class AffineLearner:
             better = costs[self.best] < before
             lam = self.lam / self.cut if better else self.lam * self.grow
             self.lam = min(lam, self.lam0 * self.max_growth)
+            self.widen = not better and self.rest is not None
+
+    def _directions(self) -> bool:
+        """Set `basis` and `rest` from the problem's W measured before, when it has fewer
+        indices m than coefficients n: its right singular vectors (W scaled by the
+        tolerances) of singular value at least `span` of the largest, and the others, each
+        with its largest component positive. False (nothing set) without such a W."""
+        W = self.problem.jacobian
+        m, n = self.problem.target.size, self.problem.n
+        if W is None or np.shape(W) != (m, n) or m >= n or not np.all(np.isfinite(W)):
+            return False
+        _, sv, vt = np.linalg.svd(np.asarray(W, float) / self.problem.tolerance[:, None])
+        if not sv[0] > 0:
+            return False
+        vt = vt * np.where(vt[np.arange(n), np.argmax(np.abs(vt), axis=1)] < 0, -1.0, 1.0
+                           )[:, None]
+        k = int(np.sum(sv >= self.span * sv[0]))
+        self.basis, self.rest = vt[:k].T.copy(), vt[k:].T.copy()
+        return True
+
+    def _probe(self, r: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """r + alpha v, or r - alpha v when only that stays within the bounds."""
+        up, down = r + self.problem.alpha * v, r - self.problem.alpha * v
+        return down if not _within(up, self.problem) and _within(down, self.problem) else up
 
     def model(self) -> tuple[np.ndarray, np.ndarray]:
-        """W (indices x coefficients) and c of the least-squares fit p = W r + c."""
+        """W (indices x coefficients) and c of the least-squares fit p = W r + c; while
+        only some directions were probed, on them (W = A B^T, B the directions)."""
+        if self.basis is not None and self.rest is not None:
+            x0 = self.xs[0]
+            X = np.column_stack([(np.array(self.xs) - x0) @ self.basis, np.ones(len(self.xs))])
+            theta, *_ = np.linalg.lstsq(X, np.array(self.ps), rcond=None)
+            W = theta[:-1].T @ self.basis.T
+            return W, theta[-1] - W @ x0
         X = np.column_stack([np.array(self.xs), np.ones(len(self.xs))])
         theta, *_ = np.linalg.lstsq(X, np.array(self.ps), rcond=None)
         return theta[:-1].T, theta[-1]
@@ -117,3 +184,7 @@ class AffineLearner:
         if self.lam is None:
             self.lam = self.lam0 = self.mu * float(np.linalg.norm(J, 2)) ** 2
         return np.linalg.solve(JtJ + self.lam * np.eye(J.shape[1]), J.T @ z)
+
+
+def _within(r: np.ndarray, problem: Problem) -> bool:
+    return bool(np.array_equal(problem.clip(r), r))

@@ -38,6 +38,7 @@ from brachi.trial import TrialResult
 __all__ = ["MoveTrials", "MovesResult", "learn_moves", "move_scenario", "SAME_GEOMETRY"]
 
 SAME_GEOMETRY = 1e-3  # m: moves whose gap and rise differ less are the same move
+SAME = "the same hand, gap and rise"  # why a move starts from a learned move's coefficients
 SIDE = {"l": "left", "r": "right"}
 
 
@@ -141,9 +142,10 @@ def learn_moves(scenario: Scenario, tree: BehaviourTree, first: dict[str, float]
         attempts: list[tuple[int, str, LearnResult]] = []
         for origin, why, initial in starts[:scenario.continuous.attempts]:
             trials = MoveTrials(runner, start, initial)
+            carry = None if attempts or (why == SAME and spec.learning.learner == "damped") \
+                else jacobian
             result = learn(spec, tree, None, on_trial, runner=trials,
-                           max_trials=default_budget(spec),
-                           jacobian=jacobian if not attempts else None, any_role=True)
+                           max_trials=default_budget(spec), jacobian=carry, any_role=True)
             attempts.append((origin, why, result))
             if result.success:
                 break
@@ -174,7 +176,7 @@ def _starts(done: list[dict], k: int, side: str, gap: float, rise: float,
     same = [r for r in same_hand if abs(r["gap"] - gap) < SAME_GEOMETRY
             and abs(r["rise"] - rise) < SAME_GEOMETRY]
     if same:
-        out.append((same[-1]["move"], "the same hand, gap and rise",
+        out.append((same[-1]["move"], SAME,
                     {**previous, **same[-1]["coefficients"]}))
     out.append((k - 1, "the move before", previous))
     if same_hand:
@@ -199,7 +201,8 @@ def _record(k: int, start: MoveStart, bar: int, gap: float, rise: float,
                          f"W, after attempt {n - 1} ended: {attempts[n - 2][2].message}")
         notes.extend(f"attempt {n}: {line}" if len(attempts) > 1 else line
                      for line in result.notes)
-        trials.extend({**t, "index": len(trials) + i, "attempt": n}
+        base = len(trials)
+        trials.extend({**t, "index": base + i, "attempt": n}
                       for i, t in enumerate(result.trials))
     origin, why, result = attempts[-1]
     last = trials[-1] if trials else {}

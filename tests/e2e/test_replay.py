@@ -66,6 +66,7 @@ def test_every_later_move_is_learned_and_recorded(run_dir: Path) -> None:
     for m in moves:
         assert m["gap"] == pytest.approx(0.4) and m["rise"] == pytest.approx(0.0)
         assert m["n_trials"] == len(m["trials"]) and m["rail_events"] == len(m["notes"])
+        assert [t["index"] for t in m["trials"]] == list(range(m["n_trials"]))  # running on
         assert m["trials"][-1]["held"]
     learned = yaml.safe_load((run_dir / "learned.yaml").read_text())
     assert [m["coefficients"] for m in learned["moves"]] == [m["coefficients"] for m in moves]
