@@ -12,7 +12,10 @@ flipped back), so one p* serves every move.
 Move k starts from the coefficients of the last learned move with the same hand, gap and
 rise (within `SAME_GEOMETRY`: "reused" when they catch at once), else from move k - 1's; a
 learner that keeps a Jacobian (jacobian) starts from the last move's W instead of measuring
-one. A move is learned at its first held catch, probe or not (the robot caught bar k + 1 and
+one, and `damped` probes only the directions that W responds to (`brachi.learning.affine`)
+except in a move that starts from a learned move of the same hand, gap and rise (measured:
+on long.yaml's uniform ladder the full simplex there cost fewer trials). A move is learned
+at its first held catch, probe or not (the robot caught bar k + 1 and
 hung on; that trial's coefficients are the move's). A move not learned within its budget is
 learned again from the next start `_starts` offers, with a fresh W, up to
 `continuous.attempts` times (each retry a safety rail: a note); learning stops at the first
