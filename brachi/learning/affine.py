@@ -76,6 +76,15 @@ class AffineLearner:
         return (self.xs[self.best] if self.best >= 0 else self.problem.start).copy()
 
     def propose(self) -> list[Point]:
+        if self.widen:  # probes alone: the step they follow goes on (`drive` counts so too)
+            self.widen = False
+            x, rest = self.xs[self.best], self.rest
+            self.basis, self.rest = np.column_stack([self.basis, rest]), None
+            self.notes.append(
+                f"step {self.steps}: the step did not lower the error; probed the "
+                f"{rest.shape[1]} other direction{'s' if rest.shape[1] > 1 else ''} around "
+                "the best trial (the last move's W responds little to them)")
+            return [Point(self._probe(x, v), "probe") for v in rest.T]
         self.steps += 1
         if not self.xs:
             r = self.problem.start.astype(float)
@@ -85,15 +94,6 @@ class AffineLearner:
                         *(Point(self._probe(r, v), "probe") for v in self.basis.T)]
             return [Point(r.copy(), "current"), *(
                 Point(r + a * np.eye(r.size)[j], "probe", j) for j in range(r.size))]
-        if self.widen:
-            self.widen = False
-            x, rest = self.xs[self.best], self.rest
-            self.basis, self.rest = np.column_stack([self.basis, rest]), None
-            self.notes.append(
-                f"step {self.steps}: the step did not lower the error; probed the "
-                f"{rest.shape[1]} other direction{'s' if rest.shape[1] > 1 else ''} around "
-                "the best trial (the last move's W responds little to them)")
-            return [Point(self._probe(x, v), "probe") for v in rest.T]
         W, _ = self.model()
         self.fitted = W
         x = self.xs[self.best]

@@ -63,8 +63,9 @@ def test_a_step_that_does_not_lower_the_error_probes_the_other_directions() -> N
     learner.tell([step.x], [affine(step.x) + 50.0])  # worse than the best trial
     widen = learner.propose()
     assert [p.role for p in widen] == ["probe"] * (N - 3)
-    assert any("did not lower the error; probed the 3 other directions" in n
-               for n in learner.notes)
+    assert [n for n in learner.notes if "did not lower" in n] == [
+        "step 2: the step did not lower the error; probed the 3 other directions around the "
+        "best trial (the last move's W responds little to them)"]
     best = batch[int(np.argmin([learner.problem.cost(affine(p.x)) for p in batch]))].x
     around = np.array([p.x - best for p in widen])
     np.testing.assert_allclose(around @ strong().T, 0, atol=1e-12)  # the other ones
