@@ -18,12 +18,13 @@ fit of the last move learned) with fewer indices than coefficients probes only t
 directions that W responds to: its right singular vectors (W scaled by the tolerances) whose
 singular value is at least `span` (0.2) of the largest, the directions a damped step moves
 at least 80 % of the way along (sigma^2 / (sigma^2 + lambda) with lambda's start). The
-simplex is then the start and one probe a direction (mostly 1 to 3 of them, against n), the
-fit lives on the directions probed (W = A B^T, B their orthonormal basis; what a trial moved
-off them, a bound's clip, is not fitted) and so do the steps. The first step that does not
-lower the error probes the other directions around the best trial (a note) and the fit
-covers all n from then on. Without such a W, or with as many indices as coefficients, the
-simplex is the one above.
+simplex is then the start and one probe a direction (1 or 2 of them on irregular.yaml,
+against n), the fit lives on the directions probed (W = A B^T, B their orthonormal basis;
+what a trial moved off them, a bound's clip, is not fitted) and so do the steps (a W fitted
+so has rank k: the next move given it probes at most those k directions at first). The
+first step that does not lower the error probes the other directions around the best trial
+(a note) and the fit covers all n from then on. Without such a W, or with as many indices
+as coefficients, the simplex is the one above.
 
 Noise averages out as trials accumulate: the fit uses all of them. A failed trial (no
 finite performance) is left out of the fit; after a failed step the next one from the best

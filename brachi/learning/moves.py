@@ -27,7 +27,7 @@ catch.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -38,7 +38,8 @@ from brachi.locomotion import ContinuousRunner, MoveStart, mirror_flips
 from brachi.measure import indices
 from brachi.trial import TrialResult
 
-__all__ = ["MoveTrials", "MovesResult", "learn_moves", "move_scenario", "SAME_GEOMETRY"]
+__all__ = ["MoveTrials", "MovesResult", "carried", "learn_moves", "move_scenario",
+           "SAME_GEOMETRY"]
 
 SAME_GEOMETRY = 1e-3  # m: moves whose gap and rise differ less are the same move
 SAME = "the same hand, gap and rise"  # why a move starts from a learned move's coefficients
@@ -145,10 +146,9 @@ def learn_moves(scenario: Scenario, tree: BehaviourTree, first: dict[str, float]
         attempts: list[tuple[int, str, LearnResult]] = []
         for origin, why, initial in starts[:scenario.continuous.attempts]:
             trials = MoveTrials(runner, start, initial)
-            carry = None if attempts or (why == SAME and spec.learning.learner == "damped") \
-                else jacobian
             result = learn(spec, tree, None, on_trial, runner=trials,
-                           max_trials=default_budget(spec), jacobian=carry, any_role=True)
+                           max_trials=default_budget(spec), any_role=True,
+                           jacobian=carried(jacobian, spec.learning.learner, why, attempts))
             attempts.append((origin, why, result))
             if result.success:
                 break
@@ -165,6 +165,17 @@ def learn_moves(scenario: Scenario, tree: BehaviourTree, first: dict[str, float]
             jacobian = result.jacobian
     out.message = f"{out.learned} later moves learned"
     return out
+
+
+def carried(jacobian: np.ndarray | None, learner: str, why: str,
+            attempts: Sequence[object]) -> np.ndarray | None:
+    """The W a move's attempt is given: the last learned move's, at its first attempt only
+    (a retry measures a fresh one); for `damped`, not in a move that starts from a learned
+    move of the same hand, gap and rise (`SAME`), whose full simplex cost fewer trials on
+    long.yaml's uniform ladder (131 against 229)."""
+    if attempts or (learner == "damped" and why == SAME):
+        return None
+    return jacobian
 
 
 def _starts(done: list[dict], k: int, side: str, gap: float, rise: float,

@@ -101,3 +101,14 @@ def test_given_w_a_first_step_costs_fewer_trials_than_the_full_simplex() -> None
     assert sub.n_trials < full.n_trials
     assert sub.n_trials == 1 + 3 + 1  # the start, three probes, one step
     assert not learner.notes
+
+
+def test_a_later_move_is_given_the_last_w_at_its_first_attempt_of_a_new_geometry() -> None:
+    from brachi.learning.moves import SAME, carried
+
+    W = np.ones((M, N))
+    assert carried(W, "damped", "the move before", []) is W
+    assert carried(W, "damped", SAME, []) is None  # the full simplex on a uniform ladder
+    assert carried(W, "jacobian", SAME, []) is W  # jacobian keeps its W from move to move
+    assert carried(W, "damped", "the move before", ["an attempt"]) is None  # a fresh W
+    assert carried(None, "damped", "the move before", []) is None
