@@ -12,7 +12,10 @@ flipped back), so one p* serves every move.
 Move k starts from the coefficients of the last learned move with the same hand, gap and
 rise (within `SAME_GEOMETRY`: "reused" when they catch at once), else from move k - 1's; a
 learner that keeps a Jacobian (jacobian) starts from the last move's W instead of measuring
-one. A move is learned at its first held catch, probe or not (the robot caught bar k + 1 and
+one, and `damped` probes only the directions that W responds to (`brachi.learning.affine`)
+except in a move that starts from a learned move of the same hand, gap and rise (measured:
+on long.yaml's uniform ladder the full simplex there cost fewer trials). A move is learned
+at its first held catch, probe or not (the robot caught bar k + 1 and
 hung on; that trial's coefficients are the move's). A move not learned within its budget is
 learned again from the next start `_starts` offers, with a fresh W, up to
 `continuous.attempts` times (each retry a safety rail: a note); learning stops at the first
@@ -24,7 +27,7 @@ catch.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -35,9 +38,11 @@ from brachi.locomotion import ContinuousRunner, MoveStart, mirror_flips
 from brachi.measure import indices
 from brachi.trial import TrialResult
 
-__all__ = ["MoveTrials", "MovesResult", "learn_moves", "move_scenario", "SAME_GEOMETRY"]
+__all__ = ["MoveTrials", "MovesResult", "carried", "learn_moves", "move_scenario",
+           "SAME_GEOMETRY"]
 
 SAME_GEOMETRY = 1e-3  # m: moves whose gap and rise differ less are the same move
+SAME = "the same hand, gap and rise"  # why a move starts from a learned move's coefficients
 SIDE = {"l": "left", "r": "right"}
 
 
@@ -142,8 +147,8 @@ def learn_moves(scenario: Scenario, tree: BehaviourTree, first: dict[str, float]
         for origin, why, initial in starts[:scenario.continuous.attempts]:
             trials = MoveTrials(runner, start, initial)
             result = learn(spec, tree, None, on_trial, runner=trials,
-                           max_trials=default_budget(spec),
-                           jacobian=jacobian if not attempts else None, any_role=True)
+                           max_trials=default_budget(spec), any_role=True,
+                           jacobian=carried(jacobian, spec.learning.learner, why, attempts))
             attempts.append((origin, why, result))
             if result.success:
                 break
@@ -162,6 +167,17 @@ def learn_moves(scenario: Scenario, tree: BehaviourTree, first: dict[str, float]
     return out
 
 
+def carried(jacobian: np.ndarray | None, learner: str, why: str,
+            attempts: Sequence[object]) -> np.ndarray | None:
+    """The W a move's attempt is given: the last learned move's, at its first attempt only
+    (a retry measures a fresh one); for `damped`, not in a move that starts from a learned
+    move of the same hand, gap and rise (`SAME`), whose full simplex cost fewer trials on
+    long.yaml's uniform ladder (131 against 229)."""
+    if attempts or (learner == "damped" and why == SAME):
+        return None
+    return jacobian
+
+
 def _starts(done: list[dict], k: int, side: str, gap: float, rise: float,
             previous: dict[str, float], first: dict[str, float]
             ) -> list[tuple[int, str, dict[str, float]]]:
@@ -174,7 +190,7 @@ def _starts(done: list[dict], k: int, side: str, gap: float, rise: float,
     same = [r for r in same_hand if abs(r["gap"] - gap) < SAME_GEOMETRY
             and abs(r["rise"] - rise) < SAME_GEOMETRY]
     if same:
-        out.append((same[-1]["move"], "the same hand, gap and rise",
+        out.append((same[-1]["move"], SAME,
                     {**previous, **same[-1]["coefficients"]}))
     out.append((k - 1, "the move before", previous))
     if same_hand:
@@ -199,7 +215,8 @@ def _record(k: int, start: MoveStart, bar: int, gap: float, rise: float,
                          f"W, after attempt {n - 1} ended: {attempts[n - 2][2].message}")
         notes.extend(f"attempt {n}: {line}" if len(attempts) > 1 else line
                      for line in result.notes)
-        trials.extend({**t, "index": len(trials) + i, "attempt": n}
+        base = len(trials)
+        trials.extend({**t, "index": base + i, "attempt": n}
                       for i, t in enumerate(result.trials))
     origin, why, result = attempts[-1]
     last = trials[-1] if trials else {}
