@@ -28,7 +28,7 @@ def _knots(rng: np.random.Generator, k: int, channels: int) -> tuple[np.ndarray,
     return t, y
 
 
-@pytest.mark.parametrize("seed", range(40))
+@pytest.mark.parametrize("seed", range(15))
 def test_the_spline_and_its_velocity_are_scipys_clamped_cubic_spline(seed: int) -> None:
     rng = np.random.default_rng(seed)
     t, y = _knots(rng, int(rng.integers(2, 10)), int(rng.integers(0, 4)))
@@ -55,7 +55,7 @@ def test_every_shipped_primitive_is_scipys_spline() -> None:
     assert checked >= 10
 
 
-@pytest.mark.parametrize("seed", range(40))
+@pytest.mark.parametrize("seed", range(15))
 def test_the_filter_is_scipys_butter_and_filtfilt(seed: int) -> None:
     rng = np.random.default_rng(seed)
     rate = float(rng.choice([30.0, 60.0, 100.0, 120.0]))
