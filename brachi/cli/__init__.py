@@ -83,8 +83,9 @@ def _exit(code: object) -> NoReturn:
     flushed, then the process ends without tearing its modules down one by one (MuJoCo's,
     dm_control's and pydantic's take a few tenths of a second, longer than many a command).
     Every file a command writes is closed when it returns. With a thread still running (a
-    library's), the interpreter ends as usual."""
-    if threading.active_count() > 1:
+    library's) or a profiler, tracer or debugger watching (it writes its own results as the
+    interpreter ends), the interpreter ends as usual."""
+    if threading.active_count() > 1 or sys.getprofile() is not None or sys.gettrace() is not None:
         sys.exit(code)
     if code is None:
         status = 0

@@ -287,3 +287,16 @@ def test_python_dash_m() -> None:
     out = subprocess.run([sys.executable, "-m", "brachi", "--version"], check=True,
                          capture_output=True, text=True)
     assert out.stdout.strip() == f"brachi {brachi.__version__}"
+
+
+def test_the_command_ends_at_once_but_a_profiler_still_writes_its_results(tmp_path) -> None:
+    # `python -m brachi` skips the interpreter's teardown; a profiler watching the run writes
+    # its file as the interpreter ends, so with one the command ends as usual
+    out = subprocess.run([sys.executable, "-m", "brachi", "check", "--help"],
+                         capture_output=True, text=True, check=False)
+    assert out.returncode == 0 and "Usage" in out.stdout
+    stats = tmp_path / "brachi.prof"
+    done = subprocess.run([sys.executable, "-m", "cProfile", "-o", str(stats), "-m", "brachi",
+                           "--version"], capture_output=True, text=True, check=False)
+    assert done.returncode == 0 and done.stdout.strip() == f"brachi {brachi.__version__}"
+    assert stats.stat().st_size > 0
