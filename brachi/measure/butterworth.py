@@ -53,7 +53,8 @@ def filtfilt(b: np.ndarray, a: np.ndarray, x: np.ndarray) -> np.ndarray:
     padded by odd reflection of 3 * max(len(a), len(b)) samples, and each pass starts from
     the filter's steady state for its first sample."""
     x = np.asarray(x, dtype=np.float64)
-    edge = 3 * max(len(a), len(b))
+    b, a = _normalised(b, a)
+    edge = 3 * len(a)
     if x.shape[0] <= edge:
         raise ValueError(f"the track must be longer than the padding, {edge} samples")
     ext = np.concatenate(
@@ -65,14 +66,20 @@ def filtfilt(b: np.ndarray, a: np.ndarray, x: np.ndarray) -> np.ndarray:
     return y[edge:-edge]
 
 
+def _normalised(b: np.ndarray, a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """b and a divided by a[0] and padded with zeros to one length (at least 2), as SciPy's
+    `lfilter_zi` and `lfilter` each take them (dividing by 1 changes no number)."""
+    b, a = np.atleast_1d(np.asarray(b, float)), np.atleast_1d(np.asarray(a, float))
+    n = max(len(a), len(b))
+    if n < 2:
+        raise ValueError("a filter needs at least 2 coefficients in b or a")
+    return (np.concatenate((b, np.zeros(n - len(b)))) / a[0],
+            np.concatenate((a, np.zeros(n - len(a)))) / a[0])
+
+
 def _steady_state(b: np.ndarray, a: np.ndarray) -> np.ndarray:
-    """The filter's delay state for a step input of 1, held since forever."""
-    b, a = np.atleast_1d(b), np.atleast_1d(a)
-    if a[0] != 1.0:
-        b, a = b / a[0], a / a[0]
-    n = max(a.shape[0], b.shape[0])
-    a = np.concatenate((a, np.zeros(n - a.shape[0])))
-    b = np.concatenate((b, np.zeros(n - b.shape[0])))
+    """The (normalised) filter's delay state for a step input of 1, held since forever."""
+    n = len(a)
     companion = np.zeros((n - 1, n - 1))
     companion[0, :] = -a[1:] / (1.0 * a[0:1])
     companion[np.arange(1, n - 1), np.arange(0, n - 2)] = 1
@@ -81,16 +88,11 @@ def _steady_state(b: np.ndarray, a: np.ndarray) -> np.ndarray:
 
 def _lfilter(b: np.ndarray, a: np.ndarray, x: np.ndarray, zi: np.ndarray) -> np.ndarray:
     """Direct form II transposed along axis 0 from delay state `zi`, as SciPy's C loop runs
-    it: coefficients normalised by a[0], then per sample y = z[0] + b[0] x,
-    z[j - 1] = (z[j] + x b[j]) - y a[j], z[-1] = x b[-1] - y a[-1], each operation rounded
-    in that order. The products of x are taken for all samples at once, and a sample's sums
-    and differences each in one numpy call (the same numbers: three calls a sample)."""
-    n = max(len(a), len(b))
-    b = np.concatenate((np.asarray(b, float), np.zeros(n - len(b)))) / a[0]
-    a = np.concatenate((np.asarray(a, float), np.zeros(n - len(a)))) / a[0]
-    if n == 1:
-        return x * b[0]
-    shape = x.shape
+    it (b, a normalised): per sample y = z[0] + b[0] x, z[j - 1] = (z[j] + x b[j]) - y a[j],
+    z[-1] = x b[-1] - y a[-1], each operation rounded in that order. The products of x are
+    taken for all samples at once, and a sample's sums and differences each in one numpy
+    call (the same numbers: three calls a sample)."""
+    n, shape = len(a), x.shape
     # work[k, j] = x[k] b[j]; adding the delays makes row 0 the output y[k] and rows
     # 1 .. n - 2 the sums z[j] + x b[j]; row n - 1 stays x b[n - 1].
     work = x.reshape(shape[0], 1, -1) * b[:, None]
