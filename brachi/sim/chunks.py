@@ -45,7 +45,9 @@ from brachi.sim.stepper import DIVERGED_SPEED, DIVERGENCE_EVERY, Schedule, Stepp
 
 EPS = 1e-9  # m, m/s, or a cosine: how far the loosened jaw check reaches past each threshold
 MIN_CHUNK = 8  # steps: shorter stretches run in Python (a rollout call has a fixed cost)
-OPEN_CHUNK = 128  # steps at most while a jaw could close: a chunk is cut back at a catch
+OPEN_CHUNK = 256  # steps at most while a jaw could close: a chunk is cut back at a catch
+NEAR_CHUNK = 16  # steps at least while a jaw could close (the steps a catch may roll back)
+SLOWEST = 0.25  # m/s: the least speed an open grip site is assumed to close in on a bar at
 INTEGRATION = mujoco.mjtState.mjSTATE_INTEGRATION
 FULLPHYSICS = mujoco.mjtState.mjSTATE_FULLPHYSICS
 CONTROL = mujoco.mjtState.mjSTATE_CTRL | mujoco.mjtState.mjSTATE_EQ_ACTIVE
@@ -96,6 +98,26 @@ class _Jaws:
         self.alignment = grips.min_alignment - EPS
         self.speed2 = spec.max_speed ** 2 + EPS
         self.clearance = grips.palm_clearance - EPS
+
+    def clear(self, sensordata: np.ndarray, dt: float) -> int:
+        """About how many steps no open jaw can close in, from one step's sensor data: each
+        open grip site's distance beyond the reach from the nearest bar it may close on, at
+        its speed (at least SLOWEST). Only a guess: a catch inside a longer chunk rolls the
+        chunk back, and a chunk's length never changes what it computes."""
+        state, armed = self.stepper.state, self.stepper.check.armed
+        steps = np.inf
+        for side in SIDES:
+            if state.holding[side] != NO_BAR or (armed is not None and side not in armed):
+                continue
+            p, v = sensordata[self.pos[side]], sensordata[self.linvel[side]]
+            bars = [b for b in range(len(self.grips.bars)) if b != state.released[side]
+                    and (armed is None or armed[side] == b)]
+            if not bars:
+                continue
+            axes = self.grips.bars[bars]
+            gap = float(np.hypot(axes[:, 0] - p[1], axes[:, 1] - p[2]).min()) - self.reach
+            steps = min(steps, gap / (max(float(np.sqrt(v @ v)), SLOWEST) * dt))
+        return int(min(steps, OPEN_CHUNK)) if np.isfinite(steps) else OPEN_CHUNK
 
     def first(self, sensors: np.ndarray) -> tuple[int, dict[str, list[float]]]:
         """The first row where a grip could change (len(sensors) if none), and each held
@@ -202,12 +224,13 @@ class ChunkStepper(Stepper):
                 return i
 
     def _cap(self) -> int:
-        """The longest chunk now: short while an open jaw could close (a catch cuts a chunk
-        back and its steps after the catch are run again), else the buffers' length."""
+        """The longest chunk now: while an open jaw could close (a catch cuts a chunk back
+        and its steps are run again), about as long as it cannot, between NEAR_CHUNK and
+        OPEN_CHUNK; else the buffers' length."""
         armed = self.check.armed
         if any(self.state.holding[s] == NO_BAR and (armed is None or s in armed)
                for s in SIDES):
-            return OPEN_CHUNK
+            return max(NEAR_CHUNK, self._jaws.clear(self.data.sensordata, self.dt))
         return self.buffers.rows
 
     def _python_step(self, i: int, schedule: Schedule) -> bool:

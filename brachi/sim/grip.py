@@ -165,14 +165,19 @@ class CatchMeter:
         self.steps_left = max(1, int(round(CATCH_WINDOW / self.dt)))
         self.work = 0.0
         self.peak_force = 0.0
+        self._key: tuple[bytes, bytes] | None = None
+        self._rows = np.zeros(0, dtype=int)
 
     def step(self, data: mujoco.MjData) -> None:
         n = data.nefc
-        ids = data.efc_id[:n]
-        mine = ids == self.eq_ids[0]
-        for eq_id in self.eq_ids[1:]:  # np.isin's mask, without its cost (50 us a step)
-            mine |= ids == eq_id
-        rows = (data.efc_type[:n] == EQUALITY) & mine
+        ids, types = data.efc_id[:n], data.efc_type[:n]
+        key = (ids.tobytes(), types.tobytes())
+        if key != self._key:  # the rows change only when the constraints do
+            mine = ids == self.eq_ids[0]
+            for eq_id in self.eq_ids[1:]:  # np.isin's mask, without its cost (50 us a step)
+                mine |= ids == eq_id
+            self._key, self._rows = key, np.flatnonzero((types == EQUALITY) & mine)
+        rows = self._rows
         # efc_vel = J qvel and qfrc = J' efc_force: power on the robot is their product
         self.work += float(data.efc_force[:n][rows] @ data.efc_vel[:n][rows]) * self.dt
         force = data.sensordata[self.adr:self.adr + 3]

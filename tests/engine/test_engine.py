@@ -76,6 +76,8 @@ def test_overhand_trials_are_the_loops_to_the_bit(overhand, learned_overhand,
     # most of the physics ran in C or was the previous trial's (a rollback runs a few twice)
     assert fast.steps_in_c + fast.steps_reused > 0.9 * (len(a.actual) - 1)
     assert slow.steps_in_c == slow.steps_reused == 0
+    if learned:  # the chunk the catch is found in is short: fewer rolled than stepped
+        assert fast.steps_in_c + fast.steps_reused < len(a.actual) - 1
 
 
 def test_a_trial_starts_from_the_last_ones_release_only_when_it_is_the_same(
