@@ -23,9 +23,11 @@ from brachi.control import desired_trajectories
 from brachi.measure.tracking import Record, sample
 from brachi.sim.cog_model import cog_model
 from brachi.sim.grip import NO_BAR, CatchMeter, GripState
+from brachi.sim.robot import SIDES
+from brachi.sim.sensors import LINVEL, POS, columns, site_columns
 from brachi.sim.stepper import LoadSense, Stepper
 from brachi.sim.task import PREFIX, GripCheck
-from brachi.trial import TrialRunner, approach_performance
+from brachi.trial import NEAR_TIE, TrialRunner, approach_performance
 
 OTHER = {"l": "r", "r": "l"}
 
@@ -130,8 +132,8 @@ STATE = mujoco.mjtState.mjSTATE_INTEGRATION
 class ContinuousRunner(TrialRunner):
     """Runs several moves in a row on one compiled model (the ladder must be long enough)."""
 
-    def __init__(self, scenario: Scenario, tree: BehaviourTree) -> None:
-        super().__init__(scenario, tree)
+    def __init__(self, scenario: Scenario, tree: BehaviourTree, engine: str = "c") -> None:
+        super().__init__(scenario, tree, engine=engine)
         self.mirror = np.array([self.joints.index(mirrored(j)) for j in self.joints])
         spec = scenario.continuous
         self.secondary_from = (spec.secondary_from if spec.secondary_from is not None
@@ -147,6 +149,14 @@ class ContinuousRunner(TrialRunner):
         self.lanes: dict[str, float] = {}
         self.cog_mirror = cog_model(self.model, other, prefix=PREFIX)
         self._eq = np.array([i for side in sorted(self.grips.eq) for i in self.grips.eq[side]])
+        model = self.model  # where the C engine's sensors and states hold what a move reads
+        self._all_cols = site_columns(model, POS, list(self._all_sites))
+        self._grip_cols = {s: columns(model, f"{POS}grip_{s}") for s in SIDES}
+        self._speed_cols = {s: columns(model, f"{LINVEL}{s}") for s in SIDES}
+        self._wrist_cols = {s: np.arange(self.grips.force_adr[s], self.grips.force_adr[s] + 3)
+                            for s in SIDES}
+        qpos = mujoco.mj_stateSize(model, mujoco.mjtState.mjSTATE_TIME)
+        self._state_qpos = slice(qpos, qpos + model.nq)
 
     def _move_desired(self, coeffs: dict[str, float], tau0: float, side: str) -> np.ndarray:
         """Set-points (steps x actuators) from tree time tau0 to the end, for free hand side."""
@@ -178,7 +188,7 @@ class ContinuousRunner(TrialRunner):
         first_bar = ladder.start if start is None else start.from_bar
         moves = min(moves, ladder.count - 1 - first_bar)
         coeffs = self.plan_coefficients(plan)
-        with Stepper(self.model, self.data, self.grips) as stepper:
+        with self.stepper() as stepper:
             if start is None:
                 desired = self._move_desired(coeffs[0], 0.0, self.free)
                 stepper.hang(self.scenario, dict(zip(self.joints, desired[0], strict=True)),
@@ -197,6 +207,7 @@ class ContinuousRunner(TrialRunner):
                                start.time, start.held)
             last = stepper.run(schedule.limit, schedule)
         self.last_events = list(stepper.state.events)
+        self.steps_in_c = getattr(stepper, "rolled", 0)
         self._measure_moves(schedule.log, schedule.sites[:last + 1], schedule.com[:last + 1],
                             list(self._all_sites), seed, schedule.base)
         frames, every = schedule.frames, schedule.frame_every
@@ -387,6 +398,104 @@ class _MoveSchedule:
             stepper.stop = i + 1
         elif a + 1 == self.rear_release:
             self._next_move(i, t)
+
+    # -- the chunked loop's side (`brachi.sim.chunks.ChunkSchedule`) ---------------------
+    def horizon(self, i: int) -> int:
+        """The first step after i where `controls` or `after_step` acts: the locomotion's
+        start (move 0's release, the jaw armed), the step whose after_step finds a miss or
+        lets the rear hand go (that step itself in Python); i + 1 while the catch is metered
+        or nothing is held."""
+        if (self.meter is not None and not self.meter.done) or self.stepper.none_held:
+            return i + 1
+        ends = [self.limit]
+        start = self.start + self._locomotion_steps() - self.base
+        if start > i:
+            ends.append(start)
+        acting = [self.rear_release - self.base - 1] if self.rear_release is not None else []
+        if self.held is None:
+            acting.append(self._miss_step(i))
+        ends += [k if k > i else i + 1 for k in acting]
+        return max(min(ends), i + 1)
+
+    def _locomotion_steps(self) -> int:
+        """Steps into a move's set-point table where its locomotion starts (`controls`)."""
+        runner = self.runner
+        return int(round((runner.locomotion_start - self.tau0) / runner.dt))
+
+    def _miss_step(self, i: int) -> int:
+        """The first step from i whose after_step finds the bar missed, by the same sums."""
+        runner = self.runner
+        limit, dt = runner.tree.end + 0.1, runner.dt
+        k = max(i, int((limit - self.tau0) / dt) + self.start - self.base - 2)
+        while not self.tau0 + (self.base + k - self.start) * dt > limit:
+            k += 1
+        return k
+
+    def block(self, a: int, b: int) -> np.ndarray:
+        """`controls` of steps a .. b - 1, none of which opens a grip or changes the arming."""
+        if self.held is not None:
+            return self.held
+        k = self.base + np.arange(a, b) - self.start
+        w = (np.minimum(1.0, k / self.blend_steps) if self.move.index > 0
+             else np.ones(len(k)))
+        w = w * w * (3 - 2 * w)
+        desired = self.desired[np.minimum(k, len(self.desired) - 1)]
+        return (1 - w)[:, None] * self.blend_from + w[:, None] * desired
+
+    def cut(self, a: int, sensors: np.ndarray) -> int:
+        """The first row where the catching arm's sensor reads the body's load."""
+        if not self._sensing():
+            return len(sensors)
+        over = np.flatnonzero(np.array(self._sensed(sensors)) > self.sense.threshold)
+        return int(over[0]) if over.size else len(sensors)
+
+    def take(self, a: int, b: int, states: np.ndarray, sensors: np.ndarray) -> None:
+        """`record` and `controls` of steps a + 1 .. b - 1 and `after_step` of a .. b - 1,
+        from rollout's states and sensor data (row k - a: after and during step k)."""
+        runner = self.runner
+        if b - a > 1:
+            before = sensors[:b - a - 1]  # what step k reads before it was computed in k - 1
+            self.sites[a + 1:b] = before[:, runner._all_cols]
+            self.com[a + 1:b] = before[:, runner._com_cols]
+            every = self.frame_every
+            if every:
+                for k in range(a + 1 + (-(a + 1)) % every, b, every):
+                    self.frames.append(states[k - a - 1, runner._state_qpos].copy())
+            start = max(a + 1, self.start + self._locomotion_steps() - self.base)
+            if self.held is None and start < b:
+                self._approach_rows(before[start - a - 1:])
+        if self._sensing():
+            self.sense.load = self._sensed(sensors[:b - a])[-1]
+
+    def _sensing(self) -> bool:
+        """Whether after_step reads the catching arm's sensor: the jaw closed on the bar."""
+        return self.held is None and self.state.holding[self.side] == self.move.to_bar
+
+    def _sensed(self, rows: np.ndarray) -> list[float]:
+        """`LoadSense`'s low-passed load after each row, by its recurrence."""
+        f = rows[:, self.runner._wrist_cols[self.side]]
+        # |f| as np.linalg.norm sums a 3-vector's squares, in this order
+        magnitude = np.sqrt((f[:, 0] * f[:, 0] + f[:, 1] * f[:, 1]) + f[:, 2] * f[:, 2])
+        value, blend, out = self.sense.load, self.sense.blend, []
+        for m in magnitude.tolist():
+            value += blend * (m - value)
+            out.append(value)
+        return out
+
+    def _approach_rows(self, rows: np.ndarray) -> None:
+        """`_approach` over these rows: math.hypot's distance, recomputed where np.hypot's is
+        within NEAR_TIE of the rows' least, the first least row kept."""
+        runner, move = self.runner, self.move
+        y, z = runner.grips.bars[move.to_bar]
+        pos = rows[:, runner._grip_cols[self.side]]
+        rough = np.hypot(pos[:, 1] - y, pos[:, 2] - z)
+        least = rough.min()
+        for r in np.flatnonzero(rough <= least * (1 + NEAR_TIE)):
+            gap = math.hypot(pos[r, 1] - y, pos[r, 2] - z)
+            if move.closest_approach is None or gap < move.closest_approach:
+                move.closest_approach = gap
+                move.approach_speed = float(np.linalg.norm(
+                    rows[r, runner._speed_cols[self.side]]))
 
     def _next_move(self, i: int, t: float) -> None:
         """The rear hand lets go; the next move starts, or the run hangs on a hold and ends.

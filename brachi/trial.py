@@ -222,13 +222,7 @@ class TrialRunner:
         """
         coeffs = self.coefficients(values)
         desired = desired_trajectories(self.tree, self.joints, coeffs, self.times)
-        if self.engine == "c":
-            if self._rollouts is None:
-                self._rollouts = Rollouts(self.model, self.n_steps)
-            stepper = ChunkStepper(self.model, self.data, self.grips, self._rollouts)
-            stepper.abandon = self.abandon
-        else:
-            stepper = Stepper(self.model, self.data, self.grips)
+        stepper = self.stepper()
         with stepper:
             state = stepper.hang(self.scenario, dict(zip(self.joints, desired[0], strict=True)))
             schedule = TrialSchedule(self, stepper, desired, keep)
@@ -241,6 +235,17 @@ class TrialRunner:
         result.warnings = list(stepper.warnings)
         self.steps_in_c = getattr(stepper, "rolled", 0)  # of the last trial, rolled back ones too
         return result
+
+    def stepper(self) -> Stepper:
+        """A step loop on this runner's model for one run: the engine's (see the module's
+        docstring); the C engine's chunks are at most a trial long."""
+        if self.engine == "python":
+            return Stepper(self.model, self.data, self.grips)
+        if self._rollouts is None:
+            self._rollouts = Rollouts(self.model, self.n_steps)
+        stepper = ChunkStepper(self.model, self.data, self.grips, self._rollouts)
+        stepper.abandon = self.abandon
+        return stepper
 
     def _run_c(self, stepper: ChunkStepper, schedule: TrialSchedule, desired: np.ndarray,
                keep: bool) -> int:
@@ -412,6 +417,9 @@ class TrialSchedule:
 
     def block(self, a: int, b: int) -> np.ndarray:
         return self.desired[a:b] if self.catch_step is None else self.desired[self.catch_step]
+
+    def cut(self, a: int, sensors: np.ndarray) -> int:
+        return len(sensors)  # every step of a trial that acts is a horizon or a grip event
 
     def take(self, a: int, b: int, states: np.ndarray, sensors: np.ndarray) -> None:
         """`record` and `after_step` of steps a .. b - 1 with no grip event, from rollout's

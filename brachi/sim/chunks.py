@@ -27,6 +27,8 @@ A schedule for this loop has, besides `Schedule`'s three methods:
     take(a, b, states, sensors)  what `record(k)` (a < k < b) and `after_step(k, None)`
                         (a <= k < b) do, from rollout's states (row k - a: after step k)
                         and sensor data (row k - a: during step k)
+    cut(a, sensors)     the first row whose step's `after_step` acts on what only the
+                        schedule reads (len(sensors) if none): that step runs in Python
 """
 
 from __future__ import annotations
@@ -61,6 +63,8 @@ class ChunkSchedule(Schedule, Protocol):
     def block(self, a: int, b: int) -> np.ndarray: ...
 
     def take(self, a: int, b: int, states: np.ndarray, sensors: np.ndarray) -> None: ...
+
+    def cut(self, a: int, sensors: np.ndarray) -> int: ...
 
 
 class Rollouts:
@@ -272,6 +276,7 @@ class ChunkStepper(Stepper):
             self._restore(heard)
             return (i + 1, end) if self._python_step(i, schedule) else (-i - 1, 0)
         first, loads = self._jaws.first(sensors)
+        first = min(first, schedule.cut(i, sensors[:first]))
         qvel = states[:first, b.qvel:]
         bad = np.flatnonzero(~np.isfinite(qvel).all(axis=1)
                              | (np.abs(qvel).max(axis=1) > DIVERGED_SPEED))

@@ -3,6 +3,7 @@
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 from typer.testing import CliRunner
@@ -84,6 +85,34 @@ def test_the_replay_crosses_the_eight_bars_as_the_moves_were_learned(
         # from rest, the replay is the same simulation
         assert move["coefficients_from"] == record["move"]
         assert abs(move["catch_time"] - record["catch_time"]) <= dt
+
+
+def test_moves_on_the_c_engine_are_the_python_loops_to_the_bit(run_dir: Path) -> None:
+    """Continuous locomotion on `mujoco.rollout` in chunks (the default) gives what one
+    `mj_step` call a step gives: every move, the frames, each move's start state, the
+    events; and so does a move run from such a start, as later moves are learned."""
+    from brachi.learning.moves import plan_for
+    from brachi.run_folder import RunFolder
+
+    overrides = ["ladder.count=5", "continuous.moves=1"]
+    scenario, tree, learned, moves = RunFolder(run_dir).load(overrides)
+    plan, _ = plan_for(scenario.ladder.axes, 0, learned, moves, scenario.robot.free_hand)
+    runs, starts = {}, {}
+    for engine in ("c", "python"):
+        runner = ContinuousRunner(scenario, tree, engine=engine)
+        result = runner.run_moves(4, plan=plan, frame_rate=30.0, seed=1)
+        later = runner.run_moves(1, plan=[plan[2]], start=result.starts[1], seed=1)
+        missed = runner.run_moves(1, seed=1)  # untuned: its closest approach from the rows
+        runs[engine] = (result.summary(), result.frames, runner.last_events, later.summary(),
+                        missed.summary())
+        starts[engine] = [(s.state, s.site_xpos, s.held) for s in result.starts]
+        assert (runner.steps_in_c > 0) == (engine == "c")
+    assert runs["c"][0]["moves_completed"] == 4 and runs["c"][3]["moves_completed"] == 1
+    assert runs["c"][4]["moves_completed"] == 0
+    assert runs["c"][0] == runs["python"][0] and runs["c"][2:] == runs["python"][2:]
+    assert np.array_equal(runs["c"][1], runs["python"][1])
+    for a, b in zip(starts["c"], starts["python"], strict=True):
+        assert all(np.array_equal(x, y) for x, y in zip(a, b, strict=True))
 
 
 def test_a_missing_hand_shows_no_catch() -> None:
