@@ -1,9 +1,10 @@
 # yaml-language-server: $schema=../schemas/scenario.schema.json
-# Continuous side-hand locomotion (the paper's Figure 21): learn the first side-hand move,
-# then `brachi replay RUN_DIR` carries on along a 6-bar ladder.
+# Continuous side-hand locomotion (the paper's Figure 21) along a 6-bar ladder: learn the first
+# side-hand move as scenarios/sidehand.yaml does, then the later moves one after another, each
+# from where the one before left the robot; `brachi replay RUN_DIR` crosses the ladder.
 # Lengths in m, angles in rad, times in s.
 name: sidehand_continuous
-description: Gorilla Robot II learns the first side-hand move, then moves bar to bar.
+description: Gorilla Robot II learns to move side-hand bar to bar, move by move.
 behaviour: ../behaviours/sidehand.yaml
 seed: 0
 
@@ -77,7 +78,34 @@ learning:
   max_steps: 5
   success: catch_and_tolerance  # a held catch with every index within its tolerance
 
+# Continuous locomotion, with over-hand's settings (scenarios/continuous.yaml): after each
+# sensed catch the robot hangs from both bars for release_delay, the rear hand lets go, and the
+# tree from secondary_from (s) on is the secondary swing, then locomotion with the arms' roles
+# swapped. A later side-hand move starts with its body turned the other way: the catch before
+# left the new free shoulder about 1.0 rad behind (0.5 rad when locomotion starts), so it must
+# turn about 1.5 rad to reach its bar with that shoulder leading, where the first move turns
+# 1.1 rad from square. The first move's coefficients turn it 1.0 rad and the hand misses by
+# 0.17 m: each later move is learned in place (docs/design.md, "Continuous locomotion").
 continuous:
-  secondary_from: 3.5
-  blend: 0.3
-  moves: 1                  # learn the first move only; `brachi replay` repeats it
+  secondary_from: 3.7       # from 3.5 s, move 1's hand reaches the bar slowly but turned 44
+  blend: 0.3                #   degrees from it (the jaw closes within 34): never caught
+  release_delay: 1.0
+  moves: 5                  # bar 0 -> 1 as scenarios/sidehand.yaml, then 1 -> 2, ..., 4 -> 5
+  # a later move starts swinging: the leg swing's amplitude r1 (its energy) is learned in
+  # place of the second body rotation's timing t4
+  coefficients: [r1, r3, r4, r5, r6, t3]
+  # ... and reaches the bar in its own posture: it is learned to where the hand and the
+  # centre of gravity arrive, and to the hand arriving slowly (a jaw closes below
+  # grip.max_speed, 0.5 m/s), not to the first move's posture at the catch
+  indices:
+    d_hand: same
+    x_hand: same
+    g_cog: same
+    v_hand:     # the free hand's speed at the grasping moment (tracker, central difference)
+      kind: speed
+      of: hand_l
+      axes: xyz
+      target: 0.1
+      tolerance: 0.15
+  learner: damped           # Levenberg-Marquardt on an affine fit of all its trials
+  max_steps: 12             # a later move's budget: 67 trials (then up to 2 more attempts)

@@ -115,9 +115,6 @@ def test_mirrored_names() -> None:
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="issue 15: the side-hand move is learned, but its "
-                   "coefficients carry 1 move of 3 on 4 bars (move 2 misses), and learned in "
-                   "place as over-hand's are, move 1 is not caught in 67 trials")
 def test_sidehand_continuous_locomotion_makes_at_least_two_moves(tmp_path: Path) -> None:
     scenario = ROOT / "scenarios" / "sidehand_continuous.yaml"
     runner = CliRunner()
