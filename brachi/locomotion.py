@@ -413,10 +413,11 @@ def mirror_flips(spec: IndexSpec) -> bool:
 
 def mirror_spec(spec: IndexSpec) -> IndexSpec:
     """The index of the left/right mirror image: a mirror across x = 0 swaps the sides'
-    markers, flips x components and the sense of angles in planes containing x."""
+    markers, flips x components (a reference's too) and the sense of angles in planes
+    containing x (not of a normal_angle: a line angle, it keeps its value)."""
     of = [mirrored(o) for o in spec.of] if isinstance(spec.of, list) else mirrored(spec.of)
     update: dict = {"of": of}
-    if spec.kind == "angle" and "x" in spec.axes:
+    if spec.kind in ("angle", "normal_angle") and "x" in spec.axes:
         x, y, z = spec.reference
         update["reference"] = [-x, y, z]
     if mirror_flips(spec):

@@ -78,29 +78,37 @@ learning:
   max_steps: 5
   success: catch_and_tolerance  # a held catch with every index within its tolerance
 
-# Continuous locomotion, with over-hand's settings (scenarios/continuous.yaml): after each
+# Continuous locomotion, with over-hand's settings (scenarios/continuous.yaml) and one more
+# later-move index, the hand's turn from the bar (hand_turn below): after each
 # sensed catch the robot hangs from both bars for release_delay, the rear hand lets go, and the
 # tree from secondary_from (s) on is the secondary swing, then locomotion with the arms' roles
 # swapped. A later side-hand move starts with its body turned the other way: the catch before
 # left the new free shoulder about 1.0 rad behind (0.5 rad when locomotion starts), so it must
 # turn about 1.5 rad to reach its bar with that shoulder leading, where the first move turns
 # 1.1 rad from square. The first move's coefficients turn it 1.0 rad and the hand misses by
-# 0.17 m: each later move is learned in place (docs/design.md, "Continuous locomotion").
+# 0.15 m: each later move is learned in place (docs/design.md, "Continuous locomotion").
 continuous:
-  secondary_from: 3.7       # from 3.5 s, move 1's hand reaches the bar slowly but turned 44
-  blend: 0.3                #   degrees from it (the jaw closes within 34): never caught
+  secondary_from: 3.7
+  blend: 0.3
   release_delay: 1.0
   moves: 5                  # bar 0 -> 1 as scenarios/sidehand.yaml, then 1 -> 2, ..., 4 -> 5
   # a later move starts swinging: the leg swing's amplitude r1 (its energy) is learned in
   # place of the second body rotation's timing t4
   coefficients: [r1, r3, r4, r5, r6, t3]
   # ... and reaches the bar in its own posture: it is learned to where the hand and the
-  # centre of gravity arrive, and to the hand arriving slowly (a jaw closes below
-  # grip.max_speed, 0.5 m/s), not to the first move's posture at the catch
+  # centre of gravity arrive, to the hand arriving slowly (a jaw closes below
+  # grip.max_speed, 0.5 m/s) and, side-hand, square enough to the bar (a jaw closes within
+  # grip.max_misalignment, 0.6 rad), not to the first move's posture at the catch
   indices:
     d_hand: same
     x_hand: same
     g_cog: same
+    hand_turn:  # the free hand's grip axis from the bars' at the grasping moment: the elbow's
+      kind: normal_angle  # hinge, the normal of the free arm's plane (move 0 catches at
+      of: [shoulder_l, elbow_l, hand_l]  # 0.48). Without it, a move whose secondary swing
+      reference: [1, 0, 0]  # starts at 3.5 s reaches the bar at 15 mm and 0.17 m/s, every
+      target: 0.45          # index in tolerance, but turned 0.77 rad: never caught
+      tolerance: 0.1        # keeps the band inside the jaw's 0.6 rad
     v_hand:     # the free hand's speed at the grasping moment (tracker, central difference)
       kind: speed
       of: hand_l

@@ -355,16 +355,20 @@ class IndexSpec(Strict):
       angle: signed angle at the catch moment between the axis `of` (two markers) and
              `reference`, measured in the plane `axes`;
       deviation: signed (P - Q) along the single axis `axes` at the catch moment;
-      speed: |dP/dt| (m/s) of the components `axes` at the catch moment.
+      speed: |dP/dt| (m/s) of the components `axes` at the catch moment;
+      normal_angle: the angle (0 to pi/2) at the catch moment between the line `reference`
+             and the normal of the plane through the three markers `of` (with of = [shoulder,
+             elbow, hand]: the elbow's hinge, which a hand without a wrist turns with).
     P is a marker (`of: marker_name`), the tracker's centre of gravity (`of: cog`) or the
     true centre of mass (`of: com`); Q is `to`: target_bar (its axis) or target_point.
     """
 
-    kind: Literal["min_distance", "angle", "deviation", "speed"] = Field(
-        description="min_distance (m), angle (rad), deviation (m) or speed (m/s): see the "
-        "class description"
+    kind: Literal["min_distance", "angle", "deviation", "speed", "normal_angle"] = Field(
+        description="min_distance (m), angle (rad), deviation (m), speed (m/s) or "
+        "normal_angle (rad): see the class description"
     )
-    of: Name | list[Name] = Field(description="marker name, 'cog', 'com', or [marker, marker]")
+    of: Name | list[Name] = Field(description="marker name, 'cog', 'com', [marker, marker] "
+                                  "(angle) or [marker, marker, marker] (normal_angle)")
     to: Literal["target_bar", "target_point"] = Field(
         default="target_point", description="Q: the target bar's axis, or the point on it at "
         "the x where the free hand started"
@@ -396,6 +400,15 @@ class IndexSpec(Strict):
                 raise ValueError("of: an angle needs two different markers")
             if not any(self.reference["xyz".index(a)] for a in self.axes):
                 raise ValueError(f"reference: has no component in the plane {self.axes}")
+        elif self.kind == "normal_angle":
+            if not (isinstance(self.of, list) and len(self.of) == 3):
+                raise ValueError("of: a normal_angle needs three markers (a plane)")
+            if len(set(self.of)) != 3:
+                raise ValueError("of: a normal_angle needs three different markers")
+            if self.reference is None or len(self.reference) != 3 or not any(self.reference):
+                raise ValueError("reference: a normal_angle needs a non-zero 3-vector")
+            if self.axes != "xyz":
+                raise ValueError("axes: a normal_angle is measured in space (xyz)")
         elif isinstance(self.of, list):
             raise ValueError(f"of: {self.kind} takes one marker, 'cog' or 'com'")
         if self.kind == "deviation" and len(self.axes) != 1:

@@ -10,7 +10,12 @@ Each index is an `IndexSpec` from a small vocabulary:
 - ``deviation``: at the grasp moment, (P - Q) along the one axis;
 - ``speed``: at the grasp moment, |dP/dt| (m/s) of the components named by `axes`: the
   central difference of the track one tracker sample either side (the bars stand still, so
-  this is the speed relative to the bar; a jaw closes only below `grip.max_speed`).
+  this is the speed relative to the bar; a jaw closes only below `grip.max_speed`);
+- ``normal_angle``: at the grasp moment, the angle (0 to pi/2 rad) between the line
+  `reference` and the normal of the plane through the three markers of[0], of[1], of[2]
+  (either sense of each: a line angle, the same for the motion's left/right mirror image).
+  With of = [shoulder, elbow, hand] the normal is the elbow's hinge axis, which the hand (no
+  wrist) turns with: with reference (1, 0, 0), how far the grip axis is turned from the bar's.
 
 Reading the track between samples keeps every index a continuous function of the motion: a
 trial whose catch moves by a few ms does not jump by a sample.
@@ -114,6 +119,14 @@ def _index(
     if spec.kind == "deviation":
         q = _target(spec.to, target_bar, target_point)
         return float(track.at(spec.of, grasp_time)[comps[0]] - q[comps[0]])
+    if spec.kind == "normal_angle":
+        a, b, c = (track.at(name, grasp_time) for name in spec.of)
+        normal = np.cross(b - a, c - b)
+        ref = np.asarray(spec.reference, dtype=float)
+        size = float(np.linalg.norm(normal)) * float(np.linalg.norm(ref))
+        if size == 0:  # the three markers on a line: no plane
+            return math.nan
+        return float(math.acos(min(1.0, abs(float(normal @ ref)) / size)))
     if spec.kind == "speed":
         h = float(np.median(np.diff(track.time))) if track.time.size > 1 else 1.0
         ahead, behind = track.at(spec.of, grasp_time + h), track.at(spec.of, grasp_time - h)

@@ -321,3 +321,60 @@ def test_speed_at_the_grasp_is_the_tracks_central_difference():
     xyz = run({"v": spec(kind="speed", of="hand_l", axes="xyz")}, tr)["v"]
     assert yz == pytest.approx(0.8, rel=1e-9)
     assert xyz == pytest.approx(math.hypot(0.8, 0.1), rel=1e-9)
+
+
+# --------------------------------------------------------------------------- normal_angle
+
+
+def arm(turn: float, bend: float = 0.6) -> dict[str, np.ndarray]:
+    """Shoulder, elbow and hand markers of an arm bent `bend` rad at its elbow, whose hinge
+    axis is turned `turn` rad about +z from +x (an arm hanging up from the shoulder)."""
+    hinge = np.array([math.cos(turn), math.sin(turn), 0.0])
+    up = np.array([0.0, 0.0, 1.0])
+    across = np.cross(up, hinge)  # in the arm's plane, perpendicular to up
+    shoulder = np.array([0.1, 0.2, 1.5])
+    elbow = shoulder + 0.24 * up
+    hand = elbow + 0.24 * (math.cos(bend) * up + math.sin(bend) * across)
+    return {"shoulder_l": constant(shoulder), "elbow_l": constant(elbow),
+            "hand_l": constant(hand)}
+
+
+def hand_turn(**kw) -> IndexSpec:
+    kw.setdefault("reference", [1, 0, 0])
+    return spec(kind="normal_angle", of=["shoulder_l", "elbow_l", "hand_l"], **kw)
+
+
+@pytest.mark.parametrize("turn", [0.0, 0.3, -0.5, 1.2, math.pi - 0.4])
+def test_normal_angle_is_the_turn_of_the_elbows_hinge_from_the_reference_line(turn):
+    value = run({"h": hand_turn()}, track(**arm(turn)))["h"]
+    assert value == pytest.approx(min(abs(turn), math.pi - abs(turn)), abs=1e-9)
+
+
+def test_normal_angle_is_the_same_for_the_mirror_image():
+    from brachi.locomotion import mirror_flips, mirror_spec
+
+    mirror = np.diag([-1.0, 1.0, 1.0])
+    left = arm(0.4, bend=0.3)
+    right = {name.replace("_l", "_r"): p @ mirror for name, p in left.items()}
+    index = hand_turn(reference=[1, 0.5, 0.2])
+    mirrored = mirror_spec(index)
+    assert mirrored.of == ["shoulder_r", "elbow_r", "hand_r"] and not mirror_flips(index)
+    assert run({"h": mirrored}, track(**right))["h"] == pytest.approx(
+        run({"h": index}, track(**left))["h"], abs=1e-12)
+
+
+def test_normal_angle_of_markers_on_a_line_is_nan():
+    assert math.isnan(run({"h": hand_turn()}, track(**arm(0.3, bend=0.0)))["h"])
+
+
+@pytest.mark.parametrize("kw, message", [
+    ({"of": ["shoulder_l", "elbow_l"]}, "three markers"),
+    ({"of": ["shoulder_l", "elbow_l", "elbow_l"]}, "three different markers"),
+    ({"reference": [0, 0, 0]}, "non-zero 3-vector"),
+    ({"axes": "xy"}, "in space"),
+])
+def test_normal_angle_shape_errors(kw, message):
+    args = {"kind": "normal_angle", "of": ["shoulder_l", "elbow_l", "hand_l"],
+            "reference": [1, 0, 0], "target": 0.0, "tolerance": 0.1, **kw}
+    with pytest.raises(ValueError, match=message):
+        IndexSpec(**args)

@@ -192,7 +192,8 @@ def test_the_scenario_schema_rejects_what_the_model_does(generated: dict[str, di
     data["indices"]["d_hand"]["kind"] = "distance"
     data["seed"] = 1.5
     assert errors(generated["scenario"], data) == [
-        "'distance' is not one of ['min_distance', 'angle', 'deviation', 'speed']",
+        "'distance' is not one of ['min_distance', 'angle', 'deviation', 'speed', "
+        "'normal_angle']",
         "1.5 is not of type 'integer'",
         "Additional properties are not allowed ('spacng' was unexpected)",
     ]
