@@ -12,6 +12,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
+from matplotlib import rc_context
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle
@@ -33,6 +34,14 @@ def _figure(width: float, height: float) -> Figure:
 
 def png_bytes(fig: Figure) -> bytes:
     """The figure as PNG, without a software tag (the same figure gives the same bytes)."""
+    # savefig with a layout engine draws the whole figure twice (once, output disabled, to
+    # lay it out); laid out here first and saved without the engine, it draws once, the
+    # same pixels. The rc keys off: with them on, no engine would mean tight or constrained.
+    engine = fig.get_layout_engine()
+    if engine is not None:
+        engine.execute(fig)
+        with rc_context({"figure.autolayout": False, "figure.constrained_layout.use": False}):
+            fig.set_layout_engine(None)
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=DPI, metadata={"Software": None})
     return buf.getvalue()
