@@ -49,9 +49,9 @@ class LearnJob:
     (as --set). out: the run folder, empty or new (default runs/NAME-YYYYmmdd-HHMMSS).
     learner, seed, max_steps: the same as the overrides learning.learner=, seed=,
     learning.max_steps=. max_trials: the trial budget (default: the paper's rule's).
-    workers: trials at once (default the cores; results do not depend on it). report: write
-    report.html and report.md. resume: a killed run's folder to continue, with no other
-    setting.
+    workers: trials at once, and the report's figures drawn at once (default the cores;
+    results do not depend on it). report: write report.html and report.md. resume: a
+    killed run's folder to continue, with no other setting.
     """
 
     scenario: Path | str | None = None
@@ -205,7 +205,7 @@ def learn_job(job: LearnJob, on_trial: OnTrial | None = None,
     if result.success and spec.continuous.moves > 1:
         done.moves = _moves(done, hooks)
     if job.report:
-        done.report = _learn_report(setup.run_dir, spec, tree)
+        done.report = _learn_report(setup.run_dir, spec, tree, job.workers)
         if hooks.on_report is not None:
             hooks.on_report(done.report)
     return done
@@ -225,7 +225,8 @@ def _moves(done: LearnJobResult, hooks: LearnHooks) -> MovesResult:
     return moves
 
 
-def _learn_report(run_dir: Path, scenario: Scenario, tree: BehaviourTree) -> Report:
+def _learn_report(run_dir: Path, scenario: Scenario, tree: BehaviourTree,
+                  workers: int | None = None) -> Report:
     """Re-run the first and final trials into states/, render, and write the report
     (figures that cannot be made are listed as skipped, with what to install)."""
     from brachi.report.capture import capture
@@ -233,20 +234,20 @@ def _learn_report(run_dir: Path, scenario: Scenario, tree: BehaviourTree) -> Rep
     trials = RunFolder(run_dir).read_result(finished=True)["trials"]
     if trials:
         capture(run_dir, scenario, tree, trials)
-    return make_report(run_dir)
+    return make_report(run_dir, workers)
 
 
-def make_report(run_dir: Path | str) -> Report:
+def make_report(run_dir: Path | str, workers: int | None = None) -> Report:
     """Write report.html and report.md of a run folder from its saved results alone (no
     trial is run); ConfigError when it is no folder or a file of it is missing or bad,
     before anything is written. The trial figures need states/, which a learn job with its
-    report writes."""
+    report writes. workers: figures drawn at once (default the cores)."""
     from brachi.report import build_report
     from brachi.run_folder import FIGURE_DIR, HTML_FILE, MD_FILE
 
     check_report_files(Path(run_dir))
     with RunFolder(run_dir).unchanged_on_error(FIGURE_DIR, HTML_FILE, MD_FILE):
-        return build_report(Path(run_dir))
+        return build_report(Path(run_dir), workers)
 
 
 def check_report_files(run_dir: Path) -> None:

@@ -48,8 +48,9 @@ MaxTrialsOption = Annotated[int | None, typer.Option(
 NoReportOption = Annotated[bool, typer.Option(
     "--no-report", help="Do not write report.html and report.md.")]
 WorkersOption = Annotated[int | None, typer.Option(
-    min=1, max=256, help="Trials run at once (this thread and worker threads); default: "
-    "the cores. Results do not depend on it.", show_default=False)]
+    min=1, max=256, help="Trials run at once (this thread and worker threads), and the "
+    "report's figures drawn at once; default: the cores. Results do not depend on it.",
+    show_default=False)]
 ResumeOption = Annotated[Path | None, typer.Option(
     "--resume", metavar="RUN_DIR", help="Continue a killed run in RUN_DIR (with its "
     "config.json and trials.jsonl); no SCENARIO or other settings.", show_default=False)]

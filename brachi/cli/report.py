@@ -17,6 +17,9 @@ def report(
         Path, typer.Argument(metavar="RUN_DIR", help="Run folder of `brachi learn`.",
                              show_default=False),
     ],
+    workers: Annotated[int | None, typer.Option(
+        min=1, max=256, help="Figures drawn at once (processes); default: the cores. The "
+        "figures do not depend on it.", show_default=False)] = None,
 ) -> None:
     """Rebuild report.html and report.md of a learn run from its saved results.
 
@@ -28,7 +31,7 @@ def report(
 
     try:
         with config_errors():
-            built = make_report(run_dir)
+            built = make_report(run_dir, workers)
     except ReportError as err:
         fail(str(err))
     say_report(built)

@@ -10,7 +10,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from brachi.report.figures import FIGURES, png_bytes
+from brachi.report.drawing import draw_pngs
+from brachi.report.figures import FIGURES, FigureSpec
 from brachi.report.run import Run, read_run
 from brachi.run_folder import RunFolder
 
@@ -35,12 +36,13 @@ class Report:
     skipped: dict[str, str]
 
 
-def build_report(folder: Path) -> Report:
+def build_report(folder: Path, workers: int | None = None) -> Report:
     """Draw every figure the run folder has the data for, and write report.html and
-    report.md beside result.json. Raises ReportError when `folder` is not a run folder."""
+    report.md beside result.json. Raises ReportError when `folder` is not a run folder.
+    workers: figures drawn at once (default: the cores; the figures do not depend on it)."""
     run = read_run(folder)
     files = RunFolder(folder)
-    built: list[BuiltFigure] = []
+    drawn: list[FigureSpec] = []
     skipped: dict[str, str] = {}
     for spec in FIGURES:
         if not spec.applies(run):  # e.g. the moves figure of a run of one move
@@ -51,7 +53,9 @@ def build_report(folder: Path) -> Report:
             skipped[spec.name] = reason
             files.remove_figure(spec.name)  # a stale figure would contradict the page
             continue
-        png = png_bytes(spec.draw(run))
+        drawn.append(spec)
+    built: list[BuiltFigure] = []
+    for spec, png in zip(drawn, draw_pngs(run, drawn, workers), strict=True):
         file = files.write_figure(spec.name, png)
         caption = " ".join((spec.draw.__doc__ or spec.title).split())
         built.append(BuiltFigure(spec.name, spec.title, caption, file, png))

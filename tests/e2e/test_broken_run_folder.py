@@ -354,10 +354,11 @@ def test_random_edits_of_run_folder_files_end_in_config_errors(run: Path) -> Non
         check()
 
 
+@pytest.mark.parametrize("workers", [1, 2])
 def test_a_report_that_fails_half_way_leaves_the_folder_as_it_was(
-        run: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+        run: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch, workers: int) -> None:
     from brachi.jobs import make_report
-    from brachi.report import page
+    from brachi.report import figures
 
     folder = tmp_path / "run"
     shutil.copytree(run, folder)
@@ -367,16 +368,17 @@ def test_a_report_that_fails_half_way_leaves_the_folder_as_it_was(
     before = _snapshot(folder)
     drawn = []
 
-    def second_fails(figure: object) -> bytes:
+    def second_fails(figure) -> bytes:  # the run's figures: errors, then coefficients
         drawn.append(figure)
-        if len(drawn) == 2:
+        if figure.axes[0].get_title().startswith("activation coefficients"):
             raise RuntimeError("a figure could not be drawn")
         return b"png"
 
-    monkeypatch.setattr(page, "png_bytes", second_fails)
-    with pytest.raises(RuntimeError):
-        make_report(folder)
-    assert len(drawn) == 2 and _snapshot(folder) == before
+    monkeypatch.setattr(figures, "png_bytes", second_fails)
+    with pytest.raises(RuntimeError, match="could not be drawn"):
+        make_report(folder, workers)  # 2: in a worker process, raised here
+    assert _snapshot(folder) == before
+    assert len(drawn) == (2 if workers == 1 else 0)  # a worker's list is its own
 
 
 def test_a_sweep_log_whose_rows_are_not_cells_is_refused(invoke, tmp_path: Path) -> None:

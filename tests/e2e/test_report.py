@@ -181,6 +181,22 @@ def test_report_rebuilds_from_a_copied_folder_without_simulating(invoke,
     assert (copy / "report.md").read_bytes() == (run / "report.md").read_bytes()
 
 
+@pytest.mark.slow
+def test_the_report_is_the_same_drawn_here_or_by_worker_processes(run: Path,
+                                                                  tmp_path: Path) -> None:
+    pages = {}
+    for workers in (1, 3):  # 3: more workers than cores here, each figure in some process
+        copy = tmp_path / f"workers{workers}"
+        shutil.copytree(run, copy)
+        shutil.rmtree(copy / "figures")
+        build_report(copy, workers=workers)
+        pages[workers] = {p.relative_to(copy): p.read_bytes() for p in
+                          [copy / "report.html", copy / "report.md",
+                           *(copy / "figures").glob("*.png")]}
+    assert len(pages[1]) == len(figure_files(run)) + 2
+    assert pages[1] == pages[3]
+
+
 def test_the_report_draws_a_ladder_given_bar_by_bar(invoke, run: Path, tmp_path: Path) -> None:
     # the same run, its resolved config's ladder written bar by bar (the same bars): the
     # same figures, drawn from the bars' own axes
