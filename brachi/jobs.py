@@ -228,13 +228,16 @@ def _moves(done: LearnJobResult, hooks: LearnHooks) -> MovesResult:
 def _learn_report(run_dir: Path, scenario: Scenario, tree: BehaviourTree,
                   workers: int | None = None) -> Report:
     """Re-run the first and final trials into states/, render, and write the report
-    (figures that cannot be made are listed as skipped, with what to install)."""
+    (figures that cannot be made are listed as skipped, with what to install); the
+    learning's figures are drawn meanwhile."""
     from brachi.report.capture import capture
+    from brachi.report.drawing import learning_figures_meanwhile
 
     trials = RunFolder(run_dir).read_result(finished=True)["trials"]
-    if trials:
-        capture(run_dir, scenario, tree, trials)
-    return make_report(run_dir, workers)
+    with learning_figures_meanwhile(Path(run_dir), workers) as learning_figures:
+        if trials:
+            capture(run_dir, scenario, tree, trials)
+        return _report(Path(run_dir), workers, learning_figures())
 
 
 def make_report(run_dir: Path | str, workers: int | None = None) -> Report:
@@ -242,12 +245,17 @@ def make_report(run_dir: Path | str, workers: int | None = None) -> Report:
     trial is run); ConfigError when it is no folder or a file of it is missing or bad,
     before anything is written. The trial figures need states/, which a learn job with its
     report writes. workers: figures drawn at once (default the cores)."""
+    return _report(Path(run_dir), workers)
+
+
+def _report(run_dir: Path, workers: int | None, drawn: dict[str, bytes] | None = None
+            ) -> Report:
     from brachi.report import build_report
     from brachi.run_folder import FIGURE_DIR, HTML_FILE, MD_FILE
 
-    check_report_files(Path(run_dir))
+    check_report_files(run_dir)
     with RunFolder(run_dir).unchanged_on_error(FIGURE_DIR, HTML_FILE, MD_FILE):
-        return build_report(Path(run_dir), workers)
+        return build_report(run_dir, workers, drawn)
 
 
 def check_report_files(run_dir: Path) -> None:

@@ -36,13 +36,16 @@ class Report:
     skipped: dict[str, str]
 
 
-def build_report(folder: Path, workers: int | None = None) -> Report:
+def build_report(folder: Path, workers: int | None = None,
+                 drawn: dict[str, bytes] | None = None) -> Report:
     """Draw every figure the run folder has the data for, and write report.html and
     report.md beside result.json. Raises ReportError when `folder` is not a run folder.
-    workers: figures drawn at once (default: the cores; the figures do not depend on it)."""
+    workers: figures drawn at once (default: the cores; the figures do not depend on it).
+    drawn: figures already drawn from this folder's files (name -> PNG), not drawn again."""
+    drawn = drawn or {}
     run = read_run(folder)
     files = RunFolder(folder)
-    drawn: list[FigureSpec] = []
+    wanted: list[FigureSpec] = []
     skipped: dict[str, str] = {}
     for spec in FIGURES:
         if not spec.applies(run):  # e.g. the moves figure of a run of one move
@@ -53,9 +56,13 @@ def build_report(folder: Path, workers: int | None = None) -> Report:
             skipped[spec.name] = reason
             files.remove_figure(spec.name)  # a stale figure would contradict the page
             continue
-        drawn.append(spec)
+        wanted.append(spec)
+    todo = [spec for spec in wanted if spec.name not in drawn]
+    pngs = {**drawn, **dict(zip([s.name for s in todo], draw_pngs(run, todo, workers),
+                                strict=True))}
     built: list[BuiltFigure] = []
-    for spec, png in zip(drawn, draw_pngs(run, drawn, workers), strict=True):
+    for spec in wanted:
+        png = pngs[spec.name]
         file = files.write_figure(spec.name, png)
         caption = " ".join((spec.draw.__doc__ or spec.title).split())
         built.append(BuiltFigure(spec.name, spec.title, caption, file, png))

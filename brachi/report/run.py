@@ -87,17 +87,19 @@ def _required(path: Path, read: Callable[[], T]) -> T:
         raise ReportError(f"{path}: cannot read it: {err}") from None
 
 
-def read_run(folder: Path) -> Run:
+def read_run(folder: Path, states: bool = True) -> Run:
     """Read a run folder. result.json and resolved_config.json are required; states/ is
-    optional (without it the trial figures are skipped, and `Run.missing` says why)."""
+    optional (without it the trial figures are skipped, and `Run.missing` says why).
+    states: False reads the first two alone (states/ may be being written)."""
     if not folder.is_dir():
         raise ReportError(f"{folder}: not a folder")
     files = RunFolder(folder)
     run = Run(folder=folder, result=_required(files / RESULT, files.read_result),
               config=_required(files / CONFIG_FILE, files.read_resolved_doc))
-    if not files.states_file.exists():
+    if not states or not files.states_file.exists():
         run.missing["states"] = (f"the run folder has no {STATES}/{STATES_FILE} (learned with "
-                                 "--no-report?); run `brachi learn` again without --no-report")
+                                 "--no-report?); run `brachi learn` again without --no-report"
+                                 if states else f"{STATES}/ not read")
         run.missing["track"] = run.missing["strobe"] = run.missing["states"]
         return run
     run.states = _required(files.states_file, files.read_states)
