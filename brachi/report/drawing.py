@@ -51,8 +51,11 @@ def learning_figures_meanwhile(folder: Path, workers: int | None = None
 
 def _workers(workers: int | None) -> int:
     # fork: a worker starts at once with the run and matplotlib already loaded (a spawned
-    # one would import them again); macOS and Windows draw in the process instead
-    return (workers or os.cpu_count() or 1) if sys.platform.startswith("linux") else 1
+    # one would import them again); macOS and Windows draw in the process instead. The
+    # default counts the cores this process may run on: two workers on one core are slower
+    if not sys.platform.startswith("linux"):
+        return 1
+    return workers or len(os.sched_getaffinity(0))
 
 
 def _learning_figures(folder: Path) -> dict[str, bytes]:
