@@ -237,7 +237,8 @@ def _learn_report(run_dir: Path, scenario: Scenario, tree: BehaviourTree,
     with learning_figures_meanwhile(Path(run_dir), workers) as learning_figures:
         if trials:
             capture(run_dir, scenario, tree, trials)
-        return _report(Path(run_dir), workers, learning_figures())
+        drawn = learning_figures()
+    return _report(Path(run_dir), workers, drawn)  # its pool forked with that one closed
 
 
 def make_report(run_dir: Path | str, workers: int | None = None) -> Report:
