@@ -11,7 +11,10 @@ errors), takes the error measured there, e = p* - p_best, and uses the fitted sl
   S = diag(1 / tolerance). lambda starts at `mu` times the largest squared singular value of
   S W, grows x4 when a step makes the error worse and shrinks /3 when it makes it better. It
   grows to at most 4^3 times its start: with a noisy tracker a lucky best trial would
-  otherwise make every later step look worse and shrink the steps to nothing.
+  otherwise make every later step look worse and shrink the steps to nothing. After many
+  steps that each lowered the error, lambda can fall below the rounding of J'J, which is
+  singular with fewer indices than coefficients: the step is then its limit, the least-norm
+  solution of S W dr = S e (a note).
 
 `damped` given a W measured before (`Problem.jacobian`: in `brachi learn`'s later moves, the
 fit of the last move learned) with fewer indices than coefficients probes only the
@@ -184,7 +187,14 @@ class AffineLearner:
         JtJ = J.T @ J
         if self.lam is None:
             self.lam = self.lam0 = self.mu * float(np.linalg.norm(J, 2)) ** 2
-        return np.linalg.solve(JtJ + self.lam * np.eye(J.shape[1]), J.T @ z)
+        damped = JtJ + self.lam * np.eye(J.shape[1])
+        try:
+            return np.linalg.solve(damped, J.T @ z)
+        except np.linalg.LinAlgError:  # lambda shrunk below JtJ's rounding (fewer indices
+            # than coefficients): the step's limit as lambda -> 0 is the least-norm one
+            self.notes.append(f"step {self.steps}: the damping shrank to nothing "
+                              f"(lambda {self.lam:.3g}); took the least-norm step")
+            return np.linalg.lstsq(J, z, rcond=None)[0]
 
 
 def _within(r: np.ndarray, problem: Problem) -> bool:

@@ -109,13 +109,32 @@ def learn(scenario: Scenario, tree: BehaviourTree, out: Path | None = None,
     result = LearnResult(
         success=outcome.success, steps=outcome.steps, n_trials=len(trials.trials),
         coefficients=dict(zip(names, outcome.estimate.tolist(), strict=True)),
-        trials=trials.trials, message=outcome.message, notes=list(agent.notes),
+        trials=trials.trials, message=_why_not(outcome, trials.trials, scenario.learning.success),
+        notes=list(agent.notes),
         wall_time=time.perf_counter() - t_start, learner=name,
         first_success=outcome.first_success, trial_wall=outcome.wall,
         best=trials.last_current, jacobian=getattr(agent, "W", None))
     if out is not None:
         write_results(out, scenario, result, meta)
     return result
+
+
+def _why_not(outcome, trials: list[dict], rule: str) -> str:
+    """The outcome's message, made exact when the budget ran out after held catches that were
+    not a success: outside an index's tolerance, or probes (success counts current points)."""
+    if outcome.success or not outcome.message.startswith("no held catch within"):
+        return outcome.message
+    within = outcome.message.removeprefix("no held catch within ")
+    held = [t for t in trials if t.get("held")]
+    good = [t for t in held if rule != "catch_and_tolerance"
+            or all(t.get("within_tolerance", {}).values())]
+    if not held:
+        return outcome.message
+    if not good:
+        return (f"no held catch with every index within its tolerance in {within} "
+                f"({len(held)} held catch{'' if len(held) == 1 else 'es'} outside it)")
+    return (f"no held catch of a current point in {within} ({len(good)} of probes, which "
+            "do not count)")
 
 
 class _Trials:

@@ -185,3 +185,17 @@ def test_a_learn_that_cannot_succeed_in_time_exits_1_with_its_results(invoke,
     assert not doc["success"] and doc["n_trials"] == 1 == len(doc["trials"])
     assert len((out / "trials.jsonl").read_text().splitlines()) == 1
     assert (out / "learned.yaml").is_file()
+
+
+def test_a_learn_out_of_steps_after_a_held_catch_outside_tolerance_says_so(
+        invoke, tmp_path: Path) -> None:
+    # over-hand's step 2 catches and holds with d_hand outside its band; success is step 3
+    out = tmp_path / "run"
+    done = invoke(*["learn", str(OVERHAND), "--max-steps", "2", "--out", str(out),
+                    "--no-report", "--workers", "1"])
+    assert done.exit_code == 1, done.output
+    doc = json.loads((out / "result.json").read_text())
+    held = [t for t in doc["trials"] if t["held"]]
+    assert held and not any(all(t["within_tolerance"].values()) for t in held)
+    assert doc["message"] == ("no held catch with every index within its tolerance in 7 "
+                              f"trials ({len(held)} held catch outside it)")

@@ -112,3 +112,17 @@ def test_a_later_move_is_given_the_last_w_at_its_first_attempt_of_a_new_geometry
     assert carried(W, "jacobian", SAME, []) is W  # jacobian keeps its W from move to move
     assert carried(W, "damped", "the move before", ["an attempt"]) is None  # a fresh W
     assert carried(None, "damped", "the move before", []) is None
+
+
+def test_a_damping_shrunk_to_nothing_takes_the_least_norm_step() -> None:
+    """After many steps that each lowered the error lambda is tiny; with fewer indices than
+    coefficients J'J + lambda I is then singular: the step is its limit, J's least-norm
+    solution, with a note (it used to raise numpy's LinAlgError out of `brachi learn`)."""
+    learner = make_learner("damped", problem(jacobian=None))
+    learner.lam = learner.lam0 = 0.0
+    W = np.hstack([W_TRUE[:, :M], np.zeros((M, N - M))])  # two coefficients it ignores
+    e = np.arange(1.0, M + 1)
+    step = learner._damped_step(W, e)
+    assert np.allclose(step, np.linalg.lstsq(W, e, rcond=None)[0])
+    assert np.allclose(W @ step, e) and step[M:] == pytest.approx(0.0)
+    assert len(learner.notes) == 1 and "least-norm" in learner.notes[0]
