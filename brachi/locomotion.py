@@ -21,6 +21,7 @@ import numpy as np
 from brachi.config.models import BehaviourTree, IndexSpec, Scenario
 from brachi.control import desired_trajectories
 from brachi.measure.tracking import Record, sample
+from brachi.sim.chunks import low_passed
 from brachi.sim.cog_model import cog_model
 from brachi.sim.grip import NO_BAR, CatchMeter, GripState
 from brachi.sim.robot import SIDES
@@ -473,14 +474,8 @@ class _MoveSchedule:
 
     def _sensed(self, rows: np.ndarray) -> list[float]:
         """`LoadSense`'s low-passed load after each row, by its recurrence."""
-        f = rows[:, self.runner._wrist_cols[self.side]]
-        # |f| as np.linalg.norm sums a 3-vector's squares, in this order
-        magnitude = np.sqrt((f[:, 0] * f[:, 0] + f[:, 1] * f[:, 1]) + f[:, 2] * f[:, 2])
-        value, blend, out = self.sense.load, self.sense.blend, []
-        for m in magnitude.tolist():
-            value += blend * (m - value)
-            out.append(value)
-        return out
+        return low_passed(self.sense.load, self.sense.blend,
+                          rows[:, self.runner._wrist_cols[self.side]])
 
     def _approach_rows(self, rows: np.ndarray) -> None:
         """`_approach` over these rows: math.hypot's distance, recomputed where np.hypot's is

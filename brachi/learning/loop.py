@@ -48,9 +48,12 @@ class Outcome:
 
 
 def drive(learner: Learner, evaluate: Evaluate, budget: int,
-          prefetch: Prefetch | None = None, any_role: bool = False) -> Outcome:
+          prefetch: Prefetch | None = None, any_role: bool = False,
+          spent: Callable[[str], str] | None = None) -> Outcome:
     """Ask, evaluate and tell until success, budget (trials) or the learner stops.
     any_role: a probe that succeeds ends the run too (its point is then the estimate).
+    spent: the message when the budget runs out, given "within N trials" (default: no held
+    catch within them).
 
     The batch is told back when its points ran (all of them, or up to a failed current point
     whose probes are skipped), so a run that ends inside a batch leaves the learner one batch
@@ -64,14 +67,15 @@ def drive(learner: Learner, evaluate: Evaluate, budget: int,
     index, steps, failures = 0, 0, 0
     first: int | None = None
     wall: list[float] = []
-    spent = f"no held catch within {budget} trial{'' if budget == 1 else 's'}"
+    within = f"within {budget} trial{'' if budget == 1 else 's'}"
+    spent = spent or (lambda within: f"no held catch {within}")
 
     def end(message: str) -> Outcome:
         return Outcome(False, steps, index, message, learner.estimate, first, None, wall)
 
     while True:
         if index >= budget:
-            return end(spent)
+            return end(spent(within))
         points = learner.propose()
         if not points:
             return end(learner.stopped or f"{learner.name} proposed nothing more")
@@ -83,7 +87,7 @@ def drive(learner: Learner, evaluate: Evaluate, budget: int,
         perfs: list[np.ndarray] = []
         for k, point in enumerate(points):
             if index >= budget:
-                return end(spent)
+                return end(spent(within))
             p, ok = evaluate(index, steps, point)
             p = np.asarray(p, float)
             wall.append(time.perf_counter() - t0)

@@ -100,7 +100,9 @@ def learn(scenario: Scenario, tree: BehaviourTree, out: Path | None = None,
     trials.start(runner, workers)
     try:
         outcome = drive(agent, trials.evaluate, budget,
-                        trials.prefetch if trials.pool is not None else None, any_role)
+                        trials.prefetch if trials.pool is not None else None, any_role,
+                        spent=lambda within: _spent(within, trials.trials,
+                                                    scenario.learning.success))
     finally:
         trials.close()
     trials.check_all_replayed()
@@ -109,8 +111,7 @@ def learn(scenario: Scenario, tree: BehaviourTree, out: Path | None = None,
     result = LearnResult(
         success=outcome.success, steps=outcome.steps, n_trials=len(trials.trials),
         coefficients=dict(zip(names, outcome.estimate.tolist(), strict=True)),
-        trials=trials.trials, message=_why_not(outcome, trials.trials, scenario.learning.success),
-        notes=list(agent.notes),
+        trials=trials.trials, message=outcome.message, notes=list(agent.notes),
         wall_time=time.perf_counter() - t_start, learner=name,
         first_success=outcome.first_success, trial_wall=outcome.wall,
         best=trials.last_current, jacobian=getattr(agent, "W", None))
@@ -119,21 +120,19 @@ def learn(scenario: Scenario, tree: BehaviourTree, out: Path | None = None,
     return result
 
 
-def _why_not(outcome, trials: list[dict], rule: str) -> str:
-    """The outcome's message, made exact when the budget ran out after held catches that were
-    not a success: outside an index's tolerance, or probes (success counts current points)."""
-    if outcome.success or not outcome.message.startswith("no held catch within"):
-        return outcome.message
-    within = outcome.message.removeprefix("no held catch within ")
+def _spent(within: str, trials: list[dict], rule: str) -> str:
+    """Why the budget ran out: no held catch, or held catches that were no success (outside
+    an index's tolerance, or probes: success counts current points)."""
     held = [t for t in trials if t.get("held")]
     good = [t for t in held if rule != "catch_and_tolerance"
             or all(t.get("within_tolerance", {}).values())]
     if not held:
-        return outcome.message
+        return f"no held catch {within}"
+    within = within.replace("within ", "in ", 1)
     if not good:
-        return (f"no held catch with every index within its tolerance in {within} "
+        return (f"no held catch with every index within its tolerance {within} "
                 f"({len(held)} held catch{'' if len(held) == 1 else 'es'} outside it)")
-    return (f"no held catch of a current point in {within} ({len(good)} of probes, which "
+    return (f"no held catch of a current point {within} ({len(good)} of probes, which "
             "do not count)")
 
 

@@ -67,6 +67,20 @@ class ChunkSchedule(Schedule, Protocol):
     def cut(self, a: int, sensors: np.ndarray) -> int: ...
 
 
+def low_passed(value: float, blend: float, forces: np.ndarray) -> list[float]:
+    """A wrist load low-passed over rows of force 3-vectors (N), from `value`: the recurrence
+    `GripCheck` and `LoadSense` run a step at a time, in the same floats (each magnitude as
+    numpy's 3-vector dot sums the squares, in this order)."""
+    f = forces
+    magnitude = np.sqrt((f[:, 0] * f[:, 0] + f[:, 1] * f[:, 1]) + f[:, 2] * f[:, 2])
+    out: list[float] = []
+    keep = out.append
+    for m in magnitude.tolist():
+        value = value + blend * (m - value)
+        keep(value)
+    return out
+
+
 class Rollouts:
     """One model's rollout buffers (`rows` steps at most), made once and reused by every run
     of a `TrialRunner`; not to be shared between threads."""
@@ -114,14 +128,20 @@ class _Jaws:
             if state.holding[side] != NO_BAR or (armed is not None and side not in armed):
                 continue
             p, v = sensordata[self.pos[side]], sensordata[self.linvel[side]]
-            bars = [b for b in range(len(self.grips.bars)) if b != state.released[side]
-                    and (armed is None or armed[side] == b)]
+            bars = self._closable(side)
             if not bars:
                 continue
             axes = self.grips.bars[bars]
             gap = float(np.hypot(axes[:, 0] - p[1], axes[:, 1] - p[2]).min()) - self.reach
             steps = min(steps, gap / (max(float(np.sqrt(v @ v)), SLOWEST) * dt))
         return int(min(steps, OPEN_CHUNK)) if np.isfinite(steps) else OPEN_CHUNK
+
+    def _closable(self, side: str) -> list[int]:
+        """The bars side's open jaw may close on: not the one it let go of, and the armed
+        one only when the controller arms it."""
+        state, armed = self.stepper.state, self.stepper.check.armed
+        return [b for b in range(len(self.grips.bars)) if b != state.released[side]
+                and (armed is None or armed[side] == b)]
 
     def first(self, sensors: np.ndarray) -> tuple[int, dict[str, list[float]]]:
         """The first row where a grip could change (len(sensors) if none), and each held
@@ -141,7 +161,6 @@ class _Jaws:
 
     def _closing(self, rows: np.ndarray, side: str) -> int:
         """The first row where side's open jaw could close on a bar (len(rows) if none)."""
-        state, armed = self.stepper.state, self.stepper.check.armed
         p, v, z = rows[:, self.pos[side]], rows[:, self.linvel[side]], rows[:, self.zaxis[side]]
         near = ((np.abs(p[:, 0]) <= self.half_length)
                 & (np.abs(rows[:, self.xaxis[side]]) >= self.alignment)
@@ -150,9 +169,7 @@ class _Jaws:
         # a bar farther than the reach from every row's grip site cannot be closed on
         lo_y, hi_y = p[:, 1].min() - self.reach, p[:, 1].max() + self.reach
         lo_z, hi_z = p[:, 2].min() - self.reach, p[:, 2].max() + self.reach
-        for bar, (y, zb) in enumerate(self.grips.bars):
-            if bar == state.released[side] or (armed is not None and armed[side] != bar):
-                continue
+        for y, zb in self.grips.bars[self._closable(side)]:
             if not (lo_y <= y <= hi_y and lo_z <= zb <= hi_z):
                 continue
             oy, oz = y - p[:, 1], zb - p[:, 2]
@@ -166,15 +183,7 @@ class _Jaws:
                limit: float) -> tuple[list[float], int]:
         """`GripCheck`'s load recurrence over the rows; the row where it first passes the
         limit cuts the chunk there (len(rows) if none)."""
-        f = rows[:, self.force[side]]
-        # a 3-vector's dot is this sum, in this order: the check's force.dot(force)
-        magnitude = np.sqrt((f[:, 0] * f[:, 0] + f[:, 1] * f[:, 1]) + f[:, 2] * f[:, 2])
-        value = self.stepper.state.load[side]
-        out: list[float] = []
-        keep = out.append
-        for m in magnitude.tolist():
-            value = value + blend * (m - value)  # GripCheck's `value += ...`, in floats
-            keep(value)
+        out = low_passed(self.stepper.state.load[side], blend, rows[:, self.force[side]])
         over = np.flatnonzero(np.array(out) > limit) if out else []
         if len(over):
             return out[:int(over[0])], int(over[0])
@@ -213,9 +222,9 @@ class ChunkStepper(Stepper):
             if i >= self.stop or i == n:
                 return i
             data.ctrl[:] = schedule.controls(i)
-            end = min(schedule.horizon(i), self.stop, n, i + self._cap(),
-                      n if until is None or until <= i else until)
-            if i < python_until or end - i < MIN_CHUNK:
+            if i < python_until or (end := min(
+                    schedule.horizon(i), self.stop, n, i + self._cap(),
+                    n if until is None or until <= i else until)) - i < MIN_CHUNK:
                 if not self._python_step(i, schedule):
                     return i
                 i += 1
