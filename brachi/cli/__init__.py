@@ -51,7 +51,17 @@ app = typer.Typer(
 
 def _version(value: bool) -> None:
     if value:
-        typer.echo(f"brachi {brachi.__version__}")
+        from importlib.metadata import PackageNotFoundError, version
+
+        def of(dist: str) -> str:
+            try:
+                return version(dist)
+            except PackageNotFoundError:
+                return "not installed"
+
+        # the physics the results depend on (pyproject.toml pins it)
+        typer.echo(f"brachi {brachi.__version__} (MuJoCo {of('mujoco')}, dm_control "
+                   f"{of('dm-control')})")
         raise typer.Exit()
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import importlib.metadata
 import json
 import os
 import re
@@ -22,6 +23,9 @@ SHIPPED = sorted([*ROOT.glob("behaviours/*.yaml"), *ROOT.glob("scenarios/*.yaml"
                   *ROOT.glob("scenarios/sweeps/*.yaml")])
 LOCOMOTION = ["leg stretch", "body rotation 2", "body lift", "arm reaching"]
 INDICES = ["d_hand", "x_hand", "g_cog", "theta_body", "theta_shld", "x_neck"]
+# the physics the results depend on, named beside brachi's own version
+VERSION = (f"brachi {brachi.__version__} (MuJoCo {mujoco.__version__}, dm_control "
+           f"{importlib.metadata.version('dm-control')})")
 
 
 
@@ -54,7 +58,7 @@ def test_every_help_shows_an_example(invoke, command: list[str]) -> None:
 def test_version(invoke) -> None:
     result = invoke("--version")
     assert result.exit_code == 0, result.output
-    assert result.stdout.strip() == f"brachi {brachi.__version__}"
+    assert result.stdout.strip() == VERSION
 
 
 # --------------------------------------------------------------------------- check
@@ -286,7 +290,7 @@ def test_import_is_cheap_and_headless_defaults_to_egl() -> None:
 def test_python_dash_m() -> None:
     out = subprocess.run([sys.executable, "-m", "brachi", "--version"], check=True,
                          capture_output=True, text=True)
-    assert out.stdout.strip() == f"brachi {brachi.__version__}"
+    assert out.stdout.strip() == VERSION
 
 
 def test_the_command_ends_at_once_but_a_profiler_still_writes_its_results(tmp_path) -> None:
@@ -298,5 +302,5 @@ def test_the_command_ends_at_once_but_a_profiler_still_writes_its_results(tmp_pa
     stats = tmp_path / "brachi.prof"
     done = subprocess.run([sys.executable, "-m", "cProfile", "-o", str(stats), "-m", "brachi",
                            "--version"], capture_output=True, text=True, check=False)
-    assert done.returncode == 0 and done.stdout.strip() == f"brachi {brachi.__version__}"
+    assert done.returncode == 0 and done.stdout.strip() == VERSION
     assert stats.stat().st_size > 0
