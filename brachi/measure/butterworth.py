@@ -2,11 +2,22 @@
 
 The numbers are SciPy's `signal.butter(N, Wn)` and `signal.filtfilt(b, a, x, axis=0)` (odd
 padding of 3 * max(len(a), len(b)) samples, steady-state initial conditions) to the bit, step
-for step (tests/measure/test_butterworth.py compares them): importing scipy.signal costs
-most of a second of every command's start, the filter itself a few lines.
+for step (tests/unit/test_scipy_equal.py compares them): importing scipy.signal costs 1-3 s
+of a command's start, the filter itself a few lines. Each pass runs in SciPy's own C loop
+(`_linear_filter`, what `lfilter` calls), loaded from its extension file alone (1 ms, no
+scipy.signal import), once it has given the numpy recurrence's numbers on a probe; where
+SciPy has no such file, the numpy recurrence runs (the same numbers, 8 x slower: about 6 ms
+of a trial's tracker, with the GIL held).
 """
 
 from __future__ import annotations
+
+import functools
+import importlib.machinery
+import importlib.util
+import sys
+from collections.abc import Callable
+from pathlib import Path
 
 import numpy as np
 
@@ -87,6 +98,59 @@ def _steady_state(b: np.ndarray, a: np.ndarray) -> np.ndarray:
 
 
 def _lfilter(b: np.ndarray, a: np.ndarray, x: np.ndarray, zi: np.ndarray) -> np.ndarray:
+    """Direct form II transposed along axis 0 from delay state `zi` (b, a normalised), in
+    SciPy's C loop when it loaded, else `_recurrence`."""
+    loop = c_loop()
+    if loop is None:
+        return _recurrence(b, a, x, zi)
+    return loop(b, a, x, 0, zi)[0]
+
+
+@functools.cache
+def c_loop() -> Callable | None:
+    """SciPy's `_linear_filter(b, a, x, axis, zi) -> (y, zf)` from its extension file, or None
+    when it is absent, does not load, or differs from `_recurrence` on a probe."""
+    loop = getattr(sys.modules.get("scipy.signal._sigtools"), "_linear_filter", None)
+    if loop is None:
+        loop = _load_loop()
+    if loop is None:
+        return None
+    rng = np.random.default_rng(0)
+    b, a = _normalised(*butter(2, 0.2))
+    x, zi = rng.normal(size=(64, 3)), rng.normal(size=(2, 3))
+    try:
+        same = np.array_equal(loop(b, a, x, 0, zi)[0], _recurrence(b, a, x, zi)) and \
+            np.array_equal(loop(b, a, x[::-1], 0, zi)[0], _recurrence(b, a, x[::-1], zi))
+    except (TypeError, ValueError):
+        return None
+    return loop if same else None
+
+
+def _load_loop() -> Callable | None:
+    name = "scipy.signal._sigtools"
+    try:
+        spec = importlib.util.find_spec("scipy")  # finds the package without importing it
+    except (ImportError, ValueError):
+        return None
+    for folder in (spec.submodule_search_locations or []) if spec else []:
+        for suffix in importlib.machinery.EXTENSION_SUFFIXES:
+            path = Path(folder) / "signal" / f"_sigtools{suffix}"
+            if not path.is_file():
+                continue
+            loader = importlib.machinery.ExtensionFileLoader(name, str(path))
+            try:
+                module = importlib.util.module_from_spec(
+                    importlib.util.spec_from_file_location(name, path, loader=loader))
+                loader.exec_module(module)
+            except ImportError:
+                return None
+            finally:  # not left registered: a later `import scipy.signal` imports it as usual
+                sys.modules.pop(name, None)
+            return getattr(module, "_linear_filter", None)
+    return None
+
+
+def _recurrence(b: np.ndarray, a: np.ndarray, x: np.ndarray, zi: np.ndarray) -> np.ndarray:
     """Direct form II transposed along axis 0 from delay state `zi`, as SciPy's C loop runs
     it (b, a normalised): per sample y = z[0] + b[0] x, z[j - 1] = (z[j] + x b[j]) - y a[j],
     z[-1] = x b[-1] - y a[-1], each operation rounded in that order. The products of x are

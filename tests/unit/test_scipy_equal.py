@@ -16,6 +16,7 @@ from scipy.signal import filtfilt as scipy_filtfilt
 from brachi.config import load_behaviour
 from brachi.control.spline import Primitive
 from brachi.control.trajectory import behaviour_primitive
+from brachi.measure import butterworth
 from brachi.measure.butterworth import butter, filtfilt
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -70,6 +71,18 @@ def test_the_filter_is_scipys_butter_and_filtfilt(seed: int) -> None:
     np.testing.assert_array_equal(filtfilt(b, a, x[:, 0]), scipy_filtfilt(sb, sa, x[:, 0]))
 
 
+def test_the_filter_runs_scipys_c_loop_and_the_numpy_recurrence_gives_its_numbers(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    assert butterworth.c_loop() is not None  # scipy is a dependency: its loop loads
+    rng = np.random.default_rng(7)
+    b, a = butter(2, 6.0 / 30.0)
+    x = rng.normal(size=(460, 51))
+    fast = filtfilt(b, a, x)
+    monkeypatch.setattr(butterworth, "c_loop", lambda: None)
+    np.testing.assert_array_equal(filtfilt(b, a, x), fast)
+    np.testing.assert_array_equal(filtfilt(b, a, x[:, 3]), scipy_filtfilt(b, a, x[:, 3]))
+
+
 def test_a_track_no_longer_than_the_padding_is_refused() -> None:
     b, a = butter(2, 0.2)
     with pytest.raises(ValueError, match="longer than the padding"):
@@ -77,6 +90,7 @@ def test_a_track_no_longer_than_the_padding_is_refused() -> None:
 
 
 def test_running_a_trial_imports_no_scipy_and_no_matplotlib() -> None:
+    # their imports cost seconds; the filter's C loop is loaded from its file alone
     code = ("import sys; from brachi.config import load_scenario; from brachi.trial import "
             "TrialRunner; import brachi.jobs, brachi.report.meta; "
             f"s, t = load_scenario({str(ROOT / 'scenarios' / 'overhand.yaml')!r}); "
