@@ -105,10 +105,11 @@ class LearnJobResult:
 
     @property
     def success(self) -> bool:
-        """A held catch (and, when the scenario learns several moves, every one learned)."""
+        """Move 0 met its success rule (`learning.success`) and, when the scenario learns
+        several moves, every later move met its own (`continuous.success`)."""
         wanted = self.scenario.continuous.moves - 1
         return self.result.success and (wanted == 0 or (
-            self.moves is not None and self.moves.learned == wanted))
+            self.moves is not None and self.moves.caught == wanted))
 
     @property
     def report_path(self) -> Path | None:

@@ -32,7 +32,7 @@ from brachi.control import timing_range
 
 __all__ = ["MAX_JSON_BYTES", "Learned", "binary_problem", "check_learned", "check_result",
            "check_states", "check_strobe_arrays", "check_trial_arrays", "json_problem",
-           "load_learned",
+           "load_learned", "move_outcome", "move_verdict", "outside_note",
            "parse_json", "read_json", "read_sweep_rows", "resolved_models", "state_files",
            "validate_json"]
 
@@ -182,6 +182,29 @@ class MoveRecord(_Open):
     rail_events: int = Field(ge=0)
     bar_to_bar: Number
     coefficients: dict[str, float]
+
+
+def move_verdict(move: dict[str, Any]) -> str:
+    """A later move's record (result.json's ``moves``) in a word: "learned" only for a held
+    catch with every index within its tolerance, "caught and held" for one outside it (or a
+    record written before moves kept `within_tolerance`)."""
+    if not move["success"]:
+        return "not learned"
+    return "learned" if move.get("within_tolerance") else "caught and held"
+
+
+def outside_note(move: dict[str, Any]) -> str:
+    """Why a held catch is not learned: the indices outside tolerance ("" when none)."""
+    if not (move["success"] and move.get("outside_tolerance")):
+        return ""
+    return (f"not learned: {', '.join(move['outside_tolerance'])} outside tolerance at the "
+            f"catch (cost {move['catch_cost']:.2f})")
+
+
+def move_outcome(move: dict[str, Any]) -> str:
+    """`move_verdict`, and `outside_note` when there is one."""
+    note = outside_note(move)
+    return f"{move_verdict(move)}, {note}" if note else move_verdict(move)
 
 
 class ResultFile(_Open):

@@ -172,7 +172,7 @@ def _not_found(path: Path, what: str = "give a run folder written by `brachi lea
 
 
 LEARNED_MOVE_KEYS = ("move", "from_bar", "to_bar", "free_hand", "gap", "rise", "success",
-                     "coefficients")
+                     "within_tolerance", "coefficients")
 
 
 class RunFolder:

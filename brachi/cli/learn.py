@@ -105,18 +105,24 @@ def _move_trial(step: int, index: int, res: TrialResult) -> None:
 
 
 def _move_done(move: dict) -> None:
+    from brachi.run_files import move_verdict, outside_note
+
     costs = ", ".join(f"{c:.2f}" for c in move["cost"])
     how = (f"caught at once with move {move['start_from']}'s coefficients" if move["reused"]
            else f"from move {move['start_from']}'s coefficients")
     tries = f", {move['attempts']} attempts" if move["attempts"] > 1 else ""
     stdout().print(
         f"move {move['move']} (bar {move['from_bar']} -> {move['to_bar']}, {move['free_hand']} "
-        f"hand, gap {move['gap']:.3f} m, rise {move['rise']:+.3f} m): "
-        f"{'learned' if move['success'] else 'not learned'} in {move['n_trials']} trials, "
-        f"{move['steps']} steps{tries} ({how}, {move['start_why']}); cost {costs}; safety "
-        f"rails acted {move['rail_events']} times", soft_wrap=True)
+        f"hand, gap {move['gap']:.3f} m, rise {move['rise']:+.3f} m): {move_verdict(move)} in "
+        f"{_count(move['n_trials'], 'trial')}, {_count(move['steps'], 'step')}{tries} ({how}, "
+        f"{move['start_why']}); cost {costs}; safety rails acted {move['rail_events']} times"
+        + (f"; {note}" if (note := outside_note(move)) else ""), soft_wrap=True)
     for line in move["notes"]:
         stderr().print(f"  move {move['move']} {line}", markup=False, soft_wrap=True)
+
+
+def _count(n: int, noun: str) -> str:
+    return f"{n} {noun}{'' if n == 1 else 's'}"
 
 
 def _moves_done(moves: MovesResult) -> None:

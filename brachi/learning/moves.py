@@ -14,9 +14,13 @@ rise (within `SAME_GEOMETRY`: "reused" when they catch at once), else from move 
 learner that keeps a Jacobian (jacobian) starts from the last move's W instead of measuring
 one, and `damped` probes only the directions that W responds to (`brachi.learning.affine`)
 except in a move that starts from a learned move of the same hand, gap and rise (measured:
-on long.yaml's uniform ladder the full simplex there cost fewer trials). A move is learned
-at its first held catch, probe or not (the robot caught bar k + 1 and
-hung on; that trial's coefficients are the move's). A move not learned within its budget is
+on long.yaml's uniform ladder the full simplex there cost fewer trials). A move's learning
+ends at its first trial, probe or not, that meets `continuous.success`: a held catch (the
+robot caught bar k + 1 and hung on), with `catch_and_tolerance` every index within its
+tolerance too; that trial's coefficients are the move's. Under `catch` (the default) such a
+move may hold its catch outside an index's tolerance: its record says so
+(`within_tolerance`, `outside_tolerance`), and it is counted and reported as caught and
+held, not as learned (`MovesResult.outcome`). A move that meets no success within its budget is
 learned again from the next start `_starts` offers, with a fresh W, up to
 `continuous.attempts` times (each retry a safety rail: a note); learning stops at the first
 move still not learned. Because every trial of move k starts from the exact state of move
@@ -115,8 +119,25 @@ class MovesResult:
     message: str = ""
 
     @property
-    def learned(self) -> int:
+    def caught(self) -> int:
+        """Moves that met their success rule: a held catch (`continuous.success`)."""
         return sum(1 for m in self.moves if m["success"])
+
+    @property
+    def learned(self) -> int:
+        """Moves caught and held with every index within its tolerance."""
+        return sum(1 for m in self.moves if m["success"] and m["within_tolerance"])
+
+    def outcome(self) -> str:
+        """How many moves were learned: caught and held, and of those within tolerance."""
+        caught, learned = self.caught, self.learned
+        moves = f"{caught} later move{'' if caught == 1 else 's'}"
+        if caught == learned:
+            return f"{moves} learned, every index within its tolerance"
+        outside = "; ".join(f"move {m['move']}: {', '.join(m['outside_tolerance'])}"
+                            for m in self.moves if m["success"] and not m["within_tolerance"])
+        return (f"{moves} caught and held; {learned} of them learned (every index "
+                f"within its tolerance), {caught - learned} held outside it ({outside})")
 
 
 def learn_moves(scenario: Scenario, tree: BehaviourTree, first: dict[str, float],
@@ -127,7 +148,10 @@ def learn_moves(scenario: Scenario, tree: BehaviourTree, first: dict[str, float]
     Each record: move, from_bar, to_bar, free_hand, gap and rise (m), success, message,
     start_from (the move whose coefficients it started from), reused (held at its first
     trial), steps, n_trials, coefficients (learned), cost (each current trial's), catch_time,
-    bar_to_bar (s), notes, rail_events and trials. `on_move(record)` after each move.
+    bar_to_bar (s), catch_trial and catch_cost (the trial that met the success rule, None when
+    none did), within_tolerance (that trial had every index within its tolerance) and
+    outside_tolerance (the indices it had outside), notes, rail_events and trials.
+    `on_move(record)` after each move.
     """
     ladder, spec = scenario.ladder, move_scenario(scenario)
     runner = ContinuousRunner(spec, tree)  # measures the move's indices
@@ -158,12 +182,13 @@ def learn_moves(scenario: Scenario, tree: BehaviourTree, first: dict[str, float]
             on_move(record)
         after = trials.start_after(result.coefficients) if result.success else None
         if after is None:
-            out.message = f"move {k} not learned: {result.message}"
+            before = f"; before it, {out.outcome()}" if out.caught else ""
+            out.message = f"move {k} not learned: {result.message}{before}"
             return out
         start, previous = after, trials.coefficients(result.coefficients)
         if result.jacobian is not None:
             jacobian = result.jacobian
-    out.message = f"{out.learned} later moves learned"
+    out.message = out.outcome()
     return out
 
 
@@ -220,6 +245,9 @@ def _record(k: int, start: MoveStart, bar: int, gap: float, rise: float,
                       for i, t in enumerate(result.trials))
     origin, why, result = attempts[-1]
     last = trials[-1] if trials else {}
+    won = (trials[len(trials) - len(result.trials) + result.first_success]
+           if result.success and result.first_success is not None else None)
+    outside = [] if won is None else [n for n, ok in won["within_tolerance"].items() if not ok]
     return {
         "move": k, "from_bar": bar, "to_bar": bar + 1, "free_hand": SIDE[start.free_hand],
         "gap": gap, "rise": rise, "success": result.success, "message": result.message,
@@ -229,6 +257,9 @@ def _record(k: int, start: MoveStart, bar: int, gap: float, rise: float,
         "n_trials": len(trials), "coefficients": result.coefficients,
         "cost": [t["cost"] for t in trials if t["role"] == "current"],
         "catch_time": last.get("catch_time"), "bar_to_bar": last.get("bar_to_bar"),
+        "catch_trial": None if won is None else won["index"],
+        "catch_cost": None if won is None else won["cost"],
+        "within_tolerance": won is not None and not outside, "outside_tolerance": outside,
         "notes": notes, "rail_events": len(notes), "trials": trials,
     }
 

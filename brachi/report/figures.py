@@ -22,7 +22,7 @@ from brachi.report.run import Run, TrialData
 
 FIRST, FINAL = "#8c8c8c", "#1f77b4"
 TARGET_BAR, OTHER_BAR = "#d95f0e", "#777777"
-GOOD, BAD = "#2ca02c", "#d62728"
+GOOD, BAD, NEAR = "#2ca02c", "#d62728", "#ff7f0e"
 DPI = 110
 
 
@@ -298,17 +298,20 @@ def frames(run: Run) -> Figure:
 def moves(run: Run) -> Figure:
     """Top left: trials each move took to a held catch (move 0 as the paper's rule learned
     it; a later move starts from an earlier move's coefficients: one trial when they catch at
-    once). The other panels: each coefficient learned for the later moves against the gap to
-    the bar caught (m), coloured by the rise (m; a drop is negative), circles left-handed
-    moves, triangles right-handed."""
+    once), orange when that catch had an index outside its tolerance. The other panels:
+    each coefficient learned for the later moves against the gap to the bar caught (m),
+    coloured by the rise (m; a drop is negative), circles left-handed moves, triangles
+    right-handed."""
     records = run.result["moves"]
     names = list(records[0]["coefficients"]) if records else []
     fig = _figure(11, 3.0 * math.ceil((len(names) + 1) / 3))
     axes = _grid(fig, len(names) + 1)
     trials = [run.result["n_trials"], *(m["n_trials"] for m in records)]
-    colours = [GOOD, *(GOOD if m["success"] else BAD for m in records)]
+    colours = [GOOD, *(BAD if not m["success"] else NEAR if m.get("within_tolerance") is False
+                       else GOOD for m in records)]
     axes[0].bar(range(len(trials)), trials, color=colours)
-    axes[0].set(xlabel="move", ylabel="trials", title="trials per move (red: not learned)")
+    axes[0].set(xlabel="move", ylabel="trials",
+                title="trials per move (orange: held outside tolerance; red: not learned)")
     rises = np.array([m["rise"] for m in records], float)
     span = max(0.01, float(np.max(np.abs(rises)))) if rises.size else 0.01
     for ax, name in zip(axes[1:], names, strict=True):

@@ -13,6 +13,7 @@ from typing import Any
 from brachi.report.drawing import draw_pngs
 from brachi.report.figures import FIGURES, FigureSpec
 from brachi.report.run import Run, read_run
+from brachi.run_files import move_outcome
 from brachi.run_folder import RunFolder
 
 
@@ -143,10 +144,10 @@ class _Page:
         return head, rows
 
     def moves_table(self) -> tuple[list[str], list[list[str]]]:
-        head = ["move", "bars", "hand", "gap (m)", "rise (m)", "learned", "trials", "steps",
+        head = ["move", "bars", "hand", "gap (m)", "rise (m)", "outcome", "trials", "steps",
                 "started from", "rails", "bar to bar (s)"]
         rows = [[str(m["move"]), f"{m['from_bar']} -> {m['to_bar']}", m["free_hand"],
-                 f"{m['gap']:.3f}", f"{m['rise']:+.3f}", "yes" if m["success"] else "no",
+                 f"{m['gap']:.3f}", f"{m['rise']:+.3f}", move_outcome(m),
                  str(m["n_trials"]), str(m["steps"]),
                  f"move {m['start_from']} ({m['start_why']})", str(m["rail_events"]),
                  _num(m["bar_to_bar"], ".3f")] for m in self.run.result.get("moves", [])]
@@ -214,9 +215,11 @@ class _Page:
         return "\n".join(lines)
 
 
-MOVES_TEXT = ("Each later move learned from the state the move before left the robot in "
-              "(the rear hand just let go), until a held catch; its notes are in result.json's "
-              "moves.")
+MOVES_TEXT = ("Each later move's trials start from the state the move before left the robot "
+              "in (the rear hand just let go); its learning ends at its success rule, a held "
+              "catch (continuous.success). A move is learned when that catch has every index "
+              "within its tolerance; 'caught and held' names the indices it had outside. Its "
+              "notes are in result.json's moves.")
 
 _CSS = ("body{font-family:system-ui,sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;"
         "color:#222}table{border-collapse:collapse;margin:1em 0;font-size:0.9em}"

@@ -22,6 +22,7 @@ def run_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
     result = CliRunner().invoke(app, ["learn", str(CONTINUOUS), "--out", str(out),
                                       "--no-report"])
     assert result.exit_code == 0, result.output
+    (out.parent / "learn-output.txt").write_text(result.output)
     return out
 
 
@@ -71,6 +72,30 @@ def test_every_later_move_is_learned_and_recorded(run_dir: Path) -> None:
         assert m["trials"][-1]["held"]
     learned = yaml.safe_load((run_dir / "learned.yaml").read_text())
     assert [m["coefficients"] for m in learned["moves"]] == [m["coefficients"] for m in moves]
+    assert [m["within_tolerance"] for m in learned["moves"]] == [
+        m["within_tolerance"] for m in moves]
+
+
+def test_a_later_move_is_called_learned_only_within_every_tolerance(run_dir: Path) -> None:
+    """The shipped rule ends a move at its first held catch; the output tells the catches
+    with every index within its tolerance (learned) from those outside (caught and held)."""
+    moves = json.loads((run_dir / "result.json").read_text())["moves"]
+    output = (run_dir.parent / "learn-output.txt").read_text()
+    for m in moves:
+        catch = m["trials"][m["catch_trial"]]
+        assert catch["held"] and catch["cost"] == m["catch_cost"]
+        assert m["within_tolerance"] == all(catch["within_tolerance"].values())
+        assert m["outside_tolerance"] == [n for n, ok in catch["within_tolerance"].items()
+                                          if not ok]
+        line = next(x for x in output.splitlines() if x.startswith(f"move {m['move']} "))
+        verdict = "learned in" if m["within_tolerance"] else "caught and held in"
+        assert verdict in line, line
+    learned = sum(m["within_tolerance"] for m in moves)
+    summary = next(x for x in output.splitlines() if x.startswith("later moves:"))
+    if learned < len(moves):  # today's shipped continuous.yaml: 4 of 6
+        assert f"{len(moves)} later moves caught and held; {learned} of them learned" in summary
+    else:
+        assert f"{len(moves)} later moves learned, every index within" in summary
 
 
 def test_the_replay_crosses_the_eight_bars_as_the_moves_were_learned(

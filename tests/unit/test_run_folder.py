@@ -15,7 +15,8 @@ ROOT = Path(__file__).resolve().parents[2]
 
 def _move(k: int, notes: list[str]) -> dict:
     return {"move": k, "from_bar": k, "to_bar": k + 1, "free_hand": "right", "gap": 0.4,
-            "rise": 0.0, "success": False, "coefficients": {"r3": 1.1}, "notes": notes,
+            "rise": 0.0, "success": False, "within_tolerance": False, "coefficients": {"r3": 1.1},
+            "notes": notes,
             "rail_events": len(notes), "n_trials": 7, "steps": 2, "start_from": k - 1,
             "start_why": "the move before", "bar_to_bar": None}
 
