@@ -29,6 +29,24 @@ first step that does not lower the error probes the other directions around the 
 (a note) and the fit covers all n from then on. Without such a W, or with as many indices
 as coefficients, the simplex is the one above.
 
+Told which trials caught and held the bar (`drive` tells `damped` so under the success rule
+`catch_and_tolerance`, where a held catch outside tolerance goes on learning), `damped`
+after its first held catch also keeps to the catch: a missed bar's indices are read at the
+hand's closest approach, a catch's at the catch, so the two lie on branches apart. Then:
+
+- the fit has one more column, held or not, while its trials have both: the branches share
+  the slope W and differ by an offset, and the step, taken from the best trial's error, uses
+  the slope alone (without it, a missed trial next to a held one reads as a steep W and the
+  steps shrink to nothing: side-hand continuous move 1 ran 58 steps within 1e-3 of its best);
+- a step whose trial missed the bar makes the next step from the best trial half as long
+  (halving while they miss, full length again after a held one);
+- after RESTART_AFTER steps in a row that did not lower the error, it probes every
+  coefficient around the best trial (alpha each) and fits only that trial and the trials
+  from there on (a note): the fit of all trials is then no longer a local model. Once per
+  best trial; a step that would land within alpha / 10 of a trial already run restarts so
+  too, or, when this best trial had its restart, stops the learner (a note): the move's next
+  attempt takes over (`brachi.learning.moves`).
+
 Noise averages out as trials accumulate: the fit uses all of them. A failed trial (no
 finite performance) is left out of the fit; after a failed step the next one from the best
 trial is half as long (halving again while they fail, back to full length after a trial that
@@ -43,6 +61,9 @@ import numpy as np
 
 from brachi.learning.base import Point, Problem, solve_step, step_within
 from brachi.learning.secant import MAX_CONDITION
+
+RESTART_AFTER = 2  # steps in a row that did not lower the error (after a held catch)
+NEAR = 0.1  # of alpha: a step landing this near a trial already run learns nothing new
 
 
 class AffineLearner:
@@ -62,6 +83,7 @@ class AffineLearner:
         self.ps: list[np.ndarray] = []
         self.best = -1
         self.shrink = 1.0
+        self.missed = 1.0  # the step length after the last step's trial missed the bar
         self.steps = 0
         self.notes: list[str] = []
         self.stopped: str | None = None
@@ -69,6 +91,12 @@ class AffineLearner:
         self.rest: np.ndarray | None = None  # n x (n - k): the directions not probed yet
         self.widen = False  # probe `rest` next: a step did not lower the error
         self.fitted: np.ndarray | None = None  # W of the fit the last step came from
+        self.told_held = damped  # `drive` tells it which trials held (catch_and_tolerance)
+        self.held: list[bool] = []  # per trial in xs: caught and held the bar
+        self.worse = 0  # steps in a row that did not lower the error
+        self.local: int | None = None  # after a restart: the fit's first trial (and the best)
+        self.restart = False  # probe around the best trial next
+        self.restarted: int | None = None  # the best trial of the last restart
 
     @property
     def W(self) -> np.ndarray | None:
@@ -89,6 +117,8 @@ class AffineLearner:
                 f"{rest.shape[1]} other direction{'s' if rest.shape[1] > 1 else ''} around "
                 "the best trial (the last move's W responds little to them)")
             return [Point(self._probe(x, v), "probe") for v in rest.T]
+        if self.restart:
+            return self._restart()
         self.steps += 1
         if not self.xs:
             r = self.problem.start.astype(float)
@@ -105,15 +135,41 @@ class AffineLearner:
         dr = self._damped_step(W, e) if self.damped else self._newton_step(W, e)
         x, acted = step_within(x, self.shrink * dr, self.problem)
         self.notes.extend(f"step {self.steps}: {line}" for line in acted)
+        if any(self.held):
+            near = float(np.min(np.max(np.abs(np.array(self.xs) - x), axis=1)))
+            if near < NEAR * self.problem.alpha:
+                if self.restarted != self.best:
+                    self.steps -= 1  # the probes continue the step before
+                    return self._restart(f"the step would land {near:.2g} from a trial "
+                                         "already run")
+                self.stopped = (f"step {self.steps}: the step would land {near:.2g} from a "
+                                "trial already run, after a restart around the same best "
+                                "trial")
+                self.notes.append(self.stopped)
+                return []
         return [Point(x, "current")]
 
-    def tell(self, points: Sequence[np.ndarray], performances: Sequence[np.ndarray]) -> None:
+    def _restart(self, why: str = "") -> list[Point]:
+        """Probes of every coefficient around the best trial; the fit from them on."""
+        self.restart = False
+        x = self.xs[self.best]
+        self.restarted, self.local, self.lam, self.worse = self.best, len(self.xs), None, 0
+        why = why or f"{RESTART_AFTER} steps in a row did not lower the error"
+        self.notes.append(f"step {self.steps}: {why} after a held catch; probed every "
+                          "coefficient around the best trial and fit the trials from there on")
+        return [Point(self._probe(x, v), "probe", j) for j, v in enumerate(np.eye(x.size))]
+
+    def tell(self, points: Sequence[np.ndarray], performances: Sequence[np.ndarray],
+             held: Sequence[bool] | None = None) -> None:
+        """held: which of the trials caught and held the bar (None: not told)."""
         before = self.problem.cost(self.ps[self.best]) if self.best >= 0 else float("inf")
         failed = 0
-        for x, p in zip(points, performances, strict=True):
+        held = [False] * len(points) if held is None else [bool(h) for h in held]
+        for x, p, h in zip(points, performances, held, strict=True):
             if np.all(np.isfinite(p)):  # a failed trial teaches the fit nothing
                 self.xs.append(np.asarray(x, float).copy())
                 self.ps.append(np.asarray(p, float).copy())
+                self.held.append(h)
             else:
                 failed += 1
         if not self.xs:
@@ -135,6 +191,13 @@ class AffineLearner:
             lam = self.lam / self.cut if better else self.lam * self.grow
             self.lam = min(lam, self.lam0 * self.max_growth)
             self.widen = not better and self.rest is not None
+            self.worse = 0 if better else self.worse + 1
+            if any(self.held):  # keeping to the catch (see the module's docstring)
+                if not held[0]:
+                    self.shrink = 0.5 * self.missed
+                self.missed = self.shrink if not held[0] else 1.0
+                self.restart = (not self.widen and self.worse >= RESTART_AFTER
+                                and self.restarted != self.best)
 
     def _directions(self) -> bool:
         """Set `basis` and `rest` from the problem's W measured before, when it has fewer
@@ -161,16 +224,25 @@ class AffineLearner:
 
     def model(self) -> tuple[np.ndarray, np.ndarray]:
         """W (indices x coefficients) and c of the least-squares fit p = W r + c; while
-        only some directions were probed, on them (W = A B^T, B the directions)."""
+        only some directions were probed, on them (W = A B^T, B the directions). After a
+        restart, of the best trial and the trials from the restart on; with held and missed
+        trials among them, p = W r + c + d held (c: a missed trial's offset)."""
+        keep = (np.arange(len(self.xs)) if self.local is None
+                else np.array(sorted({self.best, *range(self.local, len(self.xs))})))
+        xs, ps = np.array(self.xs)[keep], np.array(self.ps)[keep]
+        held = np.array(self.held, float)[keep]
+        branch = [held] if 0 < held.sum() < held.size else []
         if self.basis is not None and self.rest is not None:
-            x0 = self.xs[0]
-            X = np.column_stack([(np.array(self.xs) - x0) @ self.basis, np.ones(len(self.xs))])
-            theta, *_ = np.linalg.lstsq(X, np.array(self.ps), rcond=None)
-            W = theta[:-1].T @ self.basis.T
-            return W, theta[-1] - W @ x0
-        X = np.column_stack([np.array(self.xs), np.ones(len(self.xs))])
-        theta, *_ = np.linalg.lstsq(X, np.array(self.ps), rcond=None)
-        return theta[:-1].T, theta[-1]
+            x0 = xs[0]
+            k = self.basis.shape[1]
+            X = np.column_stack([(xs - x0) @ self.basis, np.ones(len(xs)), *branch])
+            theta, *_ = np.linalg.lstsq(X, ps, rcond=None)
+            W = theta[:k].T @ self.basis.T
+            return W, theta[k] - W @ x0
+        n = xs.shape[1]
+        X = np.column_stack([xs, np.ones(len(xs)), *branch])
+        theta, *_ = np.linalg.lstsq(X, ps, rcond=None)
+        return theta[:n].T, theta[n]
 
     def _newton_step(self, W: np.ndarray, e: np.ndarray) -> np.ndarray:
         cond = np.linalg.cond(W)

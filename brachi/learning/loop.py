@@ -11,6 +11,10 @@ probes run again, fdls's Jacobian) continues it. Trials are evaluated in order, 
 so an optional `prefetch(jobs)` told the whole batch first may run them ahead in parallel:
 what the loop keeps (and so what it records) is exactly what a serial run keeps.
 
+`evaluate` may also say whether the trial caught and held the bar (a third value, None when
+it does not say): a learner with `told_held` is then told which of a batch's trials held
+(`tell(points, performances, held=...)`).
+
 Failed trials (a performance that is not finite: the simulation diverged) are the learners'
 to recover from (see each learner), with two rails here: when the batch's first point is a
 current point and its trial failed, the probes after it are not run (nothing is learned
@@ -27,7 +31,7 @@ import numpy as np
 
 from brachi.learning.base import Learner, Point
 
-Evaluate = Callable[[int, int, Point], tuple[np.ndarray, bool]]
+Evaluate = Callable[[int, int, Point], tuple]  # (performance, success[, held or None])
 Prefetch = Callable[[Sequence[tuple[int, Point]]], None]
 
 MAX_FAILURES = 3  # failed trials in a row that end a run
@@ -85,10 +89,11 @@ def drive(learner: Learner, evaluate: Evaluate, budget: int,
             prefetch([(index + k, p) for k, p in enumerate(points[:budget - index])])
         told: list[np.ndarray] = []
         perfs: list[np.ndarray] = []
+        held: list[bool] | None = [] if getattr(learner, "told_held", False) else None
         for k, point in enumerate(points):
             if index >= budget:
                 return end(spent(within))
-            p, ok = evaluate(index, steps, point)
+            p, ok, *caught = evaluate(index, steps, point)
             p = np.asarray(p, float)
             wall.append(time.perf_counter() - t0)
             if ok and first is None:
@@ -99,6 +104,8 @@ def drive(learner: Learner, evaluate: Evaluate, budget: int,
                                point.x.copy(), first, index - 1, wall)
             told.append(point.x)
             perfs.append(p)
+            if held is not None:
+                held = None if not caught or caught[0] is None else [*held, bool(caught[0])]
             failed = not np.all(np.isfinite(p))
             failures = failures + 1 if failed else 0
             if failures >= MAX_FAILURES:
@@ -110,4 +117,7 @@ def drive(learner: Learner, evaluate: Evaluate, budget: int,
             if failed and k == 0 and point.role == "current" and any(
                     q.role == "probe" for q in points[1:]):
                 break  # no probing around a point whose trial failed
-        learner.tell(told, perfs)
+        if held is not None:
+            learner.tell(told, perfs, held=held)
+        else:
+            learner.tell(told, perfs)

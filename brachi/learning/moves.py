@@ -18,7 +18,9 @@ on long.yaml's uniform ladder the full simplex there cost fewer trials). A move 
 at its first held catch, probe or not (the robot caught bar k + 1 and
 hung on; that trial's coefficients are the move's). A move not learned within its budget is
 learned again from the next start `_starts` offers, with a fresh W, up to
-`continuous.attempts` times (each retry a safety rail: a note); learning stops at the first
+`continuous.attempts` times (each retry a safety rail: a note); an attempt that ended with
+held catches outside tolerance (`continuous.success: catch_and_tolerance`) is first followed
+by one from its own best held catch (`best_held`); learning stops at the first
 move still not learned. Because every trial of move k starts from the exact state of move
 k - 1's learned trial, `brachi replay` from rest reproduces the learned moves, catch for
 catch.
@@ -44,6 +46,7 @@ __all__ = ["MoveTrials", "MovesResult", "carried", "learn_moves", "move_scenario
 SAME_GEOMETRY = 1e-3  # m: moves whose gap and rise differ less are the same move
 SAME = "the same hand, gap and rise"  # why a move starts from a learned move's coefficients
 SIDE = {"l": "left", "r": "right"}
+HELD = "best held catch, outside tolerance"  # why a retry starts from an attempt's own trial
 
 
 class MoveTrials:
@@ -144,7 +147,8 @@ def learn_moves(scenario: Scenario, tree: BehaviourTree, first: dict[str, float]
         gap, rise = ladder.gap(bar + 1), ladder.rise(bar + 1)
         starts = _starts(out.moves, k, start.free_hand, gap, rise, previous, first_all)
         attempts: list[tuple[int, str, LearnResult]] = []
-        for origin, why, initial in starts[:scenario.continuous.attempts]:
+        while len(attempts) < min(len(starts), scenario.continuous.attempts):
+            origin, why, initial = starts[len(attempts)]
             trials = MoveTrials(runner, start, initial)
             result = learn(spec, tree, None, on_trial, runner=trials,
                            max_trials=default_budget(spec), any_role=True,
@@ -152,6 +156,9 @@ def learn_moves(scenario: Scenario, tree: BehaviourTree, first: dict[str, float]
             attempts.append((origin, why, result))
             if result.success:
                 break
+            if (held := best_held(result, why)) is not None:
+                starts.insert(len(attempts), (k, f"attempt {len(attempts)}'s {HELD}",
+                                              {**initial, **held}))
         record = _record(k, start, bar, gap, rise, attempts)
         out.moves.append(record)
         if on_move is not None:
@@ -165,6 +172,19 @@ def learn_moves(scenario: Scenario, tree: BehaviourTree, first: dict[str, float]
             jacobian = result.jacobian
     out.message = f"{out.learned} later moves learned"
     return out
+
+
+def best_held(result: LearnResult, why: str) -> dict[str, float] | None:
+    """The coefficients the next attempt starts from after an attempt that ended with held
+    catches outside tolerance (`continuous.success: catch_and_tolerance`): its least-cost
+    held trial's, with a fresh W and simplex there; None when it held none, when that trial
+    is the one it started from, or when it itself started from an attempt's held catch (the
+    next start `_starts` offers then follows: another region)."""
+    held = [t for t in result.trials if t.get("held")]
+    if not held or why.endswith(HELD):
+        return None
+    best = min(held, key=lambda t: t["cost"])
+    return None if best["index"] == 0 else dict(best["coefficients"])
 
 
 def carried(jacobian: np.ndarray | None, learner: str, why: str,

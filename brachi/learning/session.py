@@ -205,7 +205,9 @@ class _Trials:
             self.last_current = res
         if self.on_trial is not None:
             self.on_trial(step, index, res)
-        return np.array(list(res.performance.values()), float), succeeded(self.scenario, res)
+        held = res.success if self.scenario.learning.success == "catch_and_tolerance" else None
+        return (np.array(list(res.performance.values()), float), succeeded(self.scenario, res),
+                held)
 
     def check_all_replayed(self) -> None:
         """ConfigError when the run ended before every recorded trial was asked for."""
