@@ -41,8 +41,8 @@ hand's closest approach, a catch's at the catch, so the two lie on branches apar
 - a step whose trial missed the bar makes the next step from the best trial half as long
   (halving while they miss, full length again after a held one);
 - after RESTART_AFTER steps in a row that did not lower the error, it probes every
-  coefficient around the best trial (alpha each) and fits only that trial and the trials
-  from there on (a note): the fit of all trials is then no longer a local model. Once per
+  coefficient around the best trial (alpha each) and fits only that trial, the best and the
+  trials from there on (a note): the fit of all trials is then no longer a local model. Once per
   best trial; a step that would land within alpha / 10 of a trial already run restarts so
   too, or, when this best trial had its restart, stops the learner (a note): the move's next
   attempt takes over (`brachi.learning.moves`).
@@ -96,7 +96,7 @@ class AffineLearner:
         self.worse = 0  # steps in a row that did not lower the error
         self.local: int | None = None  # after a restart: the fit's first trial (and the best)
         self.restart = False  # probe around the best trial next
-        self.restarted: int | None = None  # the best trial of the last restart
+        self.restarted: int | None = None  # the trial last probed around coefficient-wise
 
     @property
     def W(self) -> np.ndarray | None:
@@ -126,6 +126,7 @@ class AffineLearner:
             if self.damped and self._directions():
                 return [Point(r.copy(), "current"),
                         *(Point(self._probe(r, v), "probe") for v in self.basis.T)]
+            self.restarted = 0  # the simplex probed every coefficient around the start
             return [Point(r.copy(), "current"), *(
                 Point(r + a * np.eye(r.size)[j], "probe", j) for j in range(r.size))]
         W, _ = self.model()
@@ -225,10 +226,11 @@ class AffineLearner:
     def model(self) -> tuple[np.ndarray, np.ndarray]:
         """W (indices x coefficients) and c of the least-squares fit p = W r + c; while
         only some directions were probed, on them (W = A B^T, B the directions). After a
-        restart, of the best trial and the trials from the restart on; with held and missed
-        trials among them, p = W r + c + d held (c: a missed trial's offset)."""
-        keep = (np.arange(len(self.xs)) if self.local is None
-                else np.array(sorted({self.best, *range(self.local, len(self.xs))})))
+        restart, of the trial probed around, the best and the trials from the restart on;
+        with held and missed trials among them, p = W r + c + d held (c: a missed trial's
+        offset)."""
+        keep = (np.arange(len(self.xs)) if self.local is None else np.array(sorted(
+            {self.restarted, self.best, *range(self.local, len(self.xs))})))
         xs, ps = np.array(self.xs)[keep], np.array(self.ps)[keep]
         held = np.array(self.held, float)[keep]
         branch = [held] if 0 < held.sum() < held.size else []

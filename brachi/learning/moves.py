@@ -156,7 +156,7 @@ def learn_moves(scenario: Scenario, tree: BehaviourTree, first: dict[str, float]
             attempts.append((origin, why, result))
             if result.success:
                 break
-            if (held := best_held(result, why)) is not None:
+            if (held := best_held(result, why, len(starts) > len(attempts))) is not None:
                 starts.insert(len(attempts), (k, f"attempt {len(attempts)}'s {HELD}",
                                               {**initial, **held}))
         record = _record(k, start, bar, gap, rise, attempts)
@@ -174,14 +174,14 @@ def learn_moves(scenario: Scenario, tree: BehaviourTree, first: dict[str, float]
     return out
 
 
-def best_held(result: LearnResult, why: str) -> dict[str, float] | None:
+def best_held(result: LearnResult, why: str, others: bool = True) -> dict[str, float] | None:
     """The coefficients the next attempt starts from after an attempt that ended with held
     catches outside tolerance (`continuous.success: catch_and_tolerance`): its least-cost
     held trial's, with a fresh W and simplex there; None when it held none, when that trial
-    is the one it started from, or when it itself started from an attempt's held catch (the
-    next start `_starts` offers then follows: another region)."""
+    is the one it started from, or when it itself started from an attempt's held catch and
+    `others` (starts `_starts` offers) are left: one of them follows then, another region."""
     held = [t for t in result.trials if t.get("held")]
-    if not held or why.endswith(HELD):
+    if not held or (others and why.endswith(HELD)):
         return None
     best = min(held, key=lambda t: t["cost"])
     return None if best["index"] == 0 else dict(best["coefficients"])
