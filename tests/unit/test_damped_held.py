@@ -102,9 +102,9 @@ def test_steps_that_do_not_lower_the_error_after_a_held_catch_probe_around_the_b
 
 
 def test_a_step_onto_a_trial_already_run_restarts_then_stops_the_learner() -> None:
-    start = np.ones(N)
-    learner = make_learner("damped", problem(target=W_TRUE @ start + OFFSET))
-    simplex = learner.propose()  # the start holds and meets p*: the step from it is nil
+    hit = np.ones(N) + 0.05 * np.eye(N)[0]  # the simplex's first probe holds and meets p*:
+    learner = make_learner("damped", problem(target=W_TRUE @ hit + OFFSET))  # a nil step
+    simplex = learner.propose()
     xs = [p.x for p in simplex]
     learner.tell(xs, [W_TRUE @ x + OFFSET for x in xs], held=[True] * len(xs))
     probes = learner.propose()
@@ -114,6 +114,15 @@ def test_a_step_onto_a_trial_already_run_restarts_then_stops_the_learner() -> No
     learner.tell(xs, [W_TRUE @ x + OFFSET for x in xs], held=[True] * len(xs))
     assert learner.propose() == []
     assert learner.stopped is not None and "after a restart" in learner.stopped
+
+
+def test_the_simplex_counts_as_the_restart_around_the_start() -> None:
+    start = np.ones(N)  # the start holds and meets p*: the step from it is nil, and its
+    learner = make_learner("damped", problem(target=W_TRUE @ start + OFFSET))  # simplex
+    simplex = learner.propose()  # probed every coefficient around it already
+    xs = [p.x for p in simplex]
+    learner.tell(xs, [W_TRUE @ x + OFFSET for x in xs], held=[True] * len(xs))
+    assert learner.propose() == [] and "after a restart" in learner.stopped
 
 
 class Recorder:
@@ -151,6 +160,7 @@ def test_a_retry_starts_from_the_attempts_best_held_catch() -> None:
         trial(3, 0.5, False, 1.3)])
     assert best_held(result, "the move before") == {"r1": 1.2}
     assert best_held(result, f"attempt 1's {HELD}") is None  # then another start
+    assert best_held(result, f"attempt 1's {HELD}", others=False) == {"r1": 1.2}  # none left
     result.trials = [trial(0, 1.0, True, 1.0), trial(1, 2.0, True, 1.1)]
     assert best_held(result, "the move before") is None  # it started there
     result.trials = [trial(0, 1.0, False, 1.0)]
