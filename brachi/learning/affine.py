@@ -62,7 +62,7 @@ import numpy as np
 from brachi.learning.base import Point, Problem, solve_step, step_within
 from brachi.learning.secant import MAX_CONDITION
 
-RESTART_AFTER = 2  # steps in a row that did not lower the error (after a held catch)
+RESTART_AFTER = 3  # steps in a row that did not lower the error (after a held catch)
 NEAR = 0.1  # of alpha: a step landing this near a trial already run learns nothing new
 
 
