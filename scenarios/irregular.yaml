@@ -114,7 +114,7 @@ continuous:
       target: 0.1
       tolerance: 0.15
   learner: damped           # Levenberg-Marquardt on an affine fit of all its trials
-  max_steps: 12             # a later move's budget: 67 trials (then up to 3 more attempts)
-  attempts: 4
-  success: catch_and_tolerance  # a later move is learned at a held catch with every index
-                                # within its tolerance, not at its first held catch
+  max_steps: 12             # a later move's budget: 67 trials (then up to 2 more attempts)
+  # success: catch (the default): a move ends at its first held catch, which the output calls
+  # learned only with every index within its tolerance; --set continuous.success=
+  # catch_and_tolerance learns every move into tolerance, in more trials (docs/commands.md)

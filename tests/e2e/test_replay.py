@@ -77,8 +77,9 @@ def test_every_later_move_is_learned_and_recorded(run_dir: Path) -> None:
 
 
 def test_a_later_move_is_called_learned_only_within_every_tolerance(run_dir: Path) -> None:
-    """The shipped rule ends a move at its first held catch; the output tells the catches
-    with every index within its tolerance (learned) from those outside (caught and held)."""
+    """The output tells a held catch with every index within its tolerance (learned) from
+    one outside it (caught and held); continuous.yaml's rule, catch_and_tolerance, ends a
+    move only at the first."""
     moves = json.loads((run_dir / "result.json").read_text())["moves"]
     output = (run_dir.parent / "learn-output.txt").read_text()
     for m in moves:
@@ -92,10 +93,8 @@ def test_a_later_move_is_called_learned_only_within_every_tolerance(run_dir: Pat
         assert verdict in line, line
     learned = sum(m["within_tolerance"] for m in moves)
     summary = next(x for x in output.splitlines() if x.startswith("later moves:"))
-    if learned < len(moves):  # today's shipped continuous.yaml: 4 of 6
-        assert f"{len(moves)} later moves caught and held; {learned} of them learned" in summary
-    else:
-        assert f"{len(moves)} later moves learned, every index within" in summary
+    assert learned == len(moves)  # the rule: every index within its tolerance
+    assert f"{len(moves)} later moves learned, every index within" in summary
 
 
 def test_the_replay_crosses_the_eight_bars_as_the_moves_were_learned(
@@ -187,3 +186,24 @@ def test_a_run_with_later_moves_makes_its_report(run_dir: Path) -> None:
     result = CliRunner().invoke(app, ["report", str(run_dir)])
     assert result.exit_code == 0, result.output
     assert (run_dir / "report.html").is_file()
+
+
+@pytest.mark.slow
+def test_under_catch_a_held_catch_outside_tolerance_is_caught_and_held_not_learned(
+        tmp_path: Path) -> None:
+    """continuous.yaml under `catch`, moves 1-3: move 3's first held catch has d_hand outside
+    its tolerance (measured 2026-12-23); the run succeeds by its rule and says so."""
+    result = CliRunner().invoke(app, [
+        "learn", str(CONTINUOUS), "--out", str(tmp_path / "run"), "--no-report",
+        "--set", "continuous.success=catch", "--set", "continuous.moves=4"])
+    assert result.exit_code == 0, result.output
+    moves = json.loads((tmp_path / "run" / "result.json").read_text())["moves"]
+    outside = [m for m in moves if not m["within_tolerance"]]
+    assert all(m["success"] for m in moves) and outside
+    for m in outside:
+        assert m["outside_tolerance"] and m["catch_cost"] == m["trials"][m["catch_trial"]]["cost"]
+        line = next(x for x in result.output.splitlines() if x.startswith(f"move {m['move']} "))
+        assert "caught and held in" in line and "not learned: " in line, line
+    summary = next(x for x in result.output.splitlines() if x.startswith("later moves:"))
+    assert (f"3 later moves caught and held; {3 - len(outside)} of them learned"
+            in summary), summary
