@@ -15,7 +15,7 @@ import numpy as np
 from matplotlib import rc_context
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
-from matplotlib.patches import Circle
+from matplotlib.patches import Circle, Patch
 
 from brachi.config.models import LadderSpec
 from brachi.report.run import Run, TrialData
@@ -310,8 +310,10 @@ def moves(run: Run) -> Figure:
     colours = [GOOD, *(BAD if not m["success"] else NEAR if m.get("within_tolerance") is False
                        else GOOD for m in records)]
     axes[0].bar(range(len(trials)), trials, color=colours)
-    axes[0].set(xlabel="move", ylabel="trials",
-                title="trials per move (orange: held outside tolerance; red: not learned)")
+    axes[0].set(xlabel="move", ylabel="trials", title="trials per move")
+    axes[0].legend(handles=[Patch(color=c, label=t) for c, t in (
+        (GOOD, "learned"), (NEAR, "held outside tolerance"), (BAD, "not learned"))
+        if c in colours], fontsize=7)
     rises = np.array([m["rise"] for m in records], float)
     span = max(0.01, float(np.max(np.abs(rises)))) if rises.size else 0.01
     for ax, name in zip(axes[1:], names, strict=True):
