@@ -42,6 +42,7 @@ from brachi.config.models import BehaviourTree, Scenario
 from brachi.learning.session import LearnResult, OnTrial, default_budget, learn
 from brachi.locomotion import ContinuousRunner, MoveStart, mirror_flips
 from brachi.measure import indices
+from brachi.run_files import move_verdict
 from brachi.trial import TrialResult
 
 __all__ = ["MoveTrials", "MovesResult", "carried", "learn_moves", "move_scenario",
@@ -128,8 +129,8 @@ class MovesResult:
 
     @property
     def learned(self) -> int:
-        """Moves caught and held with every index within its tolerance."""
-        return sum(1 for m in self.moves if m["success"] and m["within_tolerance"])
+        """Moves caught and held with every index within its tolerance (`move_verdict`)."""
+        return sum(1 for m in self.moves if move_verdict(m) == "learned")
 
     def outcome(self) -> str:
         """How many moves were learned: caught and held, and of those within tolerance."""
@@ -138,7 +139,7 @@ class MovesResult:
         if caught == learned:
             return f"{moves} learned, every index within its tolerance"
         outside = "; ".join(f"move {m['move']}: {', '.join(m['outside_tolerance'])}"
-                            for m in self.moves if m["success"] and not m["within_tolerance"])
+                            for m in self.moves if move_verdict(m) == "caught and held")
         return (f"{moves} caught and held; {learned} of them learned (every index "
                 f"within its tolerance), {caught - learned} held outside it ({outside})")
 

@@ -131,8 +131,9 @@ def _load_loop() -> Callable | None:
     try:
         spec = importlib.util.find_spec("scipy")  # finds the package without importing it
     except (ImportError, ValueError):
-        return None
-    for folder in (spec.submodule_search_locations or []) if spec else []:
+        spec = None
+    folders = spec.submodule_search_locations if spec is not None else None
+    for folder in folders or []:
         for suffix in importlib.machinery.EXTENSION_SUFFIXES:
             path = Path(folder) / "signal" / f"_sigtools{suffix}"
             if not path.is_file():
