@@ -4,10 +4,12 @@
    `data.ctrl[:] = u[i]; mj_step(model, data)` replays a trial's control sequence and grip
    events (the same physics: the final states are compared bit for bit), against
    `TrialRunner.run` whole (set-points, grip checks, markers, tracker and indices) with the
-   C engine (`mujoco.rollout` in chunks) and with the Python step loop, on the untuned trial
-   (a miss) and the learned one (a catch). Beside the whole trial, the C engine's step loop
-   alone (`ChunkStepper.run`: rollout, grip checks, records) and its rollout calls alone,
-   each against the bare loop: how much of a trial's time is MuJoCo's.
+   C engine (`mujoco.rollout` in chunks, collision detection skipped where no contact can
+   happen) and with the Python step loop, on the untuned trial (a miss) and the learned one
+   (a catch). Beside the whole trial, the C engine's step loop alone (`ChunkStepper.run`:
+   rollout, grip checks, records) and its rollout calls alone, each against the bare loop:
+   how much of a trial's time is MuJoCo's; and the share of the engine's steps rolled out
+   without collision detection.
 2. The trials of a learning step (step 1 of over-hand: the current point and its 5 probes)
    on one trial runner against `--workers` runners (this thread and worker threads), each
    trial from the start (`threads_speedup`) and each from the last trial's release state
@@ -115,7 +117,7 @@ def engine_vs_raw(fast: TrialRunner, slow: TrialRunner, values: dict[str, float]
     engine's step loop alone and its rollout calls alone, as a rate of the trial's steps."""
     trial = slow.run(values, seed=0, keep=True)
     fast.reuse_prefix = False  # every run from the start, as the other two
-    raw, c, py, loop, calls, same = [], [], [], [], [], True
+    raw, c, py, loop, calls, same, free = [], [], [], [], [], True, 0.0
     for _ in range(rounds):
         seconds, steps, qpos = raw_replay(slow, trial)
         raw.append(steps / seconds)
@@ -127,6 +129,7 @@ def engine_vs_raw(fast: TrialRunner, slow: TrialRunner, values: dict[str, float]
             if runner is fast:
                 loop.append(steps / stepping.seconds)
                 calls.append(steps / ro.seconds)
+                free = fast.steps_free / fast.steps_in_c
             same = same and bool(np.array_equal(qpos, runner.data.qpos)) and \
                 result.summary() == trial.summary()
 
@@ -136,7 +139,8 @@ def engine_vs_raw(fast: TrialRunner, slow: TrialRunner, values: dict[str, float]
     return {"steps": steps, "caught": trial.caught, "raw": statistics.median(raw),
             "c": statistics.median(c), "python": statistics.median(py),
             "ratio": ratio(c), "python_ratio": ratio(py), "step_loop_ratio": ratio(loop),
-            "rollout_ratio": ratio(calls), "same_state": same}
+            "rollout_ratio": ratio(calls), "without_collision_detection": free,
+            "same_state": same}
 
 
 def step_trials(scenario, tree, workers: int, rounds: int, reuse: bool) -> dict:
@@ -262,7 +266,8 @@ def main() -> None:
               f"{r['c']:6.0f}, {r['ratio']:.2f} x; Python loop engine {r['python']:6.0f}, "
               f"{r['python_ratio']:.2f} x{'' if r['same_state'] else '  (results differ!)'}")
         print(f"  {'':<24} the C engine's step loop alone {r['step_loop_ratio']:.2f} x, its "
-              f"rollout calls alone {r['rollout_ratio']:.2f} x the bare loop")
+              f"rollout calls alone {r['rollout_ratio']:.2f} x the bare loop; "
+              f"{r['without_collision_detection']:.0%} of its steps without collision detection")
     steps = {}
     for reuse, label in ((False, "each from the start"), (True, "from the last release")):
         s = steps[reuse] = step_trials(scenario, tree, args.workers, args.rounds, reuse)

@@ -31,7 +31,7 @@ from brachi.sim.cog_model import cog_model
 from brachi.sim.grip import NO_BAR, CatchMeter, Grips, GripState
 from brachi.sim.prefix import Prefix, fingerprint
 from brachi.sim.robot import HAND_OF, SIDES
-from brachi.sim.sensors import COM, FORCE, LINVEL, POS, XAXIS, columns, site_columns
+from brachi.sim.sensors import COM, FORCE, LINVEL, POS, XAXIS, block, columns, site_columns
 from brachi.sim.stepper import Stepper
 from brachi.sim.task import PREFIX, Brachiation, actuated_joints
 
@@ -174,20 +174,23 @@ class TrialRunner:
         self.on_prefix: Callable[[], None] | None = None  # told when a release state is kept
         self.abandon: threading.Event | None = None  # set: the C engine stops the trial
         self.steps_in_c = self.steps_reused = 0  # of the last trial
+        self.steps_free = 0  # of steps_in_c, those without collision detection
 
     def _sensor_columns(self) -> None:
         """Where the C engine finds what the trial records (`brachi.sim.sensors`)."""
         model = self.model
         self._site_cols = site_columns(model, POS, self.markers)
-        self._com_cols = columns(model, COM)
-        self._force_cols = np.concatenate([columns(model, f"{FORCE}{a.name.removeprefix(PREFIX)}")
-                                           for a in (model.actuator(i) for i in range(model.nu))])
-        self._free_pos = columns(model, f"{POS}grip_{self.free}")
-        self._free_vel = columns(model, f"{LINVEL}{self.free}")
+        # one block of columns is a slice: a view of rollout's rows, not a copy
+        self._com_cols = block(columns(model, COM))
+        self._force_cols = block(np.concatenate([
+            columns(model, f"{FORCE}{a.name.removeprefix(PREFIX)}")
+            for a in (model.actuator(i) for i in range(model.nu))]))
+        self._free_pos = block(columns(model, f"{POS}grip_{self.free}"))
+        self._free_vel = block(columns(model, f"{LINVEL}{self.free}"))
         self._free_x = int(columns(model, f"{XAXIS}{self.free}")[0])
         qpos = mujoco.mj_stateSize(model, mujoco.mjtState.mjSTATE_TIME)
-        self._qpos_cols = qpos + self.model.jnt_qposadr[self.model.actuator_trnid[:, 0]]
-        self._qvel_cols = qpos + model.nq + self._dof
+        self._qpos_cols = block(qpos + self.model.jnt_qposadr[self.model.actuator_trnid[:, 0]])
+        self._qvel_cols = block(qpos + model.nq + self._dof)
 
     @property
     def starts_warm(self) -> bool:
@@ -234,6 +237,7 @@ class TrialRunner:
                               last)
         result.warnings = list(stepper.warnings)
         self.steps_in_c = getattr(stepper, "rolled", 0)  # of the last trial, rolled back ones too
+        self.steps_free = getattr(stepper, "rolled_free", 0)
         return result
 
     def stepper(self) -> Stepper:

@@ -10,13 +10,22 @@ sensors (`brachi.sim.sensors`), and the first step where anything could happen i
 - a held grip's low-passed load passing `grip.hold_force` (the same recurrence, exactly);
 - an open jaw that could close: `Grips.in_jaw` with every threshold loosened by EPS, so the
   found step is at or before the first true closing;
-- a velocity above DIVERGED_SPEED or not finite, or any MuJoCo warning.
+- a velocity above DIVERGED_SPEED or not finite, or any MuJoCo warning;
+- a step in whose geometry a contact is not ruled out, in a chunk rolled out without
+  collision detection (below).
 
-The chunk is then rolled back (`mj_setState` of the whole integration state saved before
-it), the steps before that step are rolled out again (the same bits), and the step itself
-runs in Python as `Stepper.run` runs it: `mj_step`, the real `GripCheck`, the schedule's
-`after_step`, the divergence check. A step the loosened check found that does nothing is
-only a little time lost. A chunk with a warning runs again step by step in Python.
+Chunks skip MuJoCo's collision detection (`mjDSBL_CONTACT`, about an eighth of a step here)
+while `brachi.sim.clearance` shows from the engine's geom sensors that no collidable pair is
+within its contact margin: such a step computes the same bits with or without it. Once a
+chunk finds a step where a contact is not ruled out, that step and every later one of the
+runner's runs have collision detection again (`Rollouts.free`).
+
+At the first step where anything could happen the chunk is rolled back (`mj_setState` of
+the whole integration state saved before it), the steps before that step are rolled out
+again (the same bits), and the step itself runs in Python as `Stepper.run` runs it:
+`mj_step`, the real `GripCheck`, the schedule's `after_step`, the divergence check. A step
+the loosened check found that does nothing is only a little time lost. A chunk with a
+warning runs again step by step in Python.
 
 A schedule for this loop has, besides `Schedule`'s three methods:
 
@@ -40,9 +49,10 @@ import mujoco
 import numpy as np
 from mujoco import rollout
 
+from brachi.sim.clearance import Clearance
 from brachi.sim.grip import NO_BAR
 from brachi.sim.robot import SIDES
-from brachi.sim.sensors import LINVEL, POS, XAXIS, ZAXIS, columns
+from brachi.sim.sensors import LINVEL, POS, XAXIS, ZAXIS, block, columns
 from brachi.sim.stepper import DIVERGED_SPEED, DIVERGENCE_EVERY, Schedule, Stepper, diverged
 
 EPS = 1e-9  # m, m/s, or a cosine: how far the loosened jaw check reaches past each threshold
@@ -50,6 +60,7 @@ MIN_CHUNK = 8  # steps: shorter stretches run in Python (a rollout call has a fi
 OPEN_CHUNK = 256  # steps at most while a jaw could close: a chunk is cut back at a catch
 NEAR_CHUNK = 16  # steps at least while a jaw could close (the steps a catch may roll back)
 SLOWEST = 0.25  # m/s: the least speed an open grip site is assumed to close in on a bar at
+NO_CONTACT = int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
 INTEGRATION = mujoco.mjtState.mjSTATE_INTEGRATION
 FULLPHYSICS = mujoco.mjtState.mjSTATE_FULLPHYSICS
 CONTROL = mujoco.mjtState.mjSTATE_CTRL | mujoco.mjtState.mjSTATE_EQ_ACTIVE
@@ -97,6 +108,9 @@ class Rollouts:
         self.qpos = mujoco.mj_stateSize(model, mujoco.mjtState.mjSTATE_TIME)
         self.qvel = self.qpos + model.nq  # where qpos and qvel start in a FULLPHYSICS state
         self.rows = rows
+        self.clearance = Clearance(model)
+        # whether chunks may skip collision detection: until one of a run here touches
+        self.free = self.clearance.usable
 
 
 class _Jaws:
@@ -105,11 +119,12 @@ class _Jaws:
     def __init__(self, model: mujoco.MjModel, stepper: Stepper) -> None:
         grips = stepper.grips
         self.grips, self.stepper = grips, stepper
-        self.pos = {s: columns(model, f"{POS}grip_{s}") for s in SIDES}
+        self.pos = {s: block(columns(model, f"{POS}grip_{s}")) for s in SIDES}
         self.xaxis = {s: columns(model, f"{XAXIS}{s}")[0] for s in SIDES}
-        self.zaxis = {s: columns(model, f"{ZAXIS}{s}") for s in SIDES}
-        self.linvel = {s: columns(model, f"{LINVEL}{s}") for s in SIDES}
-        self.force = {s: np.arange(grips.force_adr[s], grips.force_adr[s] + 3) for s in SIDES}
+        self.zaxis = {s: block(columns(model, f"{ZAXIS}{s}")) for s in SIDES}
+        self.linvel = {s: block(columns(model, f"{LINVEL}{s}")) for s in SIDES}
+        self.force = {s: slice(int(grips.force_adr[s]), int(grips.force_adr[s]) + 3)
+                      for s in SIDES}
         spec = grips.spec
         self.half_length = grips.ladder.length / 2 + EPS
         self.reach = spec.reach + EPS
@@ -199,6 +214,8 @@ class ChunkStepper(Stepper):
         super().__init__(model, data, grips)
         self.buffers = buffers
         self.rolled = 0  # steps rolled out in C (rolled back ones included)
+        self.rolled_free = 0  # of them, steps rolled out without collision detection
+        self.touches = 0  # chunks cut back where a contact was not ruled out
         self.paused = False
         self.abandon: threading.Event | None = None  # set: stop at the next chunk, failed
         self._jaws = _Jaws(model, self)
@@ -222,9 +239,11 @@ class ChunkStepper(Stepper):
             if i >= self.stop or i == n:
                 return i
             data.ctrl[:] = schedule.controls(i)
+            # (the horizon first: while it is the next step, the cap is not needed)
             if i < python_until or (end := min(
-                    schedule.horizon(i), self.stop, n, i + self._cap(),
-                    n if until is None or until <= i else until)) - i < MIN_CHUNK:
+                    schedule.horizon(i), self.stop, n,
+                    n if until is None or until <= i else until)) - i < MIN_CHUNK or (
+                    end := min(end, i + self._cap())) - i < MIN_CHUNK:
                 if not self._python_step(i, schedule):
                     return i
                 i += 1
@@ -258,20 +277,36 @@ class ChunkStepper(Stepper):
             return False
         return True
 
-    def _rollout(self, k: int) -> None:
+    def _rollout(self, k: int, free: bool = False) -> None:
+        """k steps from data's state; free: with collision detection off (see `_chunk`)."""
         model, data, b = self.model, self.data, self.buffers
         mujoco.mj_getState(model, data, b.init[0], FULLPHYSICS)
         b.warmstart[0] = data.qacc_warmstart
-        b.rollout.rollout([model], [data], b.init, b.control[:, :k], control_spec=int(CONTROL),
-                          skip_checks=True, nstep=k, initial_warmstart=b.warmstart,
-                          state=b.states[:, :k], sensordata=b.sensors[:, :k])
+        flags = model.opt.disableflags
+        if free:
+            model.opt.disableflags = flags | NO_CONTACT
+        try:
+            b.rollout.rollout([model], [data], b.init, b.control[:, :k],
+                              control_spec=int(CONTROL), skip_checks=True, nstep=k,
+                              initial_warmstart=b.warmstart, state=b.states[:, :k],
+                              sensordata=b.sensors[:, :k])
+        finally:
+            model.opt.disableflags = flags
         self.rolled += k
+        self.rolled_free += k if free else 0
 
     def _chunk(self, i: int, end: int, schedule: ChunkSchedule) -> tuple[int, int]:
         """Steps i .. end - 1 (step i's record and controls done): the next step to record
         and the first step after the Python ones; the next step negative (-step - 1) when
-        step `step` failed."""
+        step `step` failed.
+
+        Without collision detection until a chunk touches: it is cut at the first step
+        whose geometry does not rule every contact out (`brachi.sim.clearance`), that step
+        runs in Python with collision detection, and so does every later step of this
+        runner's runs (a robot that brushed the floor once will again: no more chunks rolled
+        back for it)."""
         model, data, b = self.model, self.data, self.buffers
+        free = b.free
         k = end - i
         mujoco.mj_getState(model, data, b.saved, INTEGRATION)
         heard = len(self.warnings)
@@ -279,13 +314,18 @@ class ChunkStepper(Stepper):
         control[0, :model.nu] = data.ctrl
         control[1:, :model.nu] = schedule.block(i + 1, end)
         control[:, model.nu:] = data.eq_active
-        self._rollout(k)
+        self._rollout(k, free)
         states, sensors = b.states[0, :k], b.sensors[0, :k]
         if data.warning.number.any():  # in Python: the warning and all
             self._restore(heard)
             return (i + 1, end) if self._python_step(i, schedule) else (-i - 1, 0)
         first, loads = self._jaws.first(sensors)
         first = min(first, schedule.cut(i, sensors[:first]))
+        if free:
+            touch = b.clearance.first_touch(sensors[:first])
+            if touch < first:
+                first, b.free = touch, False
+                self.touches += 1
         qvel = states[:first, b.qvel:]
         bad = np.flatnonzero(~np.isfinite(qvel).all(axis=1)
                              | (np.abs(qvel).max(axis=1) > DIVERGED_SPEED))
@@ -296,7 +336,7 @@ class ChunkStepper(Stepper):
         if first < k:
             self._restore(heard)
             if first > 0:
-                self._rollout(first)
+                self._rollout(first, free)
         if first > 0:
             schedule.take(i, i + first, b.states[0, :first], b.sensors[0, :first])
             for side, values in loads.items():

@@ -169,8 +169,7 @@ class CatchMeter:
         self._rows = np.zeros(0, dtype=int)
 
     def step(self, data: mujoco.MjData) -> None:
-        n = data.nefc
-        ids, types = data.efc_id[:n], data.efc_type[:n]
+        ids, types = data.efc_id, data.efc_type  # (nefc,) views
         key = (ids.tobytes(), types.tobytes())
         if key != self._key:  # the rows change only when the constraints do
             mine = ids == self.eq_ids[0]
@@ -179,7 +178,7 @@ class CatchMeter:
             self._key, self._rows = key, np.flatnonzero((types == EQUALITY) & mine)
         rows = self._rows
         # efc_vel = J qvel and qfrc = J' efc_force: power on the robot is their product
-        self.work += float(data.efc_force[:n][rows] @ data.efc_vel[:n][rows]) * self.dt
+        self.work += float(data.efc_force[rows] @ data.efc_vel[rows]) * self.dt
         force = data.sensordata[self.adr:self.adr + 3]
         self.peak_force = max(self.peak_force, float(math.sqrt(force @ force)))
         self.steps_left -= 1

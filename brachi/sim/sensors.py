@@ -5,8 +5,10 @@ pass inside it (the state before it). Everything a trial reads from `MjData` bet
 made a sensor here, each a plain copy of the field the Python loop reads (so the two are the
 same to the bit): every robot site's position (markers and grip sites: `site_xpos`), each
 grip site's x and z axes (columns of `site_xmat`) and linear velocity (`mj_objectVelocity`),
-the torso subtree's centre of mass (`subtree_com`) and every actuator's force
-(`actuator_force`). Sensors only read the physics, so adding them changes no trajectory.
+the torso subtree's centre of mass (`subtree_com`), every actuator's force
+(`actuator_force`), and every robot geom's position and z axis (`geom_xpos`, `geom_xmat`: what
+`brachi.sim.clearance` needs to rule contacts out). Sensors only read the physics, so adding
+them changes no trajectory.
 """
 
 from __future__ import annotations
@@ -18,6 +20,7 @@ from brachi.sim.robot import SIDES
 
 POS, XAXIS, ZAXIS, LINVEL = "engine_pos_", "engine_xaxis_", "engine_zaxis_", "engine_linvel_"
 COM, FORCE = "engine_com", "engine_force_"
+GEOM_POS, GEOM_ZAXIS = "engine_geom_pos_", "engine_geom_zaxis_"
 
 
 def add_engine_sensors(arena_root, robot) -> None:
@@ -34,6 +37,10 @@ def add_engine_sensors(arena_root, robot) -> None:
     sensor.add("subtreecom", name=COM, body=robot.root_body)
     for actuator in robot.actuators:
         sensor.add("actuatorfrc", name=f"{FORCE}{actuator.name}", actuator=actuator)
+    geoms = [g for g in robot.mjcf_model.find_all("geom") if g.name]
+    for kind, prefix in (("framepos", GEOM_POS), ("framezaxis", GEOM_ZAXIS)):  # two blocks
+        for geom in geoms:
+            sensor.add(kind, name=f"{prefix}{geom.name}", objtype="geom", objname=geom)
 
 
 def columns(model: mujoco.MjModel, name: str) -> np.ndarray:
@@ -41,6 +48,16 @@ def columns(model: mujoco.MjModel, name: str) -> np.ndarray:
     sid = model.sensor(name).id
     adr, dim = int(model.sensor_adr[sid]), int(model.sensor_dim[sid])
     return np.arange(adr, adr + dim)
+
+
+def block(columns: np.ndarray) -> slice | np.ndarray:
+    """1-D `columns` as a slice when they are one block (indexing with it takes a view, not a
+    copy: the same values); else as they are."""
+    flat = np.asarray(columns)
+    if flat.ndim == 1 and flat.size and np.array_equal(flat, np.arange(flat[0],
+                                                                       flat[0] + flat.size)):
+        return slice(int(flat[0]), int(flat[-1]) + 1)
+    return columns
 
 
 def site_columns(model: mujoco.MjModel, prefix: str, sites: list[str]) -> np.ndarray:

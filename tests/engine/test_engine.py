@@ -7,6 +7,7 @@ import dataclasses
 import math
 from pathlib import Path
 
+import mujoco
 import numpy as np
 import pytest
 
@@ -76,6 +77,7 @@ def test_overhand_trials_are_the_loops_to_the_bit(overhand, learned_overhand,
     # most of the physics ran in C or was the previous trial's (a rollback runs a few twice)
     assert fast.steps_in_c + fast.steps_reused > 0.9 * (len(a.actual) - 1)
     assert slow.steps_in_c == slow.steps_reused == 0
+    assert fast.steps_free == fast.steps_in_c  # nothing near a bar or the floor: no contact
     if learned:  # the chunk the catch is found in is short: fewer rolled than stepped
         assert fast.steps_in_c + fast.steps_reused < len(a.actual) - 1
 
@@ -124,6 +126,24 @@ def test_near_misses_and_a_slip_are_the_loops(overhand, learned_overhand) -> Non
     weak_fast, weak_slow = runners(OVERHAND, ["grip.hold_force=120"])
     a, b = weak_fast.run(base, keep=True), weak_slow.run(base, keep=True)
     assert any(e[1] == "slip" for e in a.events)
+    assert_identical(a, b)
+
+
+@pytest.mark.parametrize("height", [1.3, 1.36])  # the feet on the floor; brushing it
+def test_a_trial_with_contacts_is_the_loops(height: float) -> None:
+    """On a ladder this low the feet touch the floor: the C engine's steps without collision
+    detection stop where a contact is no longer ruled out, and the trial is the loop's."""
+    fast, slow = runners(OVERHAND, [f"ladder.height={height}"])
+    fast.reuse_prefix = False
+    touching: list[int] = []
+    mujoco.set_mjcb_control(lambda m, d: touching.append(d.ncon))
+    try:
+        b = slow.run(keep=True)
+    finally:
+        mujoco.set_mjcb_control(None)
+    a = fast.run(keep=True)
+    assert sum(n > 0 for n in touching) > 50
+    assert 0 < fast.steps_free < fast.steps_in_c
     assert_identical(a, b)
 
 
