@@ -215,7 +215,6 @@ class ChunkStepper(Stepper):
         self.buffers = buffers
         self.rolled = 0  # steps rolled out in C (rolled back ones included)
         self.rolled_free = 0  # of them, steps rolled out without collision detection
-        self.touches = 0  # chunks cut back where a contact was not ruled out
         self.paused = False
         self.abandon: threading.Event | None = None  # set: stop at the next chunk, failed
         self._jaws = _Jaws(model, self)
@@ -325,7 +324,6 @@ class ChunkStepper(Stepper):
             touch = b.clearance.first_touch(sensors[:first])
             if touch < first:
                 first, b.free = touch, False
-                self.touches += 1
         qvel = states[:first, b.qvel:]
         bad = np.flatnonzero(~np.isfinite(qvel).all(axis=1)
                              | (np.abs(qvel).max(axis=1) > DIVERGED_SPEED))

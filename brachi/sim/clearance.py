@@ -34,10 +34,9 @@ _SEGMENTS = (int(_GEOM.mjGEOM_CAPSULE), int(_GEOM.mjGEOM_CYLINDER))
 
 
 class Clearance:
-    """The contact-free test of one compiled model; see the module's docstring.
-
-    `pos_columns` and `zaxis_columns` (G, 3) are where each moving collidable geom's position
-    and z axis are in the sensor data (the engine's `framepos` and `framezaxis` sensors)."""
+    """The contact-free test of one compiled model; see the module's docstring. It reads
+    each moving collidable geom's position and z axis from the sensor data (the engine's
+    `framepos` and `framezaxis` sensors)."""
 
     def __init__(self, model: mujoco.MjModel) -> None:
         self.usable = False
@@ -56,8 +55,9 @@ class Clearance:
         data = mujoco.MjData(model)
         mujoco.mj_kinematics(model, data)  # where the static geoms are
         index = {g: k for k, g in enumerate(moving)}
-        self.pos_columns = np.array([columns[g][0] for g in moving], dtype=int).reshape(-1, 3)
-        self.zaxis_columns = np.array([columns[g][1] for g in moving], dtype=int).reshape(-1, 3)
+        # where each geom's 3 values are in a row of sensor data: a slice for one block
+        self._pos = block(np.array([columns[g][0] for g in moving], dtype=int).ravel())
+        self._zaxis = block(np.array([columns[g][1] for g in moving], dtype=int).ravel())
         self.radius = np.array([_moving_radius(model, g) for g in moving])
         self.half = np.array([_half_length(model, g) for g in moving])
         shapes = [_static_shape(model, s) for _, s in pairs]
@@ -82,7 +82,6 @@ class Clearance:
         # clear: the distance between a pair's cores (segment or point; line, plane or point)
         # beyond both radii, the margin and EPS
         self.clear_at = self.radius[self.geom] + self.static_radius + self.margin + EPS
-        self._pos, self._zaxis = block(self.pos_columns.ravel()), block(self.zaxis_columns.ravel())
         self._half = self.half[None, :, None]
         # a line along a world axis is bounded by the box's distance across it, a point by the
         # box's distance; any other line by the ball round the box
@@ -156,10 +155,8 @@ def _core(kind: int, centre: np.ndarray, axis: np.ndarray, half: float, point: n
 
 
 def _view(rows: np.ndarray, columns: slice | np.ndarray) -> np.ndarray:
-    """rows' columns as (k, G, 3): a view for a block."""
-    if isinstance(columns, slice):
-        return rows[:, columns].reshape(len(rows), -1, 3)
-    return rows[:, columns]
+    """rows' columns (3 a geom) as (k, G, 3): a view for a block."""
+    return rows[:, columns].reshape(len(rows), -1, 3)
 
 
 def _across(axis: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -200,8 +197,8 @@ def _sensor_columns(model: mujoco.MjModel) -> dict[int, tuple[np.ndarray, np.nda
     # in the world frame, every step, unclipped
     plain = ((model.sensor_reftype == int(mujoco.mjtObj.mjOBJ_UNKNOWN))
              & (model.sensor_cutoff == 0) & (model.sensor_delay == 0)
-             & (model.sensor_interval == 0).reshape(model.nsensor, -1 if model.nsensor else 0)
-             .all(axis=1))
+             & np.array([not np.any(model.sensor_interval[i]) for i in range(model.nsensor)],
+                        dtype=bool))
     for kind in (mujoco.mjtSensor.mjSENS_FRAMEPOS, mujoco.mjtSensor.mjSENS_FRAMEZAXIS):
         for sid in np.flatnonzero((model.sensor_type == kind) & (model.sensor_objtype == geom)
                                   & plain):

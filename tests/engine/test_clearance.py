@@ -77,6 +77,25 @@ def test_a_capsule_at_a_bar_is_cleared_to_a_hair() -> None:
     assert near > 200
 
 
+def test_sensors_in_any_order_give_the_same_answers() -> None:
+    """Each geom's position and z axis side by side (not in two blocks) read the same."""
+    side_by_side = "".join(f'<framepos objtype="geom" objname="{g}"/>'
+                           f'<framezaxis objtype="geom" objname="{g}"/>' for g in GEOMS)
+    interleaved = model_xml(list(GEOMS), sensors=False).replace(
+        "<sensor></sensor>", f"<sensor>{side_by_side}</sensor>")
+    blocks = mujoco.MjModel.from_xml_string(model_xml(list(GEOMS)))
+    mixed = mujoco.MjModel.from_xml_string(interleaved)
+    a, b = Clearance(blocks), Clearance(mixed)
+    assert isinstance(a._pos, slice) and not isinstance(b._pos, slice)
+    answers = {True: 0, False: 0}
+    for (row, _, _), (other, _, _) in zip(poses(blocks, 500, seed=3), poses(mixed, 500, seed=3),
+                                          strict=True):
+        clear = a.first_touch(row[None]) == 1
+        assert clear == (b.first_touch(other[None]) == 1)
+        answers[clear] += 1
+    assert answers[True] and answers[False]
+
+
 def test_rows_are_read_up_to_the_first_touch() -> None:
     model = mujoco.MjModel.from_xml_string(model_xml(["palm"]))
     clearance = Clearance(model)
