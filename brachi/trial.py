@@ -23,7 +23,7 @@ import numpy as np
 from dm_control import mjcf
 
 from brachi.config.models import BehaviourTree, Scenario
-from brachi.control import desired_trajectories, resolve_coefficients
+from brachi.control import SetPoints, resolve_coefficients
 from brachi.measure import indices
 from brachi.measure.tracking import Record, Track, sample, sample_times
 from brachi.sim.chunks import ChunkStepper, Rollouts
@@ -160,6 +160,7 @@ class TrialRunner:
         self.n_steps = int(math.ceil((self.window[1] + CATCH_LATE + scenario.grip.release_delay
                                       + scenario.trial.hold) / self.dt))
         self.times = np.arange(self.n_steps + 1) * self.dt
+        self.set_points = SetPoints(tree, self.joints, self.times)  # coefficients -> desired
         self.limits = self.model.actuator_forcerange.copy()
         self.speed_limits = self.model.actuator_user[:, 0].copy()
         self._dof = self.model.jnt_dofadr[self.model.actuator_trnid[:, 0]]
@@ -224,7 +225,7 @@ class TrialRunner:
         `warnings`, never written to stderr or MUJOCO_LOG.TXT.
         """
         coeffs = self.coefficients(values)
-        desired = desired_trajectories(self.tree, self.joints, coeffs, self.times)
+        desired = self.set_points(coeffs)
         stepper = self.stepper()
         with stepper:
             state = stepper.hang(self.scenario, dict(zip(self.joints, desired[0], strict=True)))
@@ -353,6 +354,10 @@ class TrialSchedule:
         self.actual = np.empty((n + 1, model.nu)) if keep else None
         self.qadr = model.jnt_qposadr[model.actuator_trnid[:, 0]]
         self.speed = np.zeros(model.nu)
+        # MjData's arrays, taken once (each attribute access makes a new view)
+        self.qvel, self.dof = data.qvel, block(runner._dof)  # (a slice takes a view)
+        self.site_xpos, self.subtree_com = data.site_xpos, data.subtree_com
+        self.actuator_force = data.actuator_force
         self.k = 0  # recorded samples
         self.release_step = int(round(runner.locomotion_start / runner.dt))
         self.catch_step: int | None = None
@@ -368,11 +373,11 @@ class TrialSchedule:
         runner, data = self.runner, self.data
         if runner._tracked[i] or i >= self.stepper.stop:
             k = self.k
-            self.sites[k] = data.site_xpos[runner._site_ids]
-            self.com[k] = data.subtree_com[runner._torso]
+            self.sites[k] = self.site_xpos[runner._site_ids]
+            self.com[k] = self.subtree_com[runner._torso]
             self.steps[k] = i
             self.k = k + 1
-        self.torque[i] = data.actuator_force
+        self.torque[i] = self.actuator_force
         if self.actual is not None:
             self.actual[i] = data.qpos[self.qadr]
 
@@ -387,7 +392,8 @@ class TrialSchedule:
 
     def after_step(self, i: int, caught: str | None) -> None:
         runner, data = self.runner, self.data
-        np.maximum(self.speed, np.abs(data.qvel[runner._dof]), out=self.speed)
+        speed = self.speed
+        np.maximum(speed, np.abs(self.qvel[self.dof]), out=speed)
         if self.meter is not None and not self.meter.done:
             self.meter.step(data)
         if self.catch_step is not None or i < self.release_step:

@@ -4,6 +4,7 @@ from brachi.control.coefficients import resolve_coefficients
 from brachi.control.spline import Primitive
 from brachi.control.trajectory import (
     ONSET_MARGIN,
+    SetPoints,
     amplitude,
     behaviour_primitive,
     behaviour_trajectory,
@@ -18,6 +19,7 @@ from brachi.control.trajectory import (
 __all__ = [
     "ONSET_MARGIN",
     "Primitive",
+    "SetPoints",
     "amplitude",
     "behaviour_primitive",
     "behaviour_trajectory",

@@ -26,6 +26,7 @@ from brachi.control.spline import Primitive
 
 __all__ = [
     "ONSET_MARGIN",
+    "SetPoints",
     "amplitude",
     "behaviour_primitive",
     "behaviour_trajectory",
@@ -176,9 +177,14 @@ def behaviour_trajectory(
     window are evaluated as they are (the warp is the identity there); the caller picks the
     times the behaviour is active.
     """
+    return _trajectory(behaviour, behaviour_primitive(behaviour, channels), window,
+                       coefficients, np.asarray(times, dtype=float))
+
+
+def _trajectory(behaviour: Behaviour, prim: Primitive, window: tuple[float, float],
+                coefficients: Mapping[str, float], tt: np.ndarray) -> np.ndarray:
+    """`behaviour_trajectory` with its primitive given."""
     t0, t1 = window
-    prim = behaviour_primitive(behaviour, channels)
-    tt = np.asarray(times, dtype=float)
     if behaviour.timing is None:
         u = tt
     else:
@@ -252,30 +258,67 @@ def desired_trajectories(
         ValueError: times not 1-D or not finite, a joint listed twice, a joint driven by two
             behaviours of one coordinator, or a timing coefficient <= 0.
     """
-    tt = _checked_times(times)
-    column = {j: i for i, j in enumerate(joints)}
-    if len(column) != len(joints):
-        raise ValueError("joints: a joint is listed more than once")
+    return SetPoints(tree, joints, times)(coefficients)
 
-    held = np.array([float(tree.posture.get(j, 0.0)) for j in joints])
-    out = np.empty((tt.size, len(joints)))
-    out[:] = held
 
-    windows = tree.windows()
-    names = list(tree.coordinators)
-    starts = np.array([windows[n][0] for n in names])
-    active = np.searchsorted(starts, tt, side="right") - 1  # -1: before the first start
+class SetPoints:
+    """`desired_trajectories` of one tree, joint list and times as a function of the
+    coefficients: what they do not change (which rows each coordinator drives, the
+    primitives, the columns) is worked out once, here; each call computes the rest, the same
+    numbers `desired_trajectories` gives. Raises as it does, here."""
 
-    for m, cname in enumerate(names):
-        t1 = windows[cname][1]
-        rows = np.flatnonzero(active == m)
-        _coordinator_drivers(tree, cname)  # a joint driven twice in one window is an error
-        out[rows] = held
-        last = m == len(names) - 1
-        t_eval = np.minimum(tt[rows], t1) if last else tt[rows]
-        _drive_window(tree, cname, windows[cname], column, coefficients, t_eval, rows, out,
-                      held)
-    return out
+    def __init__(self, tree: BehaviourTree, joints: Sequence[str], times: ArrayLike) -> None:
+        tt = _checked_times(times)
+        column = {j: i for i, j in enumerate(joints)}
+        if len(column) != len(joints):
+            raise ValueError("joints: a joint is listed more than once")
+        self.shape = (tt.size, len(joints))
+        self.posture = np.array([float(tree.posture.get(j, 0.0)) for j in joints])
+        windows = tree.windows()
+        names = list(tree.coordinators)
+        starts = np.array([windows[n][0] for n in names])
+        active = np.searchsorted(starts, tt, side="right") - 1  # -1: before the first start
+        # per coordinator: its rows, and per behaviour what it needs and where its values go
+        self.plan: list[tuple[np.ndarray | slice, list[tuple]]] = []
+        for m, cname in enumerate(names):
+            window = windows[cname]
+            rows = _rows(np.flatnonzero(active == m))
+            _coordinator_drivers(tree, cname)  # a joint driven twice in one window is an error
+            # the last coordinator's behaviours hold their values at its end
+            t_eval = np.minimum(tt[rows], window[1]) if m == len(names) - 1 else tt[rows]
+            # the window's times and its end together: the end value is what the driven
+            # joints hold once a later coordinator stops driving them
+            at = np.append(t_eval, window[1])
+            behaviours = []
+            for beh in tree.coordinators[cname].behaviours.values():
+                channels = _channels(tree, beh)
+                cols = [(c, column[j]) for c, ch in enumerate(channels)
+                        for j in tree.joint_groups[beh.group][ch] if j in column]
+                src, dst = [c for c, _ in cols], [j for _, j in cols]
+                into = (rows, dst) if isinstance(rows, slice) else np.ix_(rows, dst)
+                behaviours.append((beh, behaviour_primitive(beh, channels), window, at, src,
+                                   dst, into))
+            self.plan.append((rows, behaviours))
+
+    def __call__(self, coefficients: Mapping[str, float]) -> np.ndarray:
+        """Desired joint angles (rad), shape (len(times), len(joints))."""
+        held = self.posture.copy()
+        out = np.empty(self.shape)
+        out[:] = held
+        for rows, behaviours in self.plan:
+            out[rows] = held
+            for beh, prim, window, at, src, dst, into in behaviours:
+                values = _trajectory(beh, prim, window, coefficients, at)
+                out[into] = values[:-1, src]
+                held[dst] = values[-1, src]
+        return out
+
+
+def _rows(rows: np.ndarray) -> np.ndarray | slice:
+    """Row indices as a slice when they are one ascending run (a view when indexing)."""
+    if rows.size and rows[-1] - rows[0] == rows.size - 1:
+        return slice(int(rows[0]), int(rows[-1]) + 1)
+    return rows
 
 
 def _checked_times(times: ArrayLike) -> np.ndarray:
@@ -285,28 +328,3 @@ def _checked_times(times: ArrayLike) -> np.ndarray:
     if not np.all(np.isfinite(tt)):
         raise ValueError("times: must be finite")
     return tt
-
-
-def _drive_window(tree: BehaviourTree, cname: str, window: tuple[float, float],
-                  column: dict[str, int], coefficients: Mapping[str, float],
-                  t_eval: np.ndarray, rows: np.ndarray, out: np.ndarray,
-                  held: np.ndarray) -> None:
-    """Coordinator `cname`'s behaviours into `out`'s `rows` (at times t_eval) and the values
-    its driven joints hold at its window end into `held`."""
-    t1 = window[1]
-    for beh in tree.coordinators[cname].behaviours.values():
-        channels = _channels(tree, beh)
-        cols = [
-            (c, column[j])
-            for c, ch in enumerate(channels)
-            for j in tree.joint_groups[beh.group][ch]
-            if j in column
-        ]
-        # Evaluate the window's times and its end together: the end value is what the
-        # driven joints hold once a later coordinator stops driving them.
-        values = behaviour_trajectory(beh, channels, window, coefficients,
-                                      np.append(t_eval, t1))
-        src = [c for c, _ in cols]
-        dst = [j for _, j in cols]
-        out[np.ix_(rows, dst)] = values[:-1, src]
-        held[dst] = values[-1, src]

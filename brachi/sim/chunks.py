@@ -57,7 +57,7 @@ from brachi.sim.stepper import DIVERGED_SPEED, DIVERGENCE_EVERY, Schedule, Stepp
 
 EPS = 1e-9  # m, m/s, or a cosine: how far the loosened jaw check reaches past each threshold
 MIN_CHUNK = 8  # steps: shorter stretches run in Python (a rollout call has a fixed cost)
-OPEN_CHUNK = 256  # steps at most while a jaw could close: a chunk is cut back at a catch
+OPEN_CHUNK = 512  # steps at most while a jaw could close: a chunk is cut back at a catch
 NEAR_CHUNK = 16  # steps at least while a jaw could close (the steps a catch may roll back)
 SLOWEST = 0.25  # m/s: the least speed an open grip site is assumed to close in on a bar at
 NO_CONTACT = int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
@@ -199,9 +199,9 @@ class _Jaws:
         """`GripCheck`'s load recurrence over the rows; the row where it first passes the
         limit cuts the chunk there (len(rows) if none)."""
         out = low_passed(self.stepper.state.load[side], blend, rows[:, self.force[side]])
-        over = np.flatnonzero(np.array(out) > limit) if out else []
-        if len(over):
-            return out[:int(over[0])], int(over[0])
+        if out and max(out) > limit:
+            over = next(j for j, value in enumerate(out) if value > limit)
+            return out[:over], over
         return out, len(rows)
 
 
@@ -224,7 +224,7 @@ class ChunkStepper(Stepper):
         """As `Stepper.run`, from step `start` (0, where this stepper paused, or where a
         restored `brachi.sim.prefix.Prefix` ends); with `until`, the run pauses (`paused`)
         on reaching that step, before recording it."""
-        data = self.data
+        ctrl = self.data.ctrl
         if not self.paused:
             self.stop, self.failure = n, None
         self.paused = False
@@ -237,7 +237,7 @@ class ChunkStepper(Stepper):
             schedule.record(i)
             if i >= self.stop or i == n:
                 return i
-            data.ctrl[:] = schedule.controls(i)
+            ctrl[:] = schedule.controls(i)
             # (the horizon first: while it is the next step, the cap is not needed)
             if i < python_until or (end := min(
                     schedule.horizon(i), self.stop, n,
@@ -325,8 +325,8 @@ class ChunkStepper(Stepper):
             if touch < first:
                 first, b.free = touch, False
         qvel = states[:first, b.qvel:]
-        bad = np.flatnonzero(~np.isfinite(qvel).all(axis=1)
-                             | (np.abs(qvel).max(axis=1) > DIVERGED_SPEED))
+        # (a NaN's row max is NaN and an infinity's is inf: neither is <= DIVERGED_SPEED)
+        bad = np.flatnonzero(~(np.abs(qvel).max(axis=1) <= DIVERGED_SPEED))
         python_until = i + first + 1
         if bad.size:  # in Python up to its divergence check
             first = int(bad[0])

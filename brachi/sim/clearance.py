@@ -82,7 +82,11 @@ class Clearance:
         # clear: the distance between a pair's cores (segment or point; line, plane or point)
         # beyond both radii, the margin and EPS
         self.clear_at = self.radius[self.geom] + self.static_radius + self.margin + EPS
-        self._half = self.half[None, :, None]
+        # the rough stage reads each geom's 3 position then 3 z-axis columns, a column a row
+        pos = np.array([columns[g][0] for g in moving], dtype=int).ravel()
+        self._columns = block(np.concatenate([pos, np.array(
+            [columns[g][1] for g in moving], dtype=int).ravel()]))
+        self._half = np.repeat(self.half, 3)[:, None]
         # a line along a world axis is bounded by the box's distance across it, a point by the
         # box's distance; any other line by the ball round the box
         along = np.isclose(np.abs(self.axis), 1.0, rtol=0.0, atol=1e-12)
@@ -96,11 +100,14 @@ class Clearance:
         k = len(sensors)
         if not k or not len(self.geom):
             return k
-        pos, zaxes = _view(sensors, self._pos), _view(sensors, self._zaxis)
-        # every pair at once, each moving geom as the box round its segment in all the rows
-        reach = np.abs(zaxes) * self._half
-        low = np.ascontiguousarray((pos - reach).reshape(k, -1).T).min(axis=1)  # long rows
-        high = np.ascontiguousarray((pos + reach).reshape(k, -1).T).max(axis=1)  # reduce fast
+        # every pair at once, each moving geom as the box round its segment in all the rows,
+        # from one copy of the columns a row each (long contiguous rows: fast arithmetic)
+        rows = sensors[:, self._columns].T.copy()
+        centres, reach = rows[:self._half.size], rows[self._half.size:]
+        np.abs(reach, out=reach)
+        reach *= self._half
+        low = np.subtract(centres, reach).min(axis=1)
+        high = np.add(centres, reach, out=centres).max(axis=1)
         lo, hi = low.reshape(-1, 3)[self.geom], high.reshape(-1, 3)[self.geom]
         outside = np.maximum(np.maximum(lo - self.point, self.point - hi), 0.0)
         box = np.sqrt((outside * outside * self._box_axes).sum(axis=1))
@@ -114,6 +121,7 @@ class Clearance:
         near = np.flatnonzero(~(core > self.clear_at))
         if not near.size:
             return k
+        pos, zaxes = _view(sensors, self._pos), _view(sensors, self._zaxis)
         for p in near:
             g = self.geom[p]
             kind, half = self.kind[p], self.half[g]

@@ -32,7 +32,6 @@ NO_BAR = -1
 SLIP_TIME_CONSTANT = 0.02  # s
 CATCH_LOAD_FRACTION = 1 / 3
 CATCH_WINDOW = 0.1  # s from the jaw's trigger while the hand settles: catch work is counted
-EQUALITY = int(mujoco.mjtConstraint.mjCNSTR_EQUALITY)  # an int: numpy compares an enum slowly
 
 
 def bar_axes(ladder: LadderSpec) -> np.ndarray:
@@ -165,17 +164,18 @@ class CatchMeter:
         self.steps_left = max(1, int(round(CATCH_WINDOW / self.dt)))
         self.work = 0.0
         self.peak_force = 0.0
-        self._key: tuple[bytes, bytes] | None = None
+        self._key: tuple[int, bytes] | None = None
         self._rows = np.zeros(0, dtype=int)
 
     def step(self, data: mujoco.MjData) -> None:
-        ids, types = data.efc_id, data.efc_type  # (nefc,) views
-        key = (ids.tobytes(), types.tobytes())
-        if key != self._key:  # the rows change only when the constraints do
+        # equality rows come first in the solver's rows, laid out by which equalities are on
+        key = (data.ne, data.eq_active.tobytes())
+        if key != self._key:
+            ids = data.efc_id[:data.ne]
             mine = ids == self.eq_ids[0]
             for eq_id in self.eq_ids[1:]:  # np.isin's mask, without its cost (50 us a step)
                 mine |= ids == eq_id
-            self._key, self._rows = key, np.flatnonzero((types == EQUALITY) & mine)
+            self._key, self._rows = key, np.flatnonzero(mine)
         rows = self._rows
         # efc_vel = J qvel and qfrc = J' efc_force: power on the robot is their product
         self.work += float(data.efc_force[rows] @ data.efc_vel[rows]) * self.dt

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from brachi.config import load_scenario
-from brachi.sim.grip import NO_BAR, GripState
+from brachi.sim.grip import NO_BAR, CatchMeter, GripState
 from brachi.sim.task import hang
 from brachi.trial import TrialRunner
 
@@ -83,6 +83,33 @@ def test_a_closed_grip_is_a_pin_about_the_bar_axis(runner: TrialRunner) -> None:
         body = data.xpos[grips.hand_body[runner.free]]
         rot = data.xmat[grips.hand_body[runner.free]].reshape(3, 3)
         np.testing.assert_allclose(body + rot @ model.eq_data[eq, 0:3], world, atol=1e-12)
+
+
+def test_the_catch_meter_reads_the_catching_grips_own_rows(runner: TrialRunner) -> None:
+    """The meter's power is the catching grip's equality rows' force times velocity, whatever
+    else the solver has rows for (the other hand's grip, joint friction and limits, contacts),
+    as those change from step to step."""
+    model, data, grips = runner.model, runner.data, runner.grips
+    state = hang(model, data, grips, runner.scenario, dict.fromkeys(runner.joints, 0.0))
+    support = next(s for s in grips.eq if s != runner.free)
+    meter = CatchMeter(model, grips, runner.free)
+    ctrl = np.where(np.arange(model.nu) % 2 == 0, 2.5, -2.5)  # into the joints' limits
+    kinds, seen, work = set(), 0, 0.0
+    for step in range(600):
+        if step == 200:
+            grips.open(data, state, runner.free)
+        if step == 400:
+            grips.open(data, state, support)
+        data.ctrl[:] = ctrl
+        mujoco.mj_step(model, data)
+        meter.step(data)
+        mine = np.isin(data.efc_id, grips.eq[runner.free]) & (
+            data.efc_type == mujoco.mjtConstraint.mjCNSTR_EQUALITY)
+        work += float(data.efc_force[mine] @ data.efc_vel[mine]) * meter.dt
+        assert meter.work == work
+        kinds |= set(data.efc_type.tolist())
+        seen += int(mine.any())
+    assert seen == 200 and int(mujoco.mjtConstraint.mjCNSTR_LIMIT_JOINT) in kinds
 
 
 def commanded_step_speed(runner: TrialRunner, joint: str, target: float,

@@ -10,6 +10,7 @@ import pytest
 from brachi.config.models import BehaviourTree
 from brachi.control import (
     Primitive,
+    SetPoints,
     amplitude,
     behaviour_primitive,
     behaviour_trajectory,
@@ -289,6 +290,20 @@ def test_result_depends_only_on_inputs() -> None:
     np.testing.assert_array_equal(a[perm], b)
     np.testing.assert_array_equal(a, desired_trajectories(_tree(), JOINTS, {"r_leg": 1.3}, t))
     assert desired_trajectories(_tree(), [], {}, t).shape == (251, 0)
+
+
+def test_set_points_made_once_give_each_call_what_desired_trajectories_gives() -> None:
+    """One `SetPoints` called with coefficients in turn: each result is the one-shot
+    function's to the bit (nothing of one call leaks into the next), times in order (rows as
+    a slice) or shuffled (rows as indices)."""
+    rng = np.random.default_rng(1)
+    t = np.linspace(0.0, 2.5, 251)
+    for times in (t, t[rng.permutation(t.size)]):
+        set_points = SetPoints(_tree(), JOINTS, times)
+        for coeffs in ({"r_leg": 1.3}, {"t_leg": 0.7, "r_arm": 2.0}, {}, {"r_leg": 1.3}):
+            np.testing.assert_array_equal(set_points(coeffs),
+                                          desired_trajectories(_tree(), JOINTS, coeffs, times))
+    assert set_points({"r_leg": 0.0}).shape == (251, 5)
 
 
 def test_joint_driven_twice_in_one_coordinator_is_an_error() -> None:
