@@ -392,8 +392,7 @@ class TrialSchedule:
 
     def after_step(self, i: int, caught: str | None) -> None:
         runner, data = self.runner, self.data
-        speed = self.speed
-        np.maximum(speed, np.abs(self.qvel[self.dof]), out=speed)
+        np.maximum(self.speed, np.abs(self.qvel[self.dof]), out=self.speed)
         if self.meter is not None and not self.meter.done:
             self.meter.step(data)
         if self.catch_step is not None or i < self.release_step:

@@ -56,8 +56,11 @@ class Clearance:
         mujoco.mj_kinematics(model, data)  # where the static geoms are
         index = {g: k for k, g in enumerate(moving)}
         # where each geom's 3 values are in a row of sensor data: a slice for one block
-        self._pos = block(np.array([columns[g][0] for g in moving], dtype=int).ravel())
-        self._zaxis = block(np.array([columns[g][1] for g in moving], dtype=int).ravel())
+        pos = np.array([columns[g][0] for g in moving], dtype=int).ravel()
+        zaxis = np.array([columns[g][1] for g in moving], dtype=int).ravel()
+        self._pos, self._zaxis = block(pos), block(zaxis)
+        # the rough stage reads each geom's 3 position then 3 z-axis columns, a column a row
+        self._columns = block(np.concatenate([pos, zaxis]))
         self.radius = np.array([_moving_radius(model, g) for g in moving])
         self.half = np.array([_half_length(model, g) for g in moving])
         shapes = [_static_shape(model, s) for _, s in pairs]
@@ -82,11 +85,7 @@ class Clearance:
         # clear: the distance between a pair's cores (segment or point; line, plane or point)
         # beyond both radii, the margin and EPS
         self.clear_at = self.radius[self.geom] + self.static_radius + self.margin + EPS
-        # the rough stage reads each geom's 3 position then 3 z-axis columns, a column a row
-        pos = np.array([columns[g][0] for g in moving], dtype=int).ravel()
-        self._columns = block(np.concatenate([pos, np.array(
-            [columns[g][1] for g in moving], dtype=int).ravel()]))
-        self._half = np.repeat(self.half, 3)[:, None]
+        self._half = np.repeat(self.half, 3)[:, None]  # a geom's half-length, its 3 columns
         # a line along a world axis is bounded by the box's distance across it, a point by the
         # box's distance; any other line by the ball round the box
         along = np.isclose(np.abs(self.axis), 1.0, rtol=0.0, atol=1e-12)
