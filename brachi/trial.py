@@ -192,6 +192,7 @@ class TrialRunner:
         qpos = mujoco.mj_stateSize(model, mujoco.mjtState.mjSTATE_TIME)
         self._qpos_cols = block(qpos + self.model.jnt_qposadr[self.model.actuator_trnid[:, 0]])
         self._qvel_cols = block(qpos + model.nq + self._dof)
+        self._dof_index = block(self._dof)  # the actuated dofs in qvel: a slice, a view
 
     @property
     def starts_warm(self) -> bool:
@@ -355,7 +356,7 @@ class TrialSchedule:
         self.qadr = model.jnt_qposadr[model.actuator_trnid[:, 0]]
         self.speed = np.zeros(model.nu)
         # MjData's arrays, taken once (each attribute access makes a new view)
-        self.qvel, self.dof = data.qvel, block(runner._dof)  # (a slice takes a view)
+        self.qvel, self.dof = data.qvel, runner._dof_index
         self.site_xpos, self.subtree_com = data.site_xpos, data.subtree_com
         self.actuator_force = data.actuator_force
         self.k = 0  # recorded samples
