@@ -15,7 +15,9 @@
    trial from the start (`threads_speedup`) and each from the last trial's release state
    (`threads_speedup_reusing`, as learning runs them); and the machine's own ceiling for
    that, the same number of bare rollouts (no Python between steps) on one thread against
-   as many threads (`bare_threads_speedup`).
+   as many threads (`bare_threads_speedup`). Beside each, the CPU time of the same work on
+   the threads over one thread's (`threads_cpu_ratio`, `bare_threads_cpu_ratio`): waiting
+   for the GIL takes none, so a ratio above 1 is the cores running slower side by side.
 3. `brachi learn scenarios/overhand.yaml --no-report` as a subprocess, wall time, with the
    default workers and with `--workers 1`.
 4. Peak memory (max resident set size) of this process and of its largest child.
@@ -156,23 +158,25 @@ def step_trials(scenario, tree, workers: int, rounds: int, reuse: bool) -> dict:
     pool = TrialPool(scenario, tree, workers, runner=runner)
     ready = pool.wait_ready()
     try:
-        serial, parallel = [], []
+        serial, parallel, cpu = [], [], []
         same = True
         for _ in range(rounds):
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             one = [pool.runner.run(values, seed=seed) for _, values, seed in jobs]
             serial.append(time.perf_counter() - t0)
+            c1 = time.process_time()
             t0 = time.perf_counter()
             pool.start(jobs)
             many = [pool.result(i) for i, _, _ in jobs]
             parallel.append(time.perf_counter() - t0)
+            cpu.append((time.process_time() - c1) / (c1 - c0))
             same = same and [r.summary() for r in one] == [r.summary() for r in many]
     finally:
         pool.close()
     return {"trials": len(jobs), "workers": workers, "ready": ready, "reuse": reuse,
             "one_s": statistics.median(serial), "many_s": statistics.median(parallel),
             "speedup": statistics.median(s / p for s, p in zip(serial, parallel, strict=True)),
-            "same": same}
+            "cpu_ratio": statistics.median(cpu), "same": same}
 
 
 def bare_threads(runner: TrialRunner, workers: int, rounds: int, steps: int = 3000) -> dict:
@@ -195,12 +199,13 @@ def bare_threads(runner: TrialRunner, workers: int, rounds: int, steps: int = 30
         rollout.Rollout(nthread=0).rollout([model], [data], init, ctrl, nstep=steps,
                                            state=state, sensordata=sensors, skip_checks=True)
 
-    serial, parallel = [], []
+    serial, parallel, cpu = [], [], []
     for _ in range(rounds):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         for job in jobs:
             roll(job)
         serial.append(time.perf_counter() - t0)
+        c1 = time.process_time()
         threads = [threading.Thread(target=roll, args=(job,)) for job in jobs]
         t0 = time.perf_counter()
         for thread in threads:
@@ -208,8 +213,20 @@ def bare_threads(runner: TrialRunner, workers: int, rounds: int, steps: int = 30
         for thread in threads:
             thread.join()
         parallel.append(time.perf_counter() - t0)
+        cpu.append((time.process_time() - c1) / (c1 - c0))
     return {"workers": workers, "steps": steps,
-            "speedup": statistics.median(s / p for s, p in zip(serial, parallel, strict=True))}
+            "speedup": statistics.median(s / p for s, p in zip(serial, parallel, strict=True)),
+            "cpu_ratio": statistics.median(cpu)}
+
+
+def cpu_line(ratio: float, workers: int) -> str:
+    """What the CPU time says of a parallel run: the same work's CPU seconds on `workers`
+    threads over one thread's. A thread waiting for the GIL or a lock uses none, so above 1
+    the cores themselves ran slower side by side (a host's shared cores), which caps the
+    speedup at `workers / ratio`; below 1 the machine ran faster during the parallel side."""
+    cap = (f"at most {workers / ratio:.2f} x on {workers} threads" if ratio > 1
+           else "no slower side by side")
+    return f"CPU time of the same work on {workers} threads: {ratio:.2f} x one thread's ({cap})"
 
 
 def learn_walls(rounds: int) -> tuple[dict, dict]:
@@ -275,9 +292,11 @@ def main() -> None:
               f"{s['one_s']:.3f} s, {s['workers']} threads {s['many_s']:.3f} s, speedup "
               f"{s['speedup']:.2f} x{'' if s['same'] else '  (results differ!)'}"
               f"{'' if s['ready'] else '  (workers not ready!)'}")
+        print(f"  {cpu_line(s['cpu_ratio'], s['workers'])}")
     bare = bare_threads(TrialRunner(scenario, tree), args.workers, args.rounds)
     print(f"\nthe machine's ceiling: {bare['workers']} bare rollouts of {bare['steps']} steps "
           f"(no Python), one thread against {bare['workers']}: speedup {bare['speedup']:.2f} x")
+    print(f"  {cpu_line(bare['cpu_ratio'], bare['workers'])}")
     print(f"\nbrachi learn scenarios/overhand.yaml --no-report (subprocess, median of "
           f"{args.learn_rounds}):")
     for label, r in (("default workers", learned), ("--workers 1", serial_learn)):
@@ -293,6 +312,8 @@ def main() -> None:
                "threads_speedup": steps[False]["speedup"],
                "threads_speedup_reusing": steps[True]["speedup"],
                "bare_threads_speedup": bare["speedup"],
+               "threads_cpu_ratio": steps[False]["cpu_ratio"],
+               "bare_threads_cpu_ratio": bare["cpu_ratio"],
                "learn_default_s": learned["wall_s"],
                "learn_workers1_s": serial_learn["wall_s"], "engines": engines,
                "step": {"cold": steps[False], "reusing": steps[True]},
