@@ -208,8 +208,7 @@ class ContinuousRunner(TrialRunner):
                                start.time, start.held)
             last = stepper.run(schedule.limit, schedule)
         self.last_events = list(stepper.state.events)
-        self.steps_in_c = getattr(stepper, "rolled", 0)
-        self.steps_free = getattr(stepper, "rolled_free", 0)
+        self._count_steps(stepper)
         self._measure_moves(schedule.log, schedule.sites[:last + 1], schedule.com[:last + 1],
                             list(self._all_sites), seed, schedule.base)
         frames, every = schedule.frames, schedule.frame_every

@@ -238,9 +238,14 @@ class TrialRunner:
         result = self.measure(coeffs, desired, schedule, state, stepper.failure, seed, keep,
                               last)
         result.warnings = list(stepper.warnings)
-        self.steps_in_c = getattr(stepper, "rolled", 0)  # of the last trial, rolled back ones too
-        self.steps_free = getattr(stepper, "rolled_free", 0)
+        self._count_steps(stepper)
         return result
+
+    def _count_steps(self, stepper: Stepper) -> None:
+        """steps_in_c (rolled back ones too) and steps_free of the run `stepper` just made
+        (0 for the Python loop)."""
+        self.steps_in_c = getattr(stepper, "rolled", 0)
+        self.steps_free = getattr(stepper, "rolled_free", 0)
 
     def stepper(self) -> Stepper:
         """A step loop on this runner's model for one run: the engine's (see the module's
