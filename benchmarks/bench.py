@@ -54,7 +54,7 @@ from brachi.learning.pool import TrialPool
 from brachi.learning.session import problem_of, trial_seed
 from brachi.sim.chunks import ChunkStepper
 from brachi.sim.task import hang
-from brachi.trial import TrialResult, TrialRunner
+from brachi.engine.trial import TrialResult, TrialRunner
 
 ROOT = Path(__file__).resolve().parents[1]
 OVERHAND = ROOT / "scenarios" / "overhand.yaml"

@@ -4,7 +4,7 @@
     env = brachi.load("scenarios/overhand.yaml")   # a dm_control Composer environment
 
     import gymnasium
-    env = gymnasium.make("brachi/Overhand-v0")    # with brachi[gym]: see brachi.gym
+    env = gymnasium.make("brachi/Overhand-v0")    # with brachi[gym]: see brachi.envs.gym
 
 ``import brachi`` stays cheap: ``load`` (and with it MuJoCo and dm_control) is imported on
 first use, and Gymnasium (a fifth of a second) only by whoever imports it: brachi's ids are
@@ -30,7 +30,7 @@ except PackageNotFoundError:  # running from a source tree that was never instal
     __version__ = "0+unknown"
 
 if TYPE_CHECKING:
-    from brachi.env import load
+    from brachi.envs.dm import load
 
 __all__ = ["GYM_IDS", "__version__", "load", "register_gym"]
 
@@ -47,7 +47,7 @@ def register_gym() -> None:
 
     for env_id, file in GYM_IDS.items():
         if env_id not in gymnasium.registry:
-            gymnasium.register(env_id, entry_point="brachi.gym:BrachiEnv",
+            gymnasium.register(env_id, entry_point="brachi.envs.gym:BrachiEnv",
                                kwargs={"scenario": str(SCENARIOS / file)} if file else {})
 
 
@@ -80,7 +80,7 @@ elif sys.modules["gymnasium"] is not None:  # None: its import is blocked
 
 def __getattr__(name: str) -> Any:
     if name == "load":
-        from brachi.env import load
+        from brachi.envs.dm import load
 
         return load
     raise AttributeError(f"module 'brachi' has no attribute {name!r}")

@@ -19,7 +19,7 @@ def learned_overhand(learned_run: Path):
     import json
 
     from brachi.learning.session import LearnResult
-    from brachi.trial import TrialResult
+    from brachi.engine.trial import TrialResult
 
     doc = json.loads((learned_run / "result.json").read_text(encoding="utf-8"))
     current = [t for t in doc["trials"] if t["role"] == "current"]

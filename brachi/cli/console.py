@@ -17,7 +17,7 @@ from brachi.views import num
 
 if TYPE_CHECKING:
     from brachi.report import Report
-    from brachi.trial import TrialResult
+    from brachi.engine.trial import TrialResult
 
 __all__ = ["ScenarioArg", "SetOption", "catch_state", "catch_word", "config_errors", "fail",
            "num", "say_report", "stderr", "stdout", "trial_line"]
@@ -61,10 +61,10 @@ def fail(message: str, code: int = 2) -> NoReturn:
 @contextmanager
 def config_errors() -> Iterator[None]:
     """Bad input ends here: its problems on stderr, exit code 2, no traceback. A run folder
-    that cannot serve (brachi.run_folder.RunFolderError, brachi.jobs.JobError) and a learner
+    that cannot serve (brachi.runs.folder.RunFolderError, brachi.jobs.JobError) and a learner
     whose optional package is missing (brachi.learning.LearnerUnavailable) too."""
     from brachi.learning import LearnerUnavailable
-    from brachi.run_folder import RunFolderError
+    from brachi.runs.folder import RunFolderError
 
     try:
         yield

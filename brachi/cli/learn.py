@@ -25,7 +25,7 @@ if TYPE_CHECKING:
     from brachi.jobs import LearnHooks
     from brachi.learning.moves import MovesResult
     from brachi.learning.session import LearnResult
-    from brachi.trial import TrialResult
+    from brachi.engine.trial import TrialResult
 
 EXAMPLE = "brachi learn scenarios/overhand.yaml --max-steps 3 --seed 1"
 
@@ -105,7 +105,7 @@ def _move_trial(step: int, index: int, res: TrialResult) -> None:
 
 
 def _move_done(move: dict) -> None:
-    from brachi.run_files import move_verdict, outside_note
+    from brachi.runs.records import move_verdict, outside_note
 
     costs = ", ".join(f"{c:.2f}" for c in move["cost"])
     how = (f"caught at once with move {move['start_from']}'s coefficients" if move["reused"]

@@ -22,7 +22,7 @@ def model(
 ) -> None:
     """Write the scenario's compiled MJCF, check MuJoCo loads it, print the robot's numbers."""
     from brachi.config import load_scenario
-    from brachi.env import build_task, export_xml, robot_mass, standing_height
+    from brachi.envs.dm import build_task, export_xml, robot_mass, standing_height
 
     with config_errors():
         spec, tree = load_scenario(scenario, set_ or ())

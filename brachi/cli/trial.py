@@ -13,7 +13,7 @@ from brachi.cli.console import ScenarioArg, SetOption, config_errors, num, stdou
 
 if TYPE_CHECKING:
     from brachi.config import Scenario
-    from brachi.trial import TrialResult
+    from brachi.engine.trial import TrialResult
 
 EXAMPLE = ("brachi trial scenarios/overhand.yaml --coefficients "
            "runs/overhand-20250101-120000/learned.yaml")

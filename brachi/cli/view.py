@@ -41,7 +41,7 @@ def view(
     if problem:
         fail(f"brachi view: {problem}.\n{player.NO_DISPLAY_HINT}", code=1)
 
-    from brachi.trial import TrialRunner
+    from brachi.engine.trial import TrialRunner
 
     runner = TrialRunner(scenario, tree)
     result, rec = player.record(runner, values, scenario.seed)

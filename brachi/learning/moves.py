@@ -3,7 +3,7 @@
 `brachi learn` on a scenario with `continuous.moves` > 1 learns move 0 (bar start to
 start + 1, from rest) as any scenario's first move. Then for k = 1, 2, ...: move k's trials all
 start from the simulator state that move k - 1's learned trial reached when its rear hand let
-go (`brachi.locomotion.MoveStart`: swinging from the bar just caught). A trial runs the
+go (`brachi.engine.continuous.MoveStart`: swinging from the bar just caught). A trial runs the
 secondary swing and locomotion with the arms' roles swapped, to bar k + 1, and ends
 `trial.hold` after its own rear hand let go. Its performance is the move's indices in the
 first move's frame (a right-handed move is measured on the mirrored markers, x-signed indices
@@ -40,10 +40,10 @@ import numpy as np
 
 from brachi.config.models import BehaviourTree, Scenario
 from brachi.learning.session import LearnResult, OnTrial, default_budget, learn
-from brachi.locomotion import ContinuousRunner, MoveStart, mirror_flips
+from brachi.engine.continuous import ContinuousRunner, MoveStart, mirror_flips
 from brachi.measure import indices
-from brachi.run_files import move_verdict
-from brachi.trial import TrialResult
+from brachi.runs.records import move_verdict
+from brachi.engine.trial import TrialResult
 
 __all__ = ["MoveTrials", "MovesResult", "carried", "learn_moves", "move_scenario",
            "SAME_GEOMETRY"]

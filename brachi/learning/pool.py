@@ -23,7 +23,7 @@ import threading
 from collections.abc import Sequence
 
 from brachi.config.models import BehaviourTree, Scenario
-from brachi.trial import TrialResult, TrialRunner
+from brachi.engine.trial import TrialResult, TrialRunner
 
 Job = tuple[int, dict[str, float], int]  # (key, coefficient values, tracker seed)
 

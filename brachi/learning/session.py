@@ -25,8 +25,8 @@ from brachi.control import resolve_coefficients, timing_range
 from brachi.learning import make_learner
 from brachi.learning.base import Point, Problem
 from brachi.learning.loop import drive
-from brachi.run_folder import TRIALS, RunFolder
-from brachi.trial import TrialResult, TrialRunner
+from brachi.runs.folder import TRIALS, RunFolder
+from brachi.engine.trial import TrialResult, TrialRunner
 
 __all__ = ["LearnResult", "OnTrial", "default_budget", "learn", "problem_of",
            "succeeded", "trial_seed", "write_results"]

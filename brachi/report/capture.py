@@ -12,7 +12,7 @@ Writes into RUN_DIR/states/:
 - ``states.json``: which trials these are, whether they reproduced, the joints the learned
   coefficients drive, and what was skipped and why.
 
-(`brachi.run_folder.RunFolder` writes them.)
+(`brachi.runs.folder.RunFolder` writes them.)
 """
 
 from __future__ import annotations
@@ -30,9 +30,9 @@ from brachi.config.models import BehaviourTree, Scenario
 from brachi.control import joint_sources
 from brachi.learning.session import trial_seed
 from brachi.report import render
-from brachi.run_folder import RunFolder
+from brachi.runs.folder import RunFolder
 from brachi.sim.robot import HAND_OF
-from brachi.trial import TrialResult, TrialRunner
+from brachi.engine.trial import TrialResult, TrialRunner
 
 STROBE_FRAMES = 8  # frames in the stroboscopic figure
 AFTER_CATCH = 0.5  # s shown after the catch: the robot hanging from the target bar

@@ -19,7 +19,7 @@ from typing import Any
 
 import brachi
 from brachi.config.models import BehaviourTree, Scenario
-from brachi.run_folder import CONFIG_FILE, config_doc
+from brachi.runs.folder import CONFIG_FILE, config_doc
 
 __all__ = ["canonical_json", "config_doc", "config_sha256", "git_revision", "run_meta"]
 

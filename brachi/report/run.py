@@ -1,5 +1,5 @@
 """A learn run as its report sees it: result.json, resolved_config.json and states/, read
-through `brachi.run_folder.RunFolder` (which owns their names and formats).
+through `brachi.runs.folder.RunFolder` (which owns their names and formats).
 
 Nothing here imports the simulator: a report is built from these files alone.
 """
@@ -14,7 +14,7 @@ from typing import Any, TypeVar
 
 import numpy as np
 
-from brachi.run_folder import CONFIG_FILE, RESULT, STATES, STATES_FILE, RunFolder
+from brachi.runs.folder import CONFIG_FILE, RESULT, STATES, STATES_FILE, RunFolder
 
 __all__ = ["ReportError", "Run", "TrialData", "read_run"]
 

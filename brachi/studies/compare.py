@@ -42,7 +42,7 @@ def run_one(scenario: Scenario, tree: BehaviourTree, learner: str, seed: int, no
             budget: int) -> dict:
     """One learn run, as a JSON-ready record (see `compare`)."""
     from brachi.learning.session import learn
-    from brachi.trial import TrialRunner
+    from brachi.engine.trial import TrialRunner
 
     spec = variant(scenario, seed, noise)
     key = spec.model_copy(update={"seed": 0}).model_dump_json() + tree.model_dump_json()
@@ -212,7 +212,7 @@ def compare_job(scenario_file: Path, learners: Sequence[str], seeds: int, noise:
     must be empty): compare.json and compare.png. Returns the folder and the document."""
     from brachi.config import load_scenario
     from brachi.learning import require_learners
-    from brachi.run_folder import fresh_folder, write_json
+    from brachi.runs.folder import fresh_folder, write_json
 
     _check_overrides(overrides)
     spec, tree = load_scenario(scenario_file, overrides)

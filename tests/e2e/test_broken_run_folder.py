@@ -319,7 +319,7 @@ def broken_file(draw: st.DrawFn, run: Path) -> tuple[str, bytes]:
 
 def _every_reader(folder: Path) -> None:
     from brachi.jobs import _check_finished, check_report_files
-    from brachi.run_folder import RunFolder, resume_run
+    from brachi.runs.folder import RunFolder, resume_run
 
     files = RunFolder(folder)
     for read in (files.load, lambda: _check_finished(files, resume_run(folder)[3]),

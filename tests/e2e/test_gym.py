@@ -71,7 +71,7 @@ def test_import_brachi_leaves_gymnasium_alone_and_registers_on_its_import() -> N
 def test_without_gymnasium_brachi_works_and_the_gym_env_says_how_to_get_it() -> None:
     out = python(f"import sys; sys.modules['gymnasium'] = None; import brachi; "
                  f"env = brachi.load({str(OVERHAND)!r}); env.reset(); print('loaded'); "
-                 f"import brachi.gym")
+                 f"import brachi.envs.gym")
     assert out.stdout.strip() == "loaded"
     assert "ImportError: brachi's Gymnasium environment needs Gymnasium: pip install " \
            "'brachi[gym]'" in out.stderr

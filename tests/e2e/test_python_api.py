@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from brachi.jobs import JobError, LearnJob, learn_job, make_report, replay_job
-from brachi.run_folder import (
+from brachi.runs.folder import (
     CONFIG,
     CONFIG_FILE,
     LEARNED,

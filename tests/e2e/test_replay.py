@@ -10,7 +10,7 @@ from typer.testing import CliRunner
 
 from brachi.cli import app
 from brachi.config import load_scenario
-from brachi.locomotion import ContinuousRunner, mirrored
+from brachi.engine.continuous import ContinuousRunner, mirrored
 
 ROOT = Path(__file__).resolve().parents[2]
 CONTINUOUS = ROOT / "scenarios" / "continuous.yaml"
@@ -116,7 +116,7 @@ def test_moves_on_the_c_engine_are_the_python_loops_to_the_bit(run_dir: Path) ->
     `mj_step` call a step gives: every move, the frames, each move's start state, the
     events; and so does a move run from such a start, as later moves are learned."""
     from brachi.learning.moves import plan_for
-    from brachi.run_folder import RunFolder
+    from brachi.runs.folder import RunFolder
 
     overrides = ["ladder.count=5", "continuous.moves=1"]
     scenario, tree, learned, moves = RunFolder(run_dir).load(overrides)
@@ -148,7 +148,7 @@ def test_a_missing_hand_shows_no_catch() -> None:
 
 
 def test_the_catch_is_read_from_the_wrist_sensor(run_dir: Path, monkeypatch) -> None:
-    from brachi.run_folder import RunFolder
+    from brachi.runs.folder import RunFolder
 
     scenario, tree, learned, _ = RunFolder(run_dir).load(["ladder.count=3",
                                                           "continuous.moves=1"])

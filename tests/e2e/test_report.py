@@ -166,9 +166,9 @@ def test_report_rebuilds_from_a_copied_folder_without_simulating(invoke,
         raise AssertionError("the report ran a trial")
 
     import brachi.learning.session
-    import brachi.trial
+    import brachi.engine.trial
 
-    monkeypatch.setattr(brachi.trial.TrialRunner, "__init__", spy)
+    monkeypatch.setattr(brachi.engine.trial.TrialRunner, "__init__", spy)
     monkeypatch.setattr(brachi.learning.session, "learn", spy)
     result = invoke("report", copy)
     assert result.exit_code == 0, result.output

@@ -16,7 +16,7 @@ import pytest
 
 from brachi.config import ConfigError
 from brachi.learning.session import learn
-from brachi.run_folder import RunFolder, resume_run
+from brachi.runs.folder import RunFolder, resume_run
 
 ROOT = Path(__file__).resolve().parents[2]
 OVERHAND = ROOT / "scenarios" / "overhand.yaml"
@@ -92,7 +92,7 @@ def test_resuming_a_finished_run_simulates_nothing(short_run: Path,
     def no_trial(*args: object, **kwargs: object) -> None:
         raise AssertionError("a recorded trial was simulated again")
 
-    monkeypatch.setattr("brachi.trial.TrialRunner.run", no_trial)
+    monkeypatch.setattr("brachi.engine.trial.TrialRunner.run", no_trial)
     result = learn(scenario, tree, short_run, max_trials=config.max_trials, resume=recorded)
     assert result.trials == recorded and not result.success
     assert (short_run / "trials.jsonl").read_text() == before

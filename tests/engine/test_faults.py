@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from brachi.config import load_scenario
-from brachi.trial import TrialRunner
+from brachi.engine.trial import TrialRunner
 
 ROOT = Path(__file__).resolve().parents[2]
 OVERHAND = ROOT / "scenarios" / "overhand.yaml"
@@ -112,7 +112,7 @@ def test_diverging_continuous_locomotion_stops_with_its_reason(
 ) -> None:
     """The one step loop serves continuous locomotion too: a divergence stops the run with
     its reason, and MuJoCo's warnings are kept, not written to MUJOCO_LOG.TXT."""
-    from brachi.locomotion import ContinuousRunner
+    from brachi.engine.continuous import ContinuousRunner
 
     monkeypatch.chdir(tmp_path)
     # grips that never slip: the stiffened servos would tear both hands off the bar first,

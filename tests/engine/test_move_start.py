@@ -5,7 +5,7 @@ from pathlib import Path
 import numpy as np
 
 from brachi.config import load_scenario
-from brachi.locomotion import ContinuousRunner
+from brachi.engine.continuous import ContinuousRunner
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -44,7 +44,7 @@ def test_a_move_start_holds_the_whole_integration_state() -> None:
 
 
 def test_a_uniform_ladder_and_its_expansion_run_the_same_trial() -> None:
-    from brachi.trial import TrialRunner
+    from brachi.engine.trial import TrialRunner
 
     scenario, tree = load_scenario(ROOT / "scenarios" / "overhand.yaml")
     bar_by_bar = scenario.model_copy(update={"ladder": scenario.ladder.expanded()})

@@ -22,7 +22,7 @@ from brachi.learning.session import learn, trial_seed
 from brachi.measure.tracking import Record, sample
 from brachi.sim.grip import NO_BAR
 from brachi.sim.task import hang, update_grips
-from brachi.trial import TrialRunner, tracked_steps
+from brachi.engine.trial import TrialRunner, tracked_steps
 
 ROOT = Path(__file__).resolve().parents[2]
 OVERHAND = ROOT / "scenarios" / "overhand.yaml"

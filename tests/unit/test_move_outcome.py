@@ -6,7 +6,7 @@ from types import SimpleNamespace
 
 from brachi.learning.moves import MovesResult, _record
 from brachi.learning.session import LearnResult
-from brachi.run_files import move_outcome, move_verdict, outside_note
+from brachi.runs.records import move_outcome, move_verdict, outside_note
 
 
 def _trial(index: int, held: bool, within: dict[str, bool], cost: float) -> dict:

@@ -1,4 +1,4 @@
-"""`brachi.run_files`: one loader per run-folder file, each bad content a ConfigError at
+"""`brachi.runs.records`: one loader per run-folder file, each bad content a ConfigError at
 `PATH:LINE:COL: field: message`; `ReplayFolder.staged` leaves nothing behind on an error."""
 
 from __future__ import annotations
@@ -9,8 +9,8 @@ from pathlib import Path
 import pytest
 
 from brachi.config import ConfigError, load_behaviour, load_scenario
-from brachi.run_files import load_learned, read_json, resolved_models
-from brachi.run_folder import RunFolder, config_doc
+from brachi.runs.records import load_learned, read_json, resolved_models
+from brachi.runs.folder import RunFolder, config_doc
 
 ROOT = Path(__file__).resolve().parents[2]
 TREE = load_behaviour(ROOT / "behaviours" / "overhand.yaml")
@@ -134,7 +134,7 @@ def test_a_replay_that_fails_leaves_no_folder(tmp_path: Path) -> None:
 def test_an_arrays_file_is_checked_array_by_array() -> None:
     import numpy as np
 
-    from brachi.run_files import check_arrays
+    from brachi.runs.records import check_arrays
 
     spec = {"time": ("fiu", ("T",)), "values": ("fiu", ("T", "n", 3)), "names": ("U", ("n",)),
             "count": ("iu", ())}
@@ -152,7 +152,7 @@ def test_an_arrays_file_is_checked_array_by_array() -> None:
 
 
 def test_an_npz_file_that_is_not_one(tmp_path: Path) -> None:
-    from brachi.run_folder import read_arrays
+    from brachi.runs.folder import read_arrays
 
     path = tmp_path / "first.npz"
     path.write_bytes(b"PK")

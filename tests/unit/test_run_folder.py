@@ -1,4 +1,4 @@
-"""`brachi.run_folder.RunFolder`: the later moves' records keep their safety rails."""
+"""`brachi.runs.folder.RunFolder`: the later moves' records keep their safety rails."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ import pytest
 import yaml
 
 from brachi.config import ConfigError, load_scenario
-from brachi.run_folder import LEARNED_MOVE_KEYS, RunFolder
+from brachi.runs.folder import LEARNED_MOVE_KEYS, RunFolder
 
 ROOT = Path(__file__).resolve().parents[2]
 

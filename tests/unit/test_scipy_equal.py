@@ -91,7 +91,7 @@ def test_a_track_no_longer_than_the_padding_is_refused() -> None:
 
 def test_running_a_trial_imports_no_scipy_and_no_matplotlib() -> None:
     # their imports cost seconds; the filter's C loop is loaded from its file alone
-    code = ("import sys; from brachi.config import load_scenario; from brachi.trial import "
+    code = ("import sys; from brachi.config import load_scenario; from brachi.engine.trial import "
             "TrialRunner; import brachi.jobs, brachi.report.meta; "
             f"s, t = load_scenario({str(ROOT / 'scenarios' / 'overhand.yaml')!r}); "
             "TrialRunner(s, t).run(None, seed=0); "

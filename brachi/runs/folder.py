@@ -38,7 +38,7 @@ import yaml
 from brachi.config import BehaviourTree, ConfigError, Problem, Scenario, load_scenario
 from brachi.config.loader import SET, regroup_overrides
 from brachi.config.yamldoc import read_bounded
-from brachi.run_files import (
+from brachi.runs.records import (
     MAX_JSON_BYTES,
     ConfigFile,
     ResolvedFile,

@@ -2,7 +2,7 @@
 at ``PATH:LINE:COL: field: message`` (a JSON syntax error at its line and column, a schema
 error at 1:1 with its field; learned.yaml at the line of the value).
 
-`brachi.run_folder.RunFolder` reads its files through these; nothing else parses them.
+`brachi.runs.folder.RunFolder` reads its files through these; nothing else parses them.
 """
 
 from __future__ import annotations

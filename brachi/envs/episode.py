@@ -1,7 +1,7 @@
 """The Composer task of `brachi.load`: one trial, its set-points given step by step.
 
 Each environment step is one physics step (`trial.timestep`) run as `brachi trial` runs it
-(`brachi.trial.TrialSchedule` on the same compiled model): the action's 20 set-points (rad,
+(`brachi.engine.trial.TrialSchedule` on the same compiled model): the action's 20 set-points (rad,
 actuator order) are applied, MuJoCo steps, the grip check runs; the free hand opens at the
 behaviour tree's locomotion start (the step `brachi trial` opens it at), and after a catch
 by the free hand the rear hand opens `grip.release_delay` later. Unlike a trial, the
@@ -35,7 +35,7 @@ from brachi.measure.tracking import LiveTracker
 from brachi.sim.robot import SIDES
 from brachi.sim.stepper import Stepper
 from brachi.sim.task import PREFIX, Brachiation
-from brachi.trial import TrialResult, TrialRunner, TrialSchedule
+from brachi.engine.trial import TrialResult, TrialRunner, TrialSchedule
 
 COST_CAP = 10.0  # the cost counted at most: a trial whose indices cannot be measured is inf
 

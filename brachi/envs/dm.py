@@ -22,7 +22,7 @@ from dm_control import composer, mjcf
 
 from brachi.config import BehaviourTree, Scenario, load_scenario
 from brachi.control import desired_trajectories, resolve_coefficients
-from brachi.episode import TrialTask
+from brachi.envs.episode import TrialTask
 from brachi.sim.task import PREFIX, Brachiation
 
 __all__ = [
@@ -70,7 +70,7 @@ def load(
     coefficients: Mapping[str, float] | None = None,
 ) -> composer.Environment:
     """A Composer environment of the scenario file, ``KEY=VALUE`` overrides applied: one trial
-    whose set-points the agent gives, one physics step per action (`brachi.episode`).
+    whose set-points the agent gives, one physics step per action (`brachi.envs.episode`).
 
     Actions are the 20 servo set-points (rad, actuator order, within the joint ranges);
     ``reset()`` hangs the robot from the start bar by both hands in the behaviour tree's

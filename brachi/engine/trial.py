@@ -121,7 +121,7 @@ class TrialResult:
 
 class TrialRunner:
     """Runs trials of one scenario and behaviour tree on one compiled model: its own, or a
-    Composer environment's `task` and `physics` (`brachi.episode` steps a trial that way).
+    Composer environment's `task` and `physics` (`brachi.envs.episode` steps a trial that way).
     engine: "c" or "python" (see the module's docstring); `clone()` gives a runner for
     another thread."""
 

@@ -28,7 +28,7 @@ from brachi.sim.robot import SIDES
 from brachi.sim.sensors import LINVEL, POS, columns, site_columns
 from brachi.sim.stepper import LoadSense, Stepper
 from brachi.sim.task import PREFIX, GripCheck
-from brachi.trial import NEAR_TIE, TrialRunner, approach_performance
+from brachi.engine.trial import NEAR_TIE, TrialRunner, approach_performance
 
 OTHER = {"l": "r", "r": "l"}
 

@@ -6,7 +6,7 @@
     obs, info = env.reset(seed=0)
     obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
 
-The same episode as `brachi.load`'s (see `brachi.episode`): one physics step per action;
+The same episode as `brachi.load`'s (see `brachi.envs.episode`): one physics step per action;
 terminated on a fall or the judged held catch (the dm_env discount 0), truncated when the
 catch window closes without a catch.
 """
@@ -28,7 +28,7 @@ except ImportError as exc:  # the message says how to get it
 
 from brachi import register_gym
 from brachi.config import BehaviourTree, Scenario
-from brachi.env import load
+from brachi.envs.dm import load
 
 __all__ = ["BrachiEnv"]
 

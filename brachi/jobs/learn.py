@@ -10,7 +10,7 @@ A learn job validates its settings, applies the overrides once, creates the run 
 writes config.json, learns (`brachi.learning.session.learn`), learns the later moves one
 after another when the scenario asks for several (`brachi.learning.moves`), and writes the
 report. Every file it writes is described in
-`brachi.run_folder`; `make_report` and `replay_job` accept any folder it writes, and a folder
+`brachi.runs.folder`; `make_report` and `replay_job` accept any folder it writes, and a folder
 written by `brachi.learning.session.learn(scenario, tree, out)` too.
 """
 
@@ -23,14 +23,14 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from brachi.config import BehaviourTree, Scenario, load_scenario
-from brachi.run_folder import RunFolder, RunFolderError, fresh_folder, open_source
+from brachi.runs.folder import RunFolder, RunFolderError, fresh_folder, open_source
 
 if TYPE_CHECKING:
     from brachi.learning.moves import MovesResult
     from brachi.learning.session import LearnResult, OnTrial
-    from brachi.locomotion import LocomotionResult
+    from brachi.engine.continuous import LocomotionResult
     from brachi.report import Report
-    from brachi.trial import TrialResult
+    from brachi.engine.trial import TrialResult
 
 __all__ = ["JobError", "LearnHooks", "LearnJob", "LearnJobResult", "ReplayJobResult",
            "learn_job", "load_any", "make_report", "read_coefficients", "replay_job",
@@ -127,7 +127,7 @@ class _Setup:
 
 
 def _resume_setup(job: LearnJob) -> _Setup:
-    from brachi.run_folder import resume_run
+    from brachi.runs.folder import resume_run
 
     if job.scenario is not None or job.out is not None or job.overrides or any(
             v is not None for v in (job.learner, job.seed, job.max_steps, job.max_trials)):
@@ -146,7 +146,7 @@ def _resume_setup(job: LearnJob) -> _Setup:
 def _check_finished(folder: RunFolder, recorded: list[dict]) -> None:
     """A run whose result.json holds every recorded trial ended: resuming it would only
     write its result again."""
-    from brachi.run_folder import RESULT
+    from brachi.runs.folder import RESULT
 
     if not (folder / RESULT).is_file():
         return
@@ -253,7 +253,7 @@ def make_report(run_dir: Path | str, workers: int | None = None) -> Report:
 def _report(run_dir: Path, workers: int | None, drawn: dict[str, bytes] | None = None
             ) -> Report:
     from brachi.report import build_report
-    from brachi.run_folder import FIGURE_DIR, HTML_FILE, MD_FILE
+    from brachi.runs.folder import FIGURE_DIR, HTML_FILE, MD_FILE
 
     check_report_files(run_dir)
     with RunFolder(run_dir).unchanged_on_error(FIGURE_DIR, HTML_FILE, MD_FILE):
@@ -264,7 +264,7 @@ def check_report_files(run_dir: Path) -> None:
     """What a report reads, each file as every command reads it, before anything is written:
     ConfigError when the folder is none or a file is missing or bad."""
     from brachi.config import ConfigError, Problem
-    from brachi.run_files import check_result
+    from brachi.runs.records import check_result
 
     folder = RunFolder(run_dir)
     if not folder.path.is_dir():
@@ -311,7 +311,7 @@ def replay_job(source: Path | str, bars: int | None = None, out: Path | None = N
     or a bad ladder file."""
     from brachi.config import load_ladder
     from brachi.learning.moves import plan_for
-    from brachi.locomotion import ContinuousRunner
+    from brachi.engine.continuous import ContinuousRunner
     from brachi.report.locomotion_media import VIDEO_FPS
 
     if out is not None and Path(out).exists() and not Path(out).is_dir():
@@ -419,9 +419,9 @@ def check_file(path: Path | str) -> str:
 def read_coefficients(path: Path | str, tree: BehaviourTree) -> dict[str, float]:
     """Coefficient name -> value from the ``coefficients:`` mapping of a YAML file (a
     learned.yaml, say), read as every command reads a learned.yaml
-    (`brachi.run_files.load_learned`); ConfigError naming each bad entry."""
+    (`brachi.runs.records.load_learned`); ConfigError naming each bad entry."""
     from brachi.config import ConfigError, Problem
-    from brachi.run_files import load_learned
+    from brachi.runs.records import load_learned
 
     if Path(path).is_dir():
         raise ConfigError([Problem(str(path), 1, 1, "", "a folder: give a YAML file with "
@@ -433,7 +433,7 @@ def trial_job(scenario: Path | str, overrides: Sequence[str] = (),
               coefficients: Path | str | None = None) -> tuple[Scenario, TrialResult]:
     """One trial of a scenario, with the coefficients of a YAML file's ``coefficients:``
     (a learned.yaml) or, without one, as the scenario sets them."""
-    from brachi.trial import TrialRunner
+    from brachi.engine.trial import TrialRunner
 
     spec, tree = load_scenario(scenario, overrides)
     values = read_coefficients(coefficients, tree) if coefficients else None

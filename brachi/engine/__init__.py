@@ -1,0 +1,1 @@
+"""The trial engine: one trial (coefficients in, result out) and continuous locomotion."""
