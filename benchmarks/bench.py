@@ -49,12 +49,12 @@ import numpy as np
 from mujoco import rollout
 
 from brachi.config import load_scenario
+from brachi.engine.trial import TrialResult, TrialRunner
 from brachi.learning import make_learner
 from brachi.learning.pool import TrialPool
 from brachi.learning.session import problem_of, trial_seed
 from brachi.sim.chunks import ChunkStepper
 from brachi.sim.task import hang
-from brachi.engine.trial import TrialResult, TrialRunner
 
 ROOT = Path(__file__).resolve().parents[1]
 OVERHAND = ROOT / "scenarios" / "overhand.yaml"

@@ -18,8 +18,8 @@ def learned_overhand(learned_run: Path):
     back): its `LearnResult`; `.coefficients` catch and hold the target bar."""
     import json
 
-    from brachi.learning.session import LearnResult
     from brachi.engine.trial import TrialResult
+    from brachi.learning.session import LearnResult
 
     doc = json.loads((learned_run / "result.json").read_text(encoding="utf-8"))
     current = [t for t in doc["trials"] if t["role"] == "current"]

@@ -16,8 +16,8 @@ from brachi.config import ConfigError
 from brachi.views import num
 
 if TYPE_CHECKING:
-    from brachi.report import Report
     from brachi.engine.trial import TrialResult
+    from brachi.report import Report
 
 __all__ = ["ScenarioArg", "SetOption", "catch_state", "catch_word", "config_errors", "fail",
            "num", "say_report", "stderr", "stdout", "trial_line"]

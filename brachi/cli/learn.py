@@ -22,10 +22,10 @@ from brachi.cli.console import (
 
 if TYPE_CHECKING:
     from brachi.config import Scenario
+    from brachi.engine.trial import TrialResult
     from brachi.jobs import LearnHooks
     from brachi.learning.moves import MovesResult
     from brachi.learning.session import LearnResult
-    from brachi.engine.trial import TrialResult
 
 EXAMPLE = "brachi learn scenarios/overhand.yaml --max-steps 3 --seed 1"
 

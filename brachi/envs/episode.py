@@ -31,11 +31,11 @@ import numpy as np
 from dm_control.composer.observation import observable
 
 from brachi.config.models import BehaviourTree, Scenario
+from brachi.engine.trial import TrialResult, TrialRunner, TrialSchedule
 from brachi.measure.tracking import LiveTracker
 from brachi.sim.robot import SIDES
 from brachi.sim.stepper import Stepper
 from brachi.sim.task import PREFIX, Brachiation
-from brachi.engine.trial import TrialResult, TrialRunner, TrialSchedule
 
 COST_CAP = 10.0  # the cost counted at most: a trial whose indices cannot be measured is inf
 

@@ -26,11 +26,11 @@ from brachi.config import BehaviourTree, Scenario, load_scenario
 from brachi.runs.folder import RunFolder, RunFolderError, fresh_folder, open_source
 
 if TYPE_CHECKING:
+    from brachi.engine.continuous import LocomotionResult
+    from brachi.engine.trial import TrialResult
     from brachi.learning.moves import MovesResult
     from brachi.learning.session import LearnResult, OnTrial
-    from brachi.engine.continuous import LocomotionResult
     from brachi.report import Report
-    from brachi.engine.trial import TrialResult
 
 __all__ = ["JobError", "LearnHooks", "LearnJob", "LearnJobResult", "ReplayJobResult",
            "learn_job", "load_any", "make_report", "read_coefficients", "replay_job",
@@ -310,8 +310,8 @@ def replay_job(source: Path | str, bars: int | None = None, out: Path | None = N
     `on_start(moves, bars)` before the moves. ConfigError for a folder that is not a run's
     or a bad ladder file."""
     from brachi.config import load_ladder
-    from brachi.learning.moves import plan_for
     from brachi.engine.continuous import ContinuousRunner
+    from brachi.learning.moves import plan_for
     from brachi.report.locomotion_media import VIDEO_FPS
 
     if out is not None and Path(out).exists() and not Path(out).is_dir():

@@ -39,11 +39,12 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from brachi.config.models import BehaviourTree, Scenario
+from brachi.engine.continuous import ContinuousRunner, MoveStart
+from brachi.engine.mirror import mirror_flips
+from brachi.engine.trial import TrialResult
 from brachi.learning.session import LearnResult, OnTrial, default_budget, learn
-from brachi.engine.continuous import ContinuousRunner, MoveStart, mirror_flips
 from brachi.measure import indices
 from brachi.runs.records import move_verdict
-from brachi.engine.trial import TrialResult
 
 __all__ = ["MoveTrials", "MovesResult", "carried", "learn_moves", "move_scenario",
            "SAME_GEOMETRY"]

@@ -22,11 +22,11 @@ from brachi.config.errors import ConfigError
 from brachi.config.errors import Problem as ConfigProblem
 from brachi.config.models import BehaviourTree, Scenario
 from brachi.control import resolve_coefficients, timing_range
+from brachi.engine.trial import TrialResult, TrialRunner
 from brachi.learning import make_learner
 from brachi.learning.base import Point, Problem
 from brachi.learning.loop import drive
 from brachi.runs.folder import TRIALS, RunFolder
-from brachi.engine.trial import TrialResult, TrialRunner
 
 __all__ = ["LearnResult", "OnTrial", "default_budget", "learn", "problem_of",
            "succeeded", "trial_seed", "write_results"]

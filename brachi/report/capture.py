@@ -28,11 +28,11 @@ import numpy as np
 
 from brachi.config.models import BehaviourTree, Scenario
 from brachi.control import joint_sources
+from brachi.engine.trial import TrialResult, TrialRunner
 from brachi.learning.session import trial_seed
 from brachi.report import render
 from brachi.runs.folder import RunFolder
 from brachi.sim.robot import HAND_OF
-from brachi.engine.trial import TrialResult, TrialRunner
 
 STROBE_FRAMES = 8  # frames in the stroboscopic figure
 AFTER_CATCH = 0.5  # s shown after the catch: the robot hanging from the target bar

@@ -13,8 +13,8 @@ from typing import Any
 from brachi.report.drawing import draw_pngs
 from brachi.report.figures import FIGURES, FigureSpec
 from brachi.report.run import Run, read_run
-from brachi.runs.records import move_outcome
 from brachi.runs.folder import RunFolder
+from brachi.runs.records import move_outcome
 
 
 @dataclass

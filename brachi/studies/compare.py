@@ -41,8 +41,8 @@ def variant(scenario: Scenario, seed: int, noise: bool) -> Scenario:
 def run_one(scenario: Scenario, tree: BehaviourTree, learner: str, seed: int, noise: bool,
             budget: int) -> dict:
     """One learn run, as a JSON-ready record (see `compare`)."""
-    from brachi.learning.session import learn
     from brachi.engine.trial import TrialRunner
+    from brachi.learning.session import learn
 
     spec = variant(scenario, seed, noise)
     key = spec.model_copy(update={"seed": 0}).model_dump_json() + tree.model_dump_json()

@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 
 from brachi.config import load_scenario
+from brachi.engine.trial import TrialRunner
 from brachi.envs.dm import robot_mass
 from brachi.learning.session import learn
-from brachi.engine.trial import TrialRunner
 
 ROOT = Path(__file__).resolve().parents[2]
 OVERHAND = ROOT / "scenarios" / "overhand.yaml"

@@ -10,7 +10,8 @@ from typer.testing import CliRunner
 
 from brachi.cli import app
 from brachi.config import load_scenario
-from brachi.engine.continuous import ContinuousRunner, mirrored
+from brachi.engine.continuous import ContinuousRunner
+from brachi.engine.mirror import mirrored
 
 ROOT = Path(__file__).resolve().parents[2]
 CONTINUOUS = ROOT / "scenarios" / "continuous.yaml"

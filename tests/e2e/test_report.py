@@ -165,8 +165,8 @@ def test_report_rebuilds_from_a_copied_folder_without_simulating(invoke,
         constructed.append(self)
         raise AssertionError("the report ran a trial")
 
-    import brachi.learning.session
     import brachi.engine.trial
+    import brachi.learning.session
 
     monkeypatch.setattr(brachi.engine.trial.TrialRunner, "__init__", spy)
     monkeypatch.setattr(brachi.learning.session, "learn", spy)

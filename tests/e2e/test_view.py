@@ -13,8 +13,8 @@ import pytest
 import yaml
 
 from brachi.config import load_scenario
-from brachi.runs.folder import RunFolder
 from brachi.engine.trial import TrialRunner
+from brachi.runs.folder import RunFolder
 from brachi.views import player as cli_view
 from brachi.views.player import Keys, Recording, display_problem, play, record
 

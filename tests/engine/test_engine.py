@@ -12,9 +12,9 @@ import numpy as np
 import pytest
 
 from brachi.config import load_scenario
+from brachi.engine.trial import TrialResult, TrialRunner
 from brachi.learning.session import learn
 from brachi.measure.tracking import Track
-from brachi.engine.trial import TrialResult, TrialRunner
 
 ROOT = Path(__file__).resolve().parents[2]
 OVERHAND = ROOT / "scenarios" / "overhand.yaml"

@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 
 from brachi.config import load_scenario
+from brachi.engine.trial import TrialRunner
 from brachi.sim.grip import NO_BAR, CatchMeter, GripState
 from brachi.sim.task import hang
-from brachi.engine.trial import TrialRunner
 
 ROOT = Path(__file__).resolve().parents[2]
 TARGET = 1

@@ -351,7 +351,7 @@ def test_normal_angle_is_the_turn_of_the_elbows_hinge_from_the_reference_line(tu
 
 
 def test_normal_angle_is_the_same_for_the_mirror_image():
-    from brachi.engine.continuous import mirror_flips, mirror_spec
+    from brachi.engine.mirror import mirror_flips, mirror_spec
 
     mirror = np.diag([-1.0, 1.0, 1.0])
     left = arm(0.4, bend=0.3)

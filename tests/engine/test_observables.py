@@ -13,8 +13,8 @@ from dm_env import test_utils
 import brachi
 from brachi.config import load_scenario
 from brachi.control import desired_trajectories, resolve_coefficients
-from brachi.envs.episode import COST_CAP
 from brachi.engine.trial import CATCH_LATE, TrialRunner
+from brachi.envs.episode import COST_CAP
 
 ROOT = Path(__file__).resolve().parents[2]
 OVERHAND = ROOT / "scenarios" / "overhand.yaml"

@@ -11,10 +11,10 @@ import numpy as np
 import pytest
 
 from brachi.config import load_scenario
+from brachi.engine.trial import TrialResult, TrialRunner
 from brachi.learning import Point, Problem, make_learner
 from brachi.learning.loop import MAX_FAILURES, drive
 from brachi.learning.session import learn
-from brachi.engine.trial import TrialResult, TrialRunner
 
 ROOT = Path(__file__).resolve().parents[2]
 OVERHAND = ROOT / "scenarios" / "overhand.yaml"

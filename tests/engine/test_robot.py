@@ -8,8 +8,8 @@ import pytest
 from dm_control import mjcf
 
 from brachi.config import load_behaviour, load_scenario
-from brachi.sim.task import PREFIX, Brachiation
 from brachi.engine.trial import TrialRunner
+from brachi.sim.task import PREFIX, Brachiation
 
 ROOT = Path(__file__).resolve().parents[2]
 SCENARIOS = sorted((ROOT / "scenarios").glob("*.yaml"))

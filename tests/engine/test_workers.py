@@ -15,6 +15,7 @@ import pytest
 
 from brachi.config import load_scenario
 from brachi.control import desired_trajectories
+from brachi.engine.trial import TrialRunner, tracked_steps
 from brachi.learning import make_learner
 from brachi.learning.loop import drive
 from brachi.learning.pool import TrialPool
@@ -22,7 +23,6 @@ from brachi.learning.session import learn, trial_seed
 from brachi.measure.tracking import Record, sample
 from brachi.sim.grip import NO_BAR
 from brachi.sim.task import hang, update_grips
-from brachi.engine.trial import TrialRunner, tracked_steps
 
 ROOT = Path(__file__).resolve().parents[2]
 OVERHAND = ROOT / "scenarios" / "overhand.yaml"
@@ -41,7 +41,7 @@ def plain_trial(r: TrialRunner, values: dict[str, float], seed: int) -> tuple[bo
     desired = desired_trajectories(r.tree, r.joints, r.coefficients(values), r.times)
     state = hang(model, data, grips, r.scenario, dict(zip(r.joints, desired[0], strict=True)))
     n = r.n_steps
-    sites = np.empty((n + 1, len(r._site_ids), 3))
+    sites = np.empty((n + 1, len(r.site_ids), 3))
     com = np.empty((n + 1, 3))
     release = int(round(r.locomotion_start / r.dt))
     hold = int(round(r.scenario.trial.hold / r.dt))
@@ -49,7 +49,7 @@ def plain_trial(r: TrialRunner, values: dict[str, float], seed: int) -> tuple[bo
     catch = rear = end = None
     last = n
     for i in range(n + 1):
-        sites[i], com[i] = data.site_xpos[r._site_ids], data.subtree_com[r._torso]
+        sites[i], com[i] = data.site_xpos[r.site_ids], data.subtree_com[r.torso]
         if i == n or (end is not None and i >= end):
             last = i
             break

@@ -9,8 +9,8 @@ from pathlib import Path
 import pytest
 
 from brachi.config import ConfigError, load_behaviour, load_scenario
-from brachi.runs.records import load_learned, read_json, resolved_models
 from brachi.runs.folder import RunFolder, config_doc
+from brachi.runs.records import load_learned, read_json, resolved_models
 
 ROOT = Path(__file__).resolve().parents[2]
 TREE = load_behaviour(ROOT / "behaviours" / "overhand.yaml")

@@ -1,0 +1,247 @@
+"""Continuous locomotion's side of the step loop (`MoveSchedule`): move after move."""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from brachi.engine.mirror import OTHER
+from brachi.engine.moves import Move, MoveStart
+from brachi.engine.schedule import NEAR_TIE
+from brachi.sim.chunks import low_passed
+from brachi.sim.grip import NO_BAR, CatchMeter
+from brachi.sim.stepper import LoadSense, Stepper
+
+if TYPE_CHECKING:
+    from brachi.engine.continuous import ContinuousRunner
+
+__all__ = ["MoveSchedule"]
+
+
+class MoveSchedule:
+    """Continuous locomotion's side of the step loop: which set-points each step takes (the
+    move's table, blended from the frozen ones; frozen from the sensed catch on), when each
+    hand lets go, when a move starts, misses or the run ends. Steps are counted from the run
+    at rest (`base` + the loop's step), so a run from a `MoveStart` times everything as the
+    run it came from."""
+
+    def __init__(self, runner: ContinuousRunner, stepper: Stepper, moves: int,
+                 coeffs: list[dict[str, float]], frame_rate: float, base: int = 0) -> None:
+        scenario, dt = runner.scenario, runner.dt
+        self.runner, self.stepper, self.moves, self.base = runner, stepper, moves, base
+        self.data, self.state, self.coeffs = runner.data, stepper.state, coeffs
+        self.sense = LoadSense(runner.model, runner.grips)
+        delay = scenario.continuous.release_delay
+        self.delay_steps = int(round((scenario.grip.release_delay if delay is None
+                                      else delay) / dt))
+        self.hold_steps = int(round(scenario.trial.hold / dt))
+        self.blend_steps = max(1, int(round(runner.blend / dt)))
+        self.log: list[Move] = []
+        self.starts: list[MoveStart] = []
+        self.held: np.ndarray | None = None
+        self.rear_release: int | None = None
+        self.fell, self.reason = False, ""
+        self.ids = list(runner.all_sites.values())
+        per_move = runner.tree.end - runner.secondary_from + self.delay_steps * dt + 0.5
+        self.limit = int(math.ceil(((runner.tree.end if base == 0 else 0.0)
+                                    + moves * per_move + 1.0) / dt))
+        self.sites = np.empty((self.limit + 1, len(self.ids), 3))
+        self.com = np.empty((self.limit + 1, 3))
+        self.frame_every = int(round(1.0 / (frame_rate * dt))) if frame_rate > 0 else 0
+        self.frames: list[np.ndarray] = []
+
+    def begin_first(self, desired: np.ndarray) -> None:
+        """Move 0: the behaviour tree from t = 0, as a trial runs it."""
+        runner = self.runner
+        self.move = Move(0, runner.free, runner.scenario.ladder.start,
+                         runner.scenario.ladder.start + 1, release_time=runner.locomotion_start,
+                         locomotion_time=runner.locomotion_start)
+        self.log.append(self.move)
+        self.side, self.tau0, self.desired, self.start = runner.free, 0.0, desired, 0
+        self.blend_from = desired[0].copy()
+        self.meter: CatchMeter | None = None
+
+    def begin(self, index: int, side: str, from_bar: int, step: int, t: float,
+              held: np.ndarray) -> None:
+        """Move `index` from step `step` (s `t`): the secondary swing, blended from `held`."""
+        runner = self.runner
+        self.side, self.tau0 = side, runner.secondary_from
+        values = self.coeffs[min(len(self.log), len(self.coeffs) - 1)]
+        self.desired = runner.move_desired(values, self.tau0, side)
+        self.start, self.blend_from, self.held = step, held, None
+        self.sense.reset()
+        self.meter = None
+        self.move = Move(index, side, from_bar, from_bar + 1, release_time=t,
+                         locomotion_time=t + runner.locomotion_start - self.tau0)
+        self.log.append(self.move)
+
+    def record(self, i: int) -> None:
+        data = self.data
+        self.sites[i] = data.site_xpos[self.ids]
+        self.com[i] = data.subtree_com[self.runner.torso]
+        if self.frame_every and i % self.frame_every == 0:
+            self.frames.append(data.qpos.copy())
+
+    def controls(self, i: int) -> np.ndarray:
+        runner, move, side = self.runner, self.move, self.side
+        k = self.base + i - self.start  # steps into this move's set-point table
+        locomotion = k >= int(round((runner.locomotion_start - self.tau0) / runner.dt))
+        if move.index == 0 and locomotion and \
+                self.state.holding[side] == runner.scenario.ladder.start:
+            self.stepper.open(side)
+        self.stepper.check.armed = {side: move.to_bar} if locomotion and self.held is None \
+            else {}
+        if self.held is not None:
+            return self.held
+        if locomotion:
+            self._approach(side, move)
+        w = min(1.0, k / self.blend_steps) if move.index > 0 else 1.0
+        w = w * w * (3 - 2 * w)  # smoothstep from the held set-points
+        desired = self.desired
+        return (1 - w) * self.blend_from + w * desired[min(k, len(desired) - 1)]
+
+    def _approach(self, side: str, move: Move) -> None:
+        """The free grip site's least distance to the bar it reaches for, and its speed."""
+        grips = self.runner.grips
+        site = self.data.site_xpos[grips.site[side]]
+        y, z = grips.bars[move.to_bar]
+        gap = math.hypot(site[1] - y, site[2] - z)
+        if move.closest_approach is None or gap < move.closest_approach:
+            move.closest_approach = gap
+            move.approach_speed = grips.speed(self.runner.model, self.data, side)
+
+    def after_step(self, i: int, caught: str | None) -> None:
+        runner, move, side, stepper = self.runner, self.move, self.side, self.stepper
+        a = self.base + i  # the step since the run began at rest
+        t = (a + 1) * runner.dt
+        if caught == side and self.meter is None:  # the jaw closed: what the catch does
+            self.meter = CatchMeter(runner.model, runner.grips, side)
+        elif self.meter is not None and not self.meter.done:
+            self.meter.step(self.data)
+            move.catch_work, move.catch_peak_force = self.meter.work, self.meter.peak_force
+        if self.held is None and self.state.holding[side] == move.to_bar and \
+                self.sense(self.data, side):  # the catching arm's sensor: it carries the body
+            move.catch_time, move.caught = t, True
+            self.held = self.data.ctrl.copy()
+            if move.index == 0:
+                runner.lanes[side] = float(self.data.site_xpos[runner.all_sites[
+                    f"hand_{side}"]][0])
+            self.rear_release = a + 1 + self.delay_steps
+        if stepper.none_held:
+            self.fell, self.reason, stepper.stop = True, f"fell at t={t:.2f} s", i + 1
+        elif self.held is None and \
+                self.tau0 + (a - self.start) * runner.dt > runner.tree.end + 0.1:
+            self.reason = f"move {move.index} missed bar {move.to_bar}"
+            stepper.stop = i + 1
+        elif a + 1 == self.rear_release:
+            self._next_move(i, t)
+
+    # -- the chunked loop's side (`brachi.sim.chunks.ChunkSchedule`) ---------------------
+    def horizon(self, i: int) -> int:
+        """The first step after i where `controls` or `after_step` acts: the locomotion's
+        start (move 0's release, the jaw armed), the step whose after_step finds a miss or
+        lets the rear hand go (that step itself in Python); i + 1 while the catch is metered
+        or nothing is held."""
+        if (self.meter is not None and not self.meter.done) or self.stepper.none_held:
+            return i + 1
+        ends = [self.limit]
+        start = self.start + self._locomotion_steps() - self.base
+        if start > i:
+            ends.append(start)
+        acting = [self.rear_release - self.base - 1] if self.rear_release is not None else []
+        if self.held is None:
+            acting.append(self._miss_step(i))
+        ends += [k if k > i else i + 1 for k in acting]
+        return max(min(ends), i + 1)
+
+    def _locomotion_steps(self) -> int:
+        """Steps into a move's set-point table where its locomotion starts (`controls`)."""
+        runner = self.runner
+        return int(round((runner.locomotion_start - self.tau0) / runner.dt))
+
+    def _miss_step(self, i: int) -> int:
+        """The first step from i whose after_step finds the bar missed, by the same sums."""
+        runner = self.runner
+        limit, dt = runner.tree.end + 0.1, runner.dt
+        k = max(i, int((limit - self.tau0) / dt) + self.start - self.base - 2)
+        while not self.tau0 + (self.base + k - self.start) * dt > limit:
+            k += 1
+        return k
+
+    def block(self, a: int, b: int) -> np.ndarray:
+        """`controls` of steps a .. b - 1, none of which opens a grip or changes the arming."""
+        if self.held is not None:
+            return self.held
+        k = self.base + np.arange(a, b) - self.start
+        w = (np.minimum(1.0, k / self.blend_steps) if self.move.index > 0
+             else np.ones(len(k)))
+        w = w * w * (3 - 2 * w)
+        desired = self.desired[np.minimum(k, len(self.desired) - 1)]
+        return (1 - w)[:, None] * self.blend_from + w[:, None] * desired
+
+    def cut(self, a: int, sensors: np.ndarray) -> int:
+        """The first row where the catching arm's sensor reads the body's load."""
+        if not self._sensing():
+            return len(sensors)
+        over = np.flatnonzero(np.array(self._sensed(sensors)) > self.sense.threshold)
+        return int(over[0]) if over.size else len(sensors)
+
+    def take(self, a: int, b: int, states: np.ndarray, sensors: np.ndarray) -> None:
+        """`record` and `controls` of steps a + 1 .. b - 1 and `after_step` of a .. b - 1,
+        from rollout's states and sensor data (row k - a: after and during step k)."""
+        runner = self.runner
+        if b - a > 1:
+            before = sensors[:b - a - 1]  # what step k reads before it was computed in k - 1
+            self.sites[a + 1:b] = before[:, runner.move_cols.site]
+            self.com[a + 1:b] = before[:, runner.cols.com]
+            every = self.frame_every
+            if every:
+                for k in range(a + 1 + (-(a + 1)) % every, b, every):
+                    self.frames.append(states[k - a - 1, runner.move_cols.qpos].copy())
+            start = max(a + 1, self.start + self._locomotion_steps() - self.base)
+            if self.held is None and start < b:
+                self._approach_rows(before[start - a - 1:])
+        if self._sensing():
+            self.sense.load = self._sensed(sensors[:b - a])[-1]
+
+    def _sensing(self) -> bool:
+        """Whether after_step reads the catching arm's sensor: the jaw closed on the bar."""
+        return self.held is None and self.state.holding[self.side] == self.move.to_bar
+
+    def _sensed(self, rows: np.ndarray) -> list[float]:
+        """`LoadSense`'s low-passed load after each row, by its recurrence."""
+        return low_passed(self.sense.load, self.sense.blend,
+                          rows[:, self.runner.move_cols.wrist[self.side]])
+
+    def _approach_rows(self, rows: np.ndarray) -> None:
+        """`_approach` over these rows: math.hypot's distance, recomputed where np.hypot's is
+        within NEAR_TIE of the rows' least, the first least row kept."""
+        runner, move = self.runner, self.move
+        y, z = runner.grips.bars[move.to_bar]
+        pos = rows[:, runner.move_cols.grip[self.side]]
+        rough = np.hypot(pos[:, 1] - y, pos[:, 2] - z)
+        least = rough.min()
+        for r in np.flatnonzero(rough <= least * (1 + NEAR_TIE)):
+            gap = math.hypot(pos[r, 1] - y, pos[r, 2] - z)
+            if move.closest_approach is None or gap < move.closest_approach:
+                move.closest_approach = gap
+                move.approach_speed = float(np.linalg.norm(
+                    rows[r, runner.move_cols.speed[self.side]]))
+
+    def _next_move(self, i: int, t: float) -> None:
+        """The rear hand lets go; the next move starts, or the run hangs on a hold and ends.
+        Either way the next move's start is kept."""
+        runner, move, stepper = self.runner, self.move, self.stepper
+        self.rear_release = None
+        other = OTHER[self.side]
+        if self.state.holding[other] != NO_BAR:
+            stepper.open(other)
+        a = self.base + i + 1
+        self.starts.append(runner.snapshot(self.state, move.index + 1, other, move.to_bar, a,
+                                           t, self.held))
+        if len(self.log) == self.moves:  # hang on from the last bar to show it holds
+            stepper.stop, self.reason = i + 1 + self.hold_steps, f"{self.moves} moves done"
+            return
+        self.begin(move.index + 1, other, move.to_bar, a, t, self.held)
