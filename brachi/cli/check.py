@@ -23,7 +23,7 @@ def check(
 ) -> None:
     """Validate scenario, behaviour and sweep files: 'ok FILE' for each good one, exit 2 if any
     is bad."""
-    from brachi.jobs import check_file
+    from brachi.config.kinds import check_file
 
     bad = False
     for path in files:

@@ -64,7 +64,7 @@ def config_errors() -> Iterator[None]:
     that cannot serve (brachi.runs.folder.RunFolderError, brachi.jobs.JobError) and a learner
     whose optional package is missing (brachi.learning.LearnerUnavailable) too."""
     from brachi.learning import LearnerUnavailable
-    from brachi.runs.folder import RunFolderError
+    from brachi.runs import RunFolderError
 
     try:
         yield

@@ -105,7 +105,7 @@ def _move_trial(step: int, index: int, res: TrialResult) -> None:
 
 
 def _move_done(move: dict) -> None:
-    from brachi.runs.records import move_verdict, outside_note
+    from brachi.learning.verdicts import move_verdict, outside_note
 
     costs = ", ".join(f"{c:.2f}" for c in move["cost"])
     how = (f"caught at once with move {move['start_from']}'s coefficients" if move["reused"]

@@ -19,7 +19,7 @@ def tree(
     ],
 ) -> None:
     """Show the behaviour tree: coordinators, behaviours, joints, coefficients and knots."""
-    from brachi.jobs import load_any
+    from brachi.config.kinds import load_any
     from brachi.views.tree import origin_marks, tree_view
 
     with config_errors():

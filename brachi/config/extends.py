@@ -28,7 +28,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from brachi.config.errors import Problem
-from brachi.config.yamldoc import Document, Mark, _hint, _join, _raise
+from brachi.config.yamldoc import Document, Mark, hint, join_path, raise_problems
 
 __all__ = ["Origin", "merge", "origins_of", "parent_of"]
 
@@ -56,17 +56,17 @@ def _subpaths(doc: Document, key_path: str, data: Any) -> Iterable[str]:
     parts = key_path.split(".")
     if parts == ["coordinators"] and isinstance(data, dict):
         for cname, coord in data.items():
-            yield from _subpaths(doc, _join(key_path, cname), coord)
+            yield from _subpaths(doc, join_path(key_path, cname), coord)
     elif len(parts) == 2 and parts[0] == "coordinators" and isinstance(data, dict):
         for key in ("start", "release"):
             if key in data:
-                yield _join(key_path, key)
+                yield join_path(key_path, key)
         if isinstance(data.get("behaviours"), dict):
             for bname in data["behaviours"]:
-                yield _join(key_path, f"behaviours.{bname}")
+                yield join_path(key_path, f"behaviours.{bname}")
     elif parts[0] in ("joint_groups", "posture") and len(parts) == 1 and isinstance(data, dict):
         for name in data:
-            yield _join(key_path, name)
+            yield join_path(key_path, name)
 
 
 def origins_of(doc: Document) -> dict[str, Origin]:
@@ -88,7 +88,7 @@ def parent_of(doc: Document, stack: Iterable[str] = ()) -> str | None:
         return None
     value = doc.data[KEY]
     if not isinstance(value, str) or not value.strip():
-        _raise([doc.problem(KEY, "must be the path of a behaviour file, relative to this "
+        raise_problems([doc.problem(KEY, "must be the path of a behaviour file, relative to this "
                             f"file, got {value!r}")])
     parent = os.path.normpath(os.path.join(os.path.dirname(doc.file), value))
     chain = [*stack, doc.file]
@@ -96,9 +96,9 @@ def parent_of(doc: Document, stack: Iterable[str] = ()) -> str | None:
     if os.path.realpath(parent) in seen:
         here = os.path.dirname(doc.file) or "."
         loop = [os.path.relpath(f, here) for f in chain[seen.index(os.path.realpath(parent)):]]
-        _raise([doc.problem(KEY, "cycle: " + " extends ".join([*loop, loop[0]]))])
+        raise_problems([doc.problem(KEY, "cycle: " + " extends ".join([*loop, loop[0]]))])
     if not os.path.isfile(parent):
-        _raise([doc.problem(KEY, f"no such file '{parent}'")])
+        raise_problems([doc.problem(KEY, f"no such file '{parent}'")])
     return parent
 
 
@@ -138,7 +138,7 @@ class _Merge:
         name = path.rpartition(".")[2]
         new = value.pop(NEW, False) if isinstance(value, dict) else False
         if not isinstance(new, bool):
-            self.problems.append(self.child.problem(_join(path, NEW),
+            self.problems.append(self.child.problem(join_path(path, NEW),
                                                     f"must be true or false, got {new!r}"))
             return None
         if new and name in parent:
@@ -149,7 +149,7 @@ class _Merge:
         if not new and name not in parent:
             self.problems.append(self.child.problem(
                 path, f"no {what} '{name}' in {self.shown} to redefine"
-                + _hint(name, list(parent)) + f"; to add one, give it '{NEW}: true'", key=True))
+                + hint(name, list(parent)) + f"; to add one, give it '{NEW}: true'", key=True))
             return None
         return new
 
@@ -167,7 +167,7 @@ class _Merge:
                 if key == "behaviours" and isinstance(value, dict):
                     self.behaviours(path, value, mine[cname]["behaviours"])
                 else:
-                    self.put(_join(path, key), value, mine[cname], key)
+                    self.put(join_path(path, key), value, mine[cname], key)
 
     def behaviours(self, cpath: str, data: dict[str, Any], mine: dict[str, Any]) -> None:
         for bname, beh in data.items():
@@ -198,8 +198,8 @@ class _Merge:
             if name not in used:
                 self.problems.append(self.child.problem(
                     f"joint_groups.{name}", f"joint group '{name}' is not in {self.shown} and "
-                    "no behaviour uses it" + _hint(name, known), key=True))
-        _raise(self.problems)
+                    "no behaviour uses it" + hint(name, known), key=True))
+        raise_problems(self.problems)
         return self.out, self.origins
 
 

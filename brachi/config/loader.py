@@ -30,12 +30,12 @@ from brachi.config.yamldoc import (
     MAX_BYTES,
     Document,
     Mark,
-    _hint,
-    _join,
-    _raise,
-    _show,
+    hint,
+    join_path,
     load_yaml,
     parse_yaml,
+    raise_problems,
+    shown,
 )
 
 __all__ = [
@@ -77,7 +77,7 @@ _MESSAGES = {
 }
 
 
-def _message(err: dict[str, Any]) -> str:
+def error_message(err: dict[str, Any]) -> str:
     kind, value = err["type"], err.get("input")
     if kind == "missing":
         return "field required"
@@ -90,7 +90,7 @@ def _message(err: dict[str, Any]) -> str:
                 "not starting with a digit)")
     text = _MESSAGES.get(kind) or err["msg"].replace("Input should be", "must be", 1)
     if value is None or isinstance(value, str | int | float):
-        text += f", got {_show(value)}"
+        text += f", got {shown(value)}"
     return text
 
 
@@ -125,15 +125,15 @@ def _problem(err: dict[str, Any], doc: Document, model: type[BaseModel]) -> Prob
     for seg in loc:
         if seg == "[key]":
             continue
-        candidate = _join(path, seg)
+        candidate = join_path(path, seg)
         if candidate in doc.values or kind == "missing":
             path = candidate  # other segments are union members ("constrained-str")
-    message = _message(err)
+    message = error_message(err)
     match = _SUBPATH.fullmatch(message) if kind == "value_error" else None
     if match:
         sub = re.sub(r"\[(\d+)\]", r".\1", match[1])
-        if _join(path, sub) in doc.values or " " not in sub:
-            path, message = _join(path, sub), match[2]
+        if join_path(path, sub) in doc.values or " " not in sub:
+            path, message = join_path(path, sub), match[2]
     if kind == "extra_forbidden":
         *parents, name = path.split(".")
         keys = _keys_at(model, doc.data, parents)
@@ -146,12 +146,13 @@ def _problem(err: dict[str, Any], doc: Document, model: type[BaseModel]) -> Prob
 M = typing.TypeVar("M", bound=BaseModel)
 
 
-def _validate(model: type[M], doc: Document) -> M:
+def validate_model(model: type[M], doc: Document) -> M:
     """``model`` from ``doc.data``; pydantic errors become a :class:`ConfigError`."""
     if not isinstance(doc.data, dict):  # the root: no path to name
         got = "it is empty" if doc.data is None else (
-            "got a list" if isinstance(doc.data, list) else f"got {_show(doc.data)}")
-        _raise([doc.problem("", f"the file must be a mapping of keys such as 'name: ...', {got}")])
+            "got a list" if isinstance(doc.data, list) else f"got {shown(doc.data)}")
+        raise_problems([doc.problem(
+            "", f"the file must be a mapping of keys such as 'name: ...', {got}")])
     try:
         return model.model_validate(doc.data)
     except ValidationError as exc:
@@ -189,7 +190,7 @@ def check_behaviour(tree: BehaviourTree, doc: Document) -> list[Problem]:
     for joint, angle in tree.posture.items():
         path = f"posture.{joint}"
         if joint not in ranges:
-            problems.append(doc.problem(path, f"unknown joint '{joint}'" + _hint(joint, known),
+            problems.append(doc.problem(path, f"unknown joint '{joint}'" + hint(joint, known),
                                         key=True))
         elif not ranges[joint][0] <= angle <= ranges[joint][1]:
             problems.append(doc.problem(path, _outside(angle, joint, *ranges[joint])))
@@ -198,7 +199,7 @@ def check_behaviour(tree: BehaviourTree, doc: Document) -> list[Problem]:
             for i, joint in enumerate(joints):
                 if joint not in ranges:
                     problems.append(doc.problem(f"joint_groups.{group}.{channel}.{i}",
-                                                f"unknown joint '{joint}'" + _hint(joint, known)))
+                                                f"unknown joint '{joint}'" + hint(joint, known)))
     problems.extend(_onsets_outside(tree, doc))
     for cname, coord in tree.coordinators.items():
         drivers: dict[str, str] = {}  # joint -> "behaviour.channel" driving it in this window
@@ -269,7 +270,7 @@ def _check_marker(doc: Document, path: str, marker: str, followed: Sequence[str]
         return None
     if marker not in markers:
         extra = ": use a robot marker, 'cog' or 'com'" if points else ""
-        return doc.problem(path, f"unknown marker '{marker}'" + _hint(marker, markers) + extra)
+        return doc.problem(path, f"unknown marker '{marker}'" + hint(marker, markers) + extra)
     if marker not in followed:
         return doc.problem(path, f"marker '{marker}' is not followed by the tracker: add it "
                            "to tracker.markers")
@@ -305,7 +306,7 @@ def check_scenario(
     for i, marker in enumerate(followed):
         if marker not in markers:
             problems.append(doc.problem(f"tracker.markers.{i}", f"unknown marker '{marker}'"
-                                        + _hint(marker, markers)))
+                                        + hint(marker, markers)))
         elif marker in followed[:i]:
             problems.append(doc.problem(f"tracker.markers.{i}",
                                         f"marker '{marker}' is listed twice"))
@@ -313,7 +314,7 @@ def check_scenario(
     for name, spec in later.items():
         if spec == "same" and name not in scenario.indices:
             problems.append(doc.problem(f"continuous.indices.{name}", f"`same`: no index "
-                                        f"'{name}' in `indices`" + _hint(name,
+                                        f"'{name}' in `indices`" + hint(name,
                                                                          list(scenario.indices))))
     for path_of, index in [*((f"indices.{n}.of", s) for n, s in scenario.indices.items()),
                            *((f"continuous.indices.{n}.of", s) for n, s in later.items()
@@ -360,7 +361,7 @@ def check_scenario(
             path = f"{section}.coefficients.{i}"
             if name not in known:
                 problems.append(doc.problem(path, f"no behaviour names coefficient '{name}'"
-                                            + _hint(name, known)))
+                                            + hint(name, known)))
             elif name in seen:
                 problems.append(doc.problem(path, f"coefficient '{name}' is listed twice"))
             seen.add(name)
@@ -376,7 +377,7 @@ def check_scenario(
     for name in scenario.coefficients:
         if name not in known:
             problems.append(doc.problem(f"coefficients.{name}", f"no behaviour names coefficient "
-                                        f"'{name}'" + _hint(name, known), key=True))
+                                        f"'{name}'" + hint(name, known), key=True))
     low, high = scenario.learning.bounds
     for name in dict.fromkeys(scenario.learning.coefficients):
         value = scenario.coefficients.get(name, 1.0)
@@ -405,7 +406,7 @@ def _strip(ann: Any) -> Any:
 
 def _no_key(part: str, prefix: Sequence[str], options: Iterable[str]) -> str:
     where = f"'{'.'.join(prefix)}'" if prefix else "the file"
-    return f"no such key '{part}' in {where}" + _hint(part, list(options))
+    return f"no such key '{part}' in {where}" + hint(part, list(options))
 
 
 def _find_field(ann: Any, node: Any, parts: Sequence[str], at: int = 0) -> tuple[int, str] | None:
@@ -504,7 +505,7 @@ def apply_overrides(
             col = 1 + sum(len(p) + 1 for p in parts[: i - 1])
             out.values.setdefault(".".join(parts[:i]), Mark(SET, n, col))
         out.values[key], out.keys[key] = Mark(SET, n, len(key) + 2), Mark(SET, n, 1)
-    _raise(problems)
+    raise_problems(problems)
     return out
 
 
@@ -544,18 +545,18 @@ def _resolve(path: str, stack: tuple[str, ...] = ()) -> tuple[
     if parent is None:
         origins = origins_of(doc)
     else:
-        _raise(_not_behaviour(doc, parent))
+        raise_problems(_not_behaviour(doc, parent))
         parent_doc, _, parent_origins = _resolve(parent, (*stack, doc.file))
         child = doc.file
         doc, origins = merge(parent_doc, parent_origins, doc)
         try:
-            tree = _validate(BehaviourTree, doc)
-            _raise(check_behaviour(tree, doc))
+            tree = validate_model(BehaviourTree, doc)
+            raise_problems(check_behaviour(tree, doc))
         except ConfigError as err:
             raise ConfigError(_blame_child(err.problems, doc, origins, child)) from None
         return doc, tree, origins
-    tree = _validate(BehaviourTree, doc)
-    _raise(check_behaviour(tree, doc))
+    tree = validate_model(BehaviourTree, doc)
+    raise_problems(check_behaviour(tree, doc))
     return doc, tree, origins
 
 
@@ -673,11 +674,12 @@ def load_scenario(
     relative to the scenario file), both validated and cross-checked."""
     doc = apply_overrides(load_yaml(path), overrides, replaceable=replaceable)
     try:
-        scenario = _validate(Scenario, doc)
+        scenario = validate_model(Scenario, doc)
     except ConfigError as err:  # a broken behaviour path is one more of the file's errors
         named = doc.data.get("behaviour") if isinstance(doc.data, dict) else None
         missing = _missing(doc, named) if isinstance(named, str) else []
-        _raise(sorted([*err.problems, *missing], key=lambda p: (p.file == SET, p.line, p.col)))
+        raise_problems(sorted([*err.problems, *missing],
+                              key=lambda p: (p.file == SET, p.line, p.col)))
         raise
     behaviour = os.path.normpath(os.path.join(os.path.dirname(doc.file), scenario.behaviour))
     missing = _missing(doc, scenario.behaviour)
@@ -689,7 +691,7 @@ def load_scenario(
             problems.extend(check_runnable(tree, tree_doc))
         except ConfigError as exc:
             problems.extend(exc.problems)
-    _raise([*check_scenario(scenario, doc, tree), *problems])
+    raise_problems([*check_scenario(scenario, doc, tree), *problems])
     assert tree is not None
     return scenario, tree
 
@@ -704,4 +706,4 @@ class _LadderFile(BaseModel):
 def load_ladder(path: str | os.PathLike[str]) -> LadderSpec:
     """The `ladder:` of a YAML file (a scenario file's, or a file with that key alone),
     validated as a scenario's; ConfigError at its file:line:col otherwise."""
-    return _validate(_LadderFile, load_yaml(path)).ladder
+    return validate_model(_LadderFile, load_yaml(path)).ladder

@@ -16,10 +16,10 @@ from brachi.config.learners import LEARNERS
 from brachi.config.loader import (
     SET,
     Scenario,
-    _validate,
     apply_overrides,
     check_scenario,
     load_scenario,
+    validate_model,
 )
 from brachi.config.yamldoc import Document, load_yaml
 
@@ -129,7 +129,7 @@ def load_sweep(path: str | Path) -> tuple[SweepSpec, Path]:
         raise ConfigError([doc.problem("behaviour", "a scenario file, not a sweep file (a "
                                        "sweep has `axes:` and names its base `scenario:`)",
                                        key=True)])
-    spec = _validate(SweepSpec, doc)  # each problem at its value, as in a scenario file
+    spec = validate_model(SweepSpec, doc)  # each problem at its value, as in a scenario file
     base = (Path(path).parent / spec.scenario)
     problems = []
     for i, learner in enumerate(spec.learners):
@@ -197,7 +197,7 @@ def _check_cells(doc: Document, spec: SweepSpec, base: Path, tree) -> None:
                 load_scenario(base, overrides)
             else:
                 cell = apply_overrides(base_doc, overrides)
-                problems = check_scenario(_validate(Scenario, cell), cell, tree)
+                problems = check_scenario(validate_model(Scenario, cell), cell, tree)
                 if problems:
                     raise ConfigError(problems)
         except ConfigError as err:

@@ -68,17 +68,17 @@ class Document:
         return Problem(*self.where(path, key=key), path, message)
 
 
-def _join(path: str, key: object) -> str:
+def join_path(path: str, key: object) -> str:
     return f"{path}.{key}" if path else str(key)
 
 
-def _raise(problems: Iterable[Problem]) -> None:
+def raise_problems(problems: Iterable[Problem]) -> None:
     problems = list(problems)
     if problems:
         raise ConfigError(problems)
 
 
-def _hint(name: str, options: Sequence[str]) -> str:
+def hint(name: str, options: Sequence[str]) -> str:
     close = difflib.get_close_matches(name, options, n=1)
     if close:
         return f" (did you mean '{close[0]}'?)"
@@ -87,7 +87,7 @@ def _hint(name: str, options: Sequence[str]) -> str:
     return ""
 
 
-def _show(value: object) -> str:
+def shown(value: object) -> str:
     """A scalar as it would be written in YAML (a long one cut short)."""
     if value is None:
         return "null"
@@ -197,7 +197,7 @@ class _Builder:
         self.open.add(id(node))
         try:
             if isinstance(node, yaml.SequenceNode) and node.tag == SEQ:
-                return [self.build(child, _join(path, i)) for i, child in enumerate(node.value)]
+                return [self.build(child, join_path(path, i)) for i, child in enumerate(node.value)]
             if isinstance(node, yaml.MappingNode) and node.tag == MAP:
                 return self.mapping(node, path)
             self.fail(node.start_mark, path, f"unsupported tag '{node.tag.replace(_T, '!!')}'")
@@ -244,11 +244,11 @@ class _Builder:
         if not isinstance(node, yaml.ScalarNode):
             self.fail(node.start_mark, path, "a key must be text, not a list or mapping")
             return None
-        key = self.scalar(node, _join(path, node.value))
+        key = self.scalar(node, join_path(path, node.value))
         if key is _BAD:
             return None
         if not isinstance(key, str):
-            self.fail(node.start_mark, _join(path, node.value), f"key {node.value} must be "
+            self.fail(node.start_mark, join_path(path, node.value), f"key {node.value} must be "
                       f"text: quote it (\"{node.value}\")")
             return None
         return key
@@ -264,7 +264,7 @@ class _Builder:
             key = self.key(key_node, path)
             if key is None:
                 continue
-            key_path = _join(path, key)
+            key_path = join_path(path, key)
             if key in first:
                 self.fail(key_node.start_mark, key_path,
                           f"duplicate key '{key}' (first at line {first[key]})")
@@ -294,7 +294,7 @@ class _Builder:
                 if key in out:
                     continue
                 out[key] = value
-                key_path = _join(path, key)
+                key_path = join_path(path, key)
                 for mine, theirs in ((self.doc.values, values), (self.doc.keys, keys)):
                     mine.update((p, m) for p, m in theirs.items()
                                 if p == key_path or p.startswith(key_path + "."))
@@ -337,7 +337,7 @@ def parse_yaml(text: str, file: str = "<string>", *, line: int = 1, col: int = 1
         builder = _Builder(doc, line, col)
         doc.data = builder.build(node, "")
         once = {(p.line, p.col, p.message): p for p in reversed(builder.problems)}
-        _raise(sorted(once.values(), key=lambda p: (p.line, p.col)))
+        raise_problems(sorted(once.values(), key=lambda p: (p.line, p.col)))
     return doc
 
 

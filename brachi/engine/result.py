@@ -7,8 +7,11 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from brachi.measure.tracking import Track
+from brachi.runs.records import TRIAL_FIELDS
 
 __all__ = ["TrialResult"]
+
+ATTRIBUTE = {"error": "errors"}  # a record field whose TrialResult attribute is named apart
 
 
 @dataclass
@@ -55,36 +58,13 @@ class TrialResult:
         return self.caught and self.held and self.failure is None
 
     def summary(self) -> dict:
-        """JSON-ready fields of result.json's `trials` entries."""
-        return {
-            "coefficients": self.coefficients,
-            "performance": self.performance,
-            "error": self.errors,
-            "within_tolerance": self.within_tolerance,
-            "cost": self.cost,
-            "caught": self.caught,
-            "held": self.held,
-            "catch_time": self.catch_time,
-            "release_time": self.release_time,
-            "bar_to_bar": self.bar_to_bar,
-            "closest_approach": self.closest_approach,
-            "approach_speed": self.approach_speed,
-            "approach_misalignment": self.approach_misalignment,
-            "catch_work": self.catch_work,
-            "catch_peak_force": self.catch_peak_force,
-            "peak_joint_speed": self.peak_joint_speed,
-            "peak_torque": self.peak_torque,
-            "failure": self.failure,
-        }
+        """JSON-ready fields of the trial's record (`brachi.runs.records.TrialFields`, in
+        its order): what trials.jsonl and result.json's `trials` entries hold after the
+        trial's place."""
+        return {name: getattr(self, ATTRIBUTE.get(name, name)) for name in TRIAL_FIELDS}
 
     @classmethod
     def from_summary(cls, summary: dict) -> TrialResult:
         """A trial as `summary()` recorded it (no histories, events or warnings): what a
         resumed run feeds its learner for a trial that already ran."""
-        return cls(**{k: summary[k] for k in (
-            "coefficients", "caught", "held", "catch_time", "release_time", "bar_to_bar",
-            "performance", "within_tolerance", "peak_torque", "failure", "cost",
-            "closest_approach", "approach_speed", "approach_misalignment", "catch_work",
-            "catch_peak_force",
-            "peak_joint_speed")},
-            errors=summary["error"])
+        return cls(**{ATTRIBUTE.get(name, name): summary[name] for name in TRIAL_FIELDS})

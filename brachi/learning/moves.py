@@ -43,8 +43,9 @@ from brachi.engine.continuous import ContinuousRunner, MoveStart
 from brachi.engine.mirror import mirror_flips
 from brachi.engine.trial import TrialResult
 from brachi.learning.session import LearnResult, OnTrial, default_budget, learn
+from brachi.learning.verdicts import move_verdict
 from brachi.measure import indices
-from brachi.runs.records import move_verdict
+from brachi.runs.records import MoveRecord, fields_of
 
 __all__ = ["MoveTrials", "MovesResult", "carried", "learn_moves", "move_scenario",
            "SAME_GEOMETRY"]
@@ -270,7 +271,7 @@ def _record(k: int, start: MoveStart, bar: int, gap: float, rise: float,
     won = (trials[len(trials) - len(result.trials) + result.first_success]
            if result.success and result.first_success is not None else None)
     outside = [] if won is None else [n for n, ok in won["within_tolerance"].items() if not ok]
-    return {
+    return fields_of(MoveRecord, {
         "move": k, "from_bar": bar, "to_bar": bar + 1, "free_hand": SIDE[start.free_hand],
         "gap": gap, "rise": rise, "success": result.success, "message": result.message,
         "start_from": origin, "start_why": why, "attempts": len(attempts),
@@ -283,7 +284,7 @@ def _record(k: int, start: MoveStart, bar: int, gap: float, rise: float,
         "catch_cost": None if won is None else won["cost"],
         "within_tolerance": won is not None and not outside, "outside_tolerance": outside,
         "notes": notes, "rail_events": len(notes), "trials": trials,
-    }
+    })
 
 
 def plan_for(ladder_axes: list[tuple[float, float]], start_bar: int, first: dict[str, float],

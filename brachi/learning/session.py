@@ -1,20 +1,21 @@
-"""A learn run: a learner driving trials, with results written as they come.
+"""A learn run: a learner driving trials, each trial's record kept as it comes.
 
-trials.jsonl gets a line per trial, flushed as it ends; result.json and learned.yaml are
-written atomically at the end. The trials of a step can run in parallel (`workers`): the
-trial at index i always has the tracker seed `trial_seed(seed, i)`, and only the trials a
-serial run would make are recorded, so the records equal a serial run's. A killed run is
+Each trial's record goes to a `TrialLog` as it ends (a run folder's trials.jsonl, flushed:
+`brachi.runs.folder.RunFolder.trial_log`); `result_record` and `learned_record` are the data
+of result.json and learned.yaml at the end. Learning writes no file itself. The trials of a
+step can run in parallel (`workers`): the trial at index i always has the tracker seed
+`trial_seed(seed, i)`, and only the trials a serial run would make are recorded, so the
+records equal a serial run's. A killed run is
 continued with `resume`: its recorded trials are fed back to the learner, which proposes the
 same points again (checked), and the run goes on from there.
 """
 
 from __future__ import annotations
 
-import json
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from pathlib import Path
+from typing import Protocol
 
 import numpy as np
 
@@ -26,12 +27,27 @@ from brachi.engine.trial import TrialResult, TrialRunner
 from brachi.learning import make_learner
 from brachi.learning.base import Point, Problem
 from brachi.learning.loop import drive
-from brachi.runs.folder import TRIALS, RunFolder
+from brachi.runs.records import LearnedFile, LearnedMove, ResultFile, fields_of
 
-__all__ = ["LearnResult", "OnTrial", "default_budget", "learn", "problem_of",
-           "succeeded", "trial_seed", "write_results"]
+__all__ = ["LearnResult", "OnTrial", "TrialLog", "default_budget", "learn", "learned_record",
+           "problem_of", "result_record", "succeeded", "trial_seed"]
 
 OnTrial = Callable[[int, int, TrialResult], None]
+
+
+class TrialLog(Protocol):
+    """Where a learn run's trial records go as they come. `open(recorded)` once, before the
+    first new record (resuming: after every recorded trial was found to be the one the
+    learner asks for), `write(entry)` each record, `close()` at the end; `name` is where
+    problems with the records are reported (a file name)."""
+
+    name: str
+
+    def open(self, recorded: Sequence[dict]) -> None: ...
+
+    def write(self, entry: dict) -> None: ...
+
+    def close(self) -> None: ...
 
 
 @dataclass
@@ -65,25 +81,24 @@ def succeeded(scenario: Scenario, trial: TrialResult) -> bool:
     return True
 
 
-def learn(scenario: Scenario, tree: BehaviourTree, out: Path | None = None,
+def learn(scenario: Scenario, tree: BehaviourTree, log: TrialLog | None = None,
           on_trial: OnTrial | None = None, runner: TrialRunner | None = None,
           learner: str | None = None, max_trials: int | None = None,
-          meta: dict | None = None, workers: int = 1,
+          workers: int = 1,
           resume: Sequence[dict] | None = None,
           jacobian: np.ndarray | None = None, any_role: bool = False) -> LearnResult:
     """Learn the scenario's coefficients with `learner` (default: learning.learner).
 
     The run ends at the first held catch of a point the learner puts forward as its estimate
     (role "current"), after `max_trials` trials (default: the trials the paper's rule takes in
-    learning.max_steps steps, `default_budget`), or when the learner stops. Writes
-    trials.jsonl (a line per trial, flushed), then result.json and learned.yaml into `out`
-    when given; `meta` (run metadata) goes into result.json as is.
+    learning.max_steps steps, `default_budget`), or when the learner stops. Each trial's
+    record goes to `log` (see `TrialLog`) when one is given.
 
     workers: trial runners at once, this thread's included (see `brachi.learning.pool`); a
     given `runner` runs every trial here. resume: the trials a killed run recorded
-    (`RunFolder.read_trials`): they are not run again but fed to the learner, each checked against
-    the point the learner proposes (ConfigError on a mismatch); trials.jsonl in `out` keeps
-    them and gets the new ones appended. jacobian: a W measured before (`Problem.jacobian`).
+    (`RunFolder.read_trials`): they are not run again but fed to the learner, each checked
+    against the point the learner proposes (ConfigError on a mismatch); `log` is opened with
+    them and gets the new ones. jacobian: a W measured before (`Problem.jacobian`).
     any_role: the first held catch of any trial (a probe's too) ends the run.
     """
     spec = scenario.learning
@@ -96,7 +111,7 @@ def learn(scenario: Scenario, tree: BehaviourTree, out: Path | None = None,
     agent = make_learner(name, problem)
     budget = default_budget(scenario) if max_trials is None else max_trials
     t_start = time.perf_counter()
-    trials = _Trials(scenario, tree, names, list(resume or ()), out, on_trial)
+    trials = _Trials(scenario, tree, names, list(resume or ()), log, on_trial)
     trials.start(runner, workers)
     try:
         outcome = drive(agent, trials.evaluate, budget,
@@ -106,18 +121,15 @@ def learn(scenario: Scenario, tree: BehaviourTree, out: Path | None = None,
     finally:
         trials.close()
     trials.check_all_replayed()
-    trials.open_log()  # a resumed run that needed no new trial: trials.jsonl without a cut line
+    trials.open_log()  # a resumed run that needed no new trial: its log without a cut line
     trials.close()
-    result = LearnResult(
+    return LearnResult(
         success=outcome.success, steps=outcome.steps, n_trials=len(trials.trials),
         coefficients=dict(zip(names, outcome.estimate.tolist(), strict=True)),
         trials=trials.trials, message=outcome.message, notes=list(agent.notes),
         wall_time=time.perf_counter() - t_start, learner=name,
         first_success=outcome.first_success, trial_wall=outcome.wall,
         best=trials.last_current, jacobian=getattr(agent, "W", None))
-    if out is not None:
-        write_results(out, scenario, result, meta)
-    return result
 
 
 def _spent(within: str, trials: list[dict], rule: str) -> str:
@@ -141,14 +153,14 @@ class _Trials:
     it in trials.jsonl and `trials`, and tells `on_trial`."""
 
     def __init__(self, scenario: Scenario, tree: BehaviourTree, names: list[str],
-                 recorded: list[dict], out: Path | None, on_trial: OnTrial | None) -> None:
+                 recorded: list[dict], log: TrialLog | None, on_trial: OnTrial | None) -> None:
         self.scenario, self.tree, self.names = scenario, tree, names
-        self.recorded, self.out, self.on_trial = recorded, out, on_trial
+        self.recorded, self.sink, self.on_trial = recorded, log, on_trial
         self.trials: list[dict] = []
         self.last_current: TrialResult | None = None
         self.pool = None
         self.runner: TrialRunner | None = None
-        self.log = None
+        self.log: TrialLog | None = None  # the sink once opened
 
     def start(self, runner: TrialRunner | None, workers: int) -> None:
         """The runner (a pool of them with `workers` > 1 and none given) and trials.jsonl."""
@@ -162,12 +174,11 @@ class _Trials:
             self.open_log()
 
     def open_log(self) -> None:
-        """resolved_config.json and trials.jsonl; resuming, only once every recorded trial
-        was found to be the one the learner asks for (a refused resume changes nothing)."""
-        if self.out is not None and self.log is None:
-            folder = RunFolder(self.out)
-            folder.write_resolved_config(self.scenario, self.tree)  # what `brachi report` reads
-            self.log = folder.open_trials(self.recorded)
+        """The log, opened once; resuming, only once every recorded trial was found to be the
+        one the learner asks for (a refused resume changes nothing)."""
+        if self.sink is not None and self.log is None:
+            self.sink.open(self.recorded)
+            self.log = self.sink
 
     def close(self) -> None:
         if self.log is not None:
@@ -175,6 +186,10 @@ class _Trials:
         if self.pool is not None:
             self.pool.close()
             self.pool = None
+
+    @property
+    def log_name(self) -> str:
+        return self.sink.name if self.sink is not None else "trials.jsonl"
 
     def values(self, point: Point) -> dict[str, float]:
         return dict(zip(self.names, point.x.tolist(), strict=True))
@@ -189,7 +204,7 @@ class _Trials:
         if index < len(self.recorded):
             entry = self.recorded[index]
             _check_recorded(entry, index, step, role, resolve_coefficients(
-                self.scenario, self.tree, self.values(point)), self.out)
+                self.scenario, self.tree, self.values(point)), self.log_name)
             res = TrialResult.from_summary(entry)
         else:
             res = (self.pool.result(index) if self.pool is not None else
@@ -198,8 +213,7 @@ class _Trials:
             entry = {"index": index, "step": step, "role": role, **res.summary()}
             self.open_log()
             if self.log is not None:
-                self.log.write(json.dumps(entry) + "\n")
-                self.log.flush()
+                self.log.write(entry)
         self.trials.append(entry)
         if point.role == "current":
             self.last_current = res
@@ -213,7 +227,7 @@ class _Trials:
         """ConfigError when the run ended before every recorded trial was asked for."""
         if len(self.recorded) > len(self.trials):
             raise ConfigError([ConfigProblem(
-                str(self.out / TRIALS if self.out else TRIALS), len(self.trials) + 1, 1, "",
+                self.log_name, len(self.trials) + 1, 1, "",
                 f"the run ends after {len(self.trials)} trials but {len(self.recorded)} are "
                 "recorded: was it made with other settings?")])
 
@@ -247,12 +261,11 @@ def problem_of(scenario: Scenario, start: np.ndarray, names: Sequence[str] = (),
 
 
 def _check_recorded(entry: dict, index: int, step: int, role: str,
-                    coefficients: dict[str, float], out: Path | None) -> None:
+                    coefficients: dict[str, float], where: str) -> None:
     """A recorded trial must be the one the learner asks for now, to the last bit."""
     mine = {"step": step, "role": role, "coefficients": coefficients}
     for key, value in mine.items():
         if entry.get(key) != value:
-            where = str(out / TRIALS if out else TRIALS)
             raise ConfigError([ConfigProblem(
                 where, index + 1, 1, key,
                 f"trial {index} was recorded with {key} {entry.get(key)!r}, but resuming "
@@ -260,31 +273,28 @@ def _check_recorded(entry: dict, index: int, step: int, role: str,
                 "since the run started")])
 
 
-def write_results(out: Path, scenario: Scenario, result: LearnResult,
-                  meta: dict | None = None) -> None:
-    """result.json (with `meta` under "meta" when given) and learned.yaml, each written
-    atomically."""
+def result_record(scenario: Scenario, result: LearnResult, meta: dict | None = None,
+                  moves: Sequence[dict] | None = None) -> dict:
+    """result.json's data (`brachi.runs.records.ResultFile`): the run's outcome, `meta` (run
+    metadata) as is, every trial, and the later moves' records when `moves` are given."""
     best = result.trials[-1] if result.trials else {}
-    doc = {
-        "scenario": scenario.name,
-        "learner": result.learner,
-        "success": result.success,
-        "message": result.message,
-        "notes": result.notes,
-        "rail_events": len(result.notes),
-        "steps": result.steps,
-        "n_trials": result.n_trials,
-        "first_success": result.first_success,
-        "coefficients": result.coefficients,
-        "caught": bool(best.get("caught", False)),
-        "held": bool(best.get("held", False)),
-        "bar_to_bar": best.get("bar_to_bar"),
-        "seed": scenario.seed,
+    return fields_of(ResultFile, {
+        "scenario": scenario.name, "learner": result.learner, "success": result.success,
+        "message": result.message, "notes": result.notes, "rail_events": len(result.notes),
+        "steps": result.steps, "n_trials": result.n_trials,
+        "first_success": result.first_success, "coefficients": result.coefficients,
+        "caught": bool(best.get("caught", False)), "held": bool(best.get("held", False)),
+        "bar_to_bar": best.get("bar_to_bar"), "seed": scenario.seed,
         **({"meta": meta} if meta is not None else {}),
-        "wall_time": result.wall_time,
-        "trials": result.trials,
-    }
-    folder = RunFolder(out)
-    folder.write_result(doc)
-    folder.write_learned({"scenario": scenario.name, "success": result.success,
-                          "coefficients": result.coefficients})
+        "wall_time": result.wall_time, "trials": result.trials,
+        **({"moves": list(moves)} if moves is not None else {})})
+
+
+def learned_record(scenario: Scenario, result: LearnResult,
+                   moves: Sequence[dict] | None = None) -> dict:
+    """learned.yaml's data (`brachi.runs.records.LearnedFile`): the learned coefficients, and
+    each later move's bars, hand and coefficients (learned or not) when `moves` are given."""
+    later = [{k: m[k] for k in LearnedMove.model_fields} for m in moves or ()]
+    return fields_of(LearnedFile, {
+        "scenario": scenario.name, "success": result.success,
+        "coefficients": result.coefficients, **({"moves": later} if moves is not None else {})})

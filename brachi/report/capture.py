@@ -31,7 +31,7 @@ from brachi.control import joint_sources
 from brachi.engine.trial import TrialResult, TrialRunner
 from brachi.learning.session import trial_seed
 from brachi.report import render
-from brachi.runs.folder import RunFolder
+from brachi.runs import RunFolder
 from brachi.sim.robot import HAND_OF
 
 STROBE_FRAMES = 8  # frames in the stroboscopic figure

@@ -9,7 +9,8 @@ import numpy as np
 
 from brachi.report.figures import composite
 from brachi.report.render import RenderUnavailable, render_frames, side_camera
-from brachi.runs.folder import REPLAY_MP4, ReplayFolder
+from brachi.runs import ReplayFolder
+from brachi.runs.names import REPLAY_MP4
 
 VIDEO_FPS = 10.0  # frames per second of the saved video (real time)
 STROBE_FRAMES = 9

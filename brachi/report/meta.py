@@ -19,7 +19,8 @@ from typing import Any
 
 import brachi
 from brachi.config.models import BehaviourTree, Scenario
-from brachi.runs.folder import CONFIG_FILE, config_doc
+from brachi.runs import config_doc
+from brachi.runs.names import RESOLVED
 
 __all__ = ["canonical_json", "config_doc", "config_sha256", "git_revision", "run_meta"]
 
@@ -75,6 +76,6 @@ def run_meta(scenario: Scenario, tree: BehaviourTree) -> dict[str, Any]:
         "python": platform.python_version(),
         "seed": scenario.seed,
         "config_sha256": config_sha256(config_doc(scenario, tree)),
-        "config_file": CONFIG_FILE,
+        "config_file": RESOLVED,
         "created": datetime.now(UTC).isoformat(timespec="seconds"),
     }

@@ -10,11 +10,11 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from brachi.learning.verdicts import move_outcome
 from brachi.report.drawing import draw_pngs
 from brachi.report.figures import FIGURES, FigureSpec
 from brachi.report.run import Run, read_run
-from brachi.runs.folder import RunFolder
-from brachi.runs.records import move_outcome
+from brachi.runs import RunFolder
 
 
 @dataclass

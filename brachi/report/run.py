@@ -14,7 +14,8 @@ from typing import Any, TypeVar
 
 import numpy as np
 
-from brachi.runs.folder import CONFIG_FILE, RESULT, STATES, STATES_FILE, RunFolder
+from brachi.runs import RunFolder
+from brachi.runs.names import RESOLVED, RESULT, STATES, STATES_FILE
 
 __all__ = ["ReportError", "Run", "TrialData", "read_run"]
 
@@ -95,7 +96,7 @@ def read_run(folder: Path, states: bool = True) -> Run:
         raise ReportError(f"{folder}: not a folder")
     files = RunFolder(folder)
     run = Run(folder=folder, result=_required(files / RESULT, files.read_result),
-              config=_required(files / CONFIG_FILE, files.read_resolved_doc))
+              config=_required(files / RESOLVED, files.read_resolved_doc))
     if not states or not files.states_file.exists():
         run.missing["states"] = (f"the run folder has no {STATES}/{STATES_FILE} (learned with "
                                  "--no-report?); run `brachi learn` again without --no-report"

@@ -1,4 +1,4 @@
-"""A run folder: every file name and format of it, and the one atomic writer.
+"""A run folder: reading and writing each of its files, and the one atomic writer.
 
 A learn run writes into its folder::
 
@@ -12,16 +12,14 @@ A learn run writes into its folder::
     replay/                continuous locomotion with the learned coefficients: replay.json,
                            replay.gif, replay.mp4, strobe.png, strobe_times.txt
 
-`RunFolder` (and `ReplayFolder`, for replay/ or another folder `brachi replay --out` names)
-is the only code that reads or writes these files, and encodes and decodes them (npz arrays,
-GIF, MP4 and PNG images); `write_atomic` is the one writer, which makes sure a reader never
-sees half a file.
+`RunFolder` (with `TrialLog` for trials.jsonl as it grows, and `brachi.runs.replay.
+ReplayFolder` for replay/) is the only code that reads or writes these files; each file's
+fields are its record's in `brachi.runs.records`. `write_atomic` is the one writer, which
+makes sure a reader never sees half a file.
 """
 
 from __future__ import annotations
 
-import importlib.util
-import io
 import json
 import os
 import shutil
@@ -38,90 +36,51 @@ import yaml
 from brachi.config import BehaviourTree, ConfigError, Problem, Scenario, load_scenario
 from brachi.config.loader import SET, regroup_overrides
 from brachi.config.yamldoc import read_bounded
-from brachi.runs.records import (
-    MAX_JSON_BYTES,
-    ConfigFile,
-    ResolvedFile,
-    ResultFile,
-    StatesFile,
-    TrialRecord,
-    binary_problem,
+from brachi.runs.arrays import (
     check_states,
     check_strobe_arrays,
     check_trial_arrays,
+    npz_bytes,
+    read_arrays,
+)
+from brachi.runs.atomic import write_atomic, write_json
+from brachi.runs.checks import load_learned, resolved_models
+from brachi.runs.jsonfile import (
+    MAX_JSON_BYTES,
     json_problem,
-    load_learned,
     parse_json,
     read_json,
-    resolved_models,
     validate_json,
 )
+from brachi.runs.names import (
+    FIGURE_DIR,
+    HTML_FILE,
+    LEARNED,
+    MD_FILE,
+    REPLAY_DIR,
+    RESOLVED,
+    RESULT,
+    SETTINGS,
+    STATES,
+    STATES_FILE,
+    TRIALS,
+)
+from brachi.runs.records import (
+    LearnedFile,
+    ResolvedFile,
+    ResultFile,
+    SettingsFile,
+    StatesFile,
+    TrialRecord,
+)
+from brachi.runs.replay import ReplayFolder
 
-CONFIG = "config.json"
-CONFIG_FILE = "resolved_config.json"  # the scenario and behaviour tree as the run used them
-RESULT = "result.json"
-TRIALS = "trials.jsonl"
-LEARNED = "learned.yaml"
-STATES = "states"
-STATES_FILE = "states.json"
-FIGURE_DIR = "figures"
-HTML_FILE, MD_FILE = "report.html", "report.md"
-REPLAY_DIR, REPLAY_FILE = "replay", "replay.json"
-REPLAY_GIF, REPLAY_MP4 = "replay.gif", "replay.mp4"
-STROBE_PNG, STROBE_TIMES = "strobe.png", "strobe_times.txt"
+__all__ = ["RunFolder", "RunFolderError", "RunSettings", "TrialLog", "config_doc",
+           "fresh_folder", "open_source", "resume_run", "write_atomic", "write_json"]
 
 
 class RunFolderError(Exception):
     """A folder cannot serve as asked (not empty for a new run, ...); the message says why."""
-
-
-def write_atomic(path: Path, data: str | bytes) -> None:
-    """Write `data` (text as UTF-8) to `path` so a reader never sees half a file."""
-    path = Path(path)
-    tmp = path.with_name(f".{path.name}.tmp")
-    with open(tmp, "wb") as handle:
-        handle.write(data.encode("utf-8") if isinstance(data, str) else data)
-        handle.flush()
-        os.fsync(handle.fileno())
-    os.replace(tmp, path)
-
-
-def write_json(path: Path, doc: Any) -> None:
-    """`doc` as indented JSON with a final newline, atomically."""
-    write_atomic(path, json.dumps(doc, indent=2) + "\n")
-
-
-def write_arrays(path: Path, **arrays: Any) -> None:
-    """`arrays` as a compressed npz (`numpy.savez_compressed`, in the order given), atomically."""
-    import numpy as np
-
-    buffer = io.BytesIO()
-    np.savez_compressed(buffer, **arrays)
-    write_atomic(path, buffer.getvalue())
-
-
-def read_arrays(path: Path) -> dict[str, Any]:
-    """Every array of an npz file by name (no pickled objects); ConfigError when it is
-    missing or not an npz file."""
-    import zipfile
-
-    import numpy as np
-
-    try:
-        if not zipfile.is_zipfile(path):
-            raise ValueError("not a zip archive")
-        with np.load(path, allow_pickle=False) as data:
-            return {k: data[k] for k in data.files}
-    except (OSError, ValueError, EOFError, zipfile.BadZipFile) as err:
-        raise ConfigError([binary_problem(str(path), "", f"not an npz file of arrays: "
-                                          f"{getattr(err, 'strerror', None) or err}")]) from None
-
-
-def _image_bytes(images: Any, extension: str, **options: Any) -> bytes:
-    """An image, or a (N, H, W, 3) stack as an animation or video, encoded by imageio."""
-    import imageio.v3 as iio
-
-    return iio.imwrite("<bytes>", images, extension=extension, **options)
 
 
 def config_doc(scenario: Scenario, tree: BehaviourTree) -> dict[str, Any]:
@@ -143,8 +102,9 @@ def fresh_folder(out: Path | None, name: str, prefix: str = "") -> Path:
 
 
 @dataclass(frozen=True)
-class RunConfig:
-    """How a learn run was started: what `brachi learn --resume` needs to start it again."""
+class RunSettings:
+    """How a learn run was started (config.json): what `brachi learn --resume` needs to
+    start it again."""
 
     scenario_file: str
     overrides: list[str]
@@ -171,8 +131,33 @@ def _not_found(path: Path, what: str = "give a run folder written by `brachi lea
     return ConfigError([Problem(str(path), 1, 1, "", f"not found: {what}")])
 
 
-LEARNED_MOVE_KEYS = ("move", "from_bar", "to_bar", "free_hand", "gap", "rise", "success",
-                     "within_tolerance", "coefficients")
+class TrialLog:
+    """trials.jsonl as a learn run writes it (what `brachi.learning.session.learn` is given
+    as its log): opened once, with resolved_config.json written beside it; resuming, only
+    once every recorded trial was found to be the one the learner asks for (a refused
+    resume changes nothing), the recorded trials rewritten whole (without a line a kill
+    may have cut short); then a line per trial, flushed as it ends."""
+
+    def __init__(self, folder: RunFolder, scenario: Scenario, tree: BehaviourTree) -> None:
+        self.folder, self.scenario, self.tree = folder, scenario, tree
+        self.name = str(folder / TRIALS)  # where problems with its records are reported
+        self.handle: IO[str] | None = None
+
+    def open(self, recorded: Sequence[dict]) -> None:
+        folder = self.folder
+        folder.write_resolved_config(self.scenario, self.tree)  # what `brachi report` reads
+        if recorded:
+            write_atomic(folder / TRIALS, "".join(json.dumps(e) + "\n" for e in recorded))
+        self.handle = open(folder / TRIALS, "a" if recorded else "w", encoding="utf-8")  # noqa: SIM115
+
+    def write(self, entry: dict) -> None:
+        self.handle.write(json.dumps(entry) + "\n")
+        self.handle.flush()
+
+    def close(self) -> None:
+        if self.handle is not None:
+            self.handle.close()
+            self.handle = None
 
 
 class RunFolder:
@@ -184,37 +169,29 @@ class RunFolder:
     def __truediv__(self, name: str) -> Path:
         return self.path / name
 
-    @property
-    def states(self) -> Path:
-        return self.path / STATES
-
     # ---------------------------------------------------------------- config.json
 
-    def write_config(self, scenario_file: Path, overrides: Sequence[str],
-                     learner: str | None = None, max_trials: int | None = None) -> None:
+    def write_settings(self, scenario_file: Path, overrides: Sequence[str],
+                       learner: str | None = None, max_trials: int | None = None) -> None:
         """config.json: the scenario file (absolute), every --set the run applied and, when
         given, the learner and the trial budget."""
         self.path.mkdir(parents=True, exist_ok=True)
-        doc: dict[str, Any] = {"scenario_file": str(Path(scenario_file).resolve()),
-                               "overrides": list(overrides)}
-        if learner is not None:
-            doc["learner"] = learner
-        if max_trials is not None:
-            doc["max_trials"] = max_trials
-        write_json(self / CONFIG, doc)
+        doc = SettingsFile(scenario_file=str(Path(scenario_file).resolve()),
+                           overrides=list(overrides), learner=learner, max_trials=max_trials)
+        write_json(self / SETTINGS, doc.model_dump(exclude_none=True))
 
-    def read_config(self) -> RunConfig:
+    def read_settings(self) -> RunSettings:
         """config.json; ConfigError when it is missing or not one."""
-        path = self / CONFIG
-        doc = validate_json(ConfigFile, read_json(path), str(path))
-        return RunConfig(doc.scenario_file, list(doc.overrides), doc.learner, doc.max_trials)
+        path = self / SETTINGS
+        doc = validate_json(SettingsFile, read_json(path), str(path))
+        return RunSettings(doc.scenario_file, list(doc.overrides), doc.learner, doc.max_trials)
 
     # ---------------------------------------------------------------- resolved_config.json
 
     def write_resolved_config(self, scenario: Scenario, tree: BehaviourTree) -> Path:
         """resolved_config.json: the scenario and tree after every override."""
         self.path.mkdir(parents=True, exist_ok=True)
-        path = self / CONFIG_FILE
+        path = self / RESOLVED
         write_json(path, config_doc(scenario, tree))
         return path
 
@@ -222,19 +199,19 @@ class RunFolder:
             Scenario, BehaviourTree]:
         """The scenario (with `overrides`, as --set) and tree of resolved_config.json, each
         validated and cross-checked as `brachi check` does a scenario file."""
-        return resolved_models(self / CONFIG_FILE, self.read_resolved_doc(), overrides)
+        return resolved_models(self / RESOLVED, self.read_resolved_doc(), overrides)
 
     def read_resolved_doc(self) -> dict[str, Any]:
         """resolved_config.json as JSON data (a ``scenario`` and a ``behaviour`` mapping);
         ConfigError when it is missing or not one."""
-        path = self / CONFIG_FILE
+        path = self / RESOLVED
         validate_json(ResolvedFile, data := read_json(path), str(path))
         return data
 
     def check_same_config(self, scenario: Scenario, tree: BehaviourTree) -> None:
         """ConfigError when resolved_config.json (the scenario and tree the run started with)
         differs from `scenario` and `tree`; nothing when the run has none."""
-        path = self / CONFIG_FILE
+        path = self / RESOLVED
         if not path.is_file():
             return
         saved = self.read_resolved_doc()
@@ -247,13 +224,9 @@ class RunFolder:
 
     # ---------------------------------------------------------------- trials.jsonl
 
-    def open_trials(self, recorded: Sequence[dict] = ()) -> IO[str]:
-        """trials.jsonl for appending, holding `recorded` (rewritten whole, without a line a
-        kill may have cut short) or, with none, emptied."""
-        self.path.mkdir(parents=True, exist_ok=True)
-        if recorded:
-            write_atomic(self / TRIALS, "".join(json.dumps(e) + "\n" for e in recorded))
-        return open(self / TRIALS, "a" if recorded else "w", encoding="utf-8")  # noqa: SIM115
+    def trial_log(self, scenario: Scenario, tree: BehaviourTree) -> TrialLog:
+        """trials.jsonl (and resolved_config.json) as a learn run of `scenario` writes them."""
+        return TrialLog(self, scenario, tree)
 
     def read_trials(self) -> list[dict]:
         """The trials trials.jsonl holds, in order; a last line a kill cut short (no newline
@@ -281,32 +254,21 @@ class RunFolder:
     # ---------------------------------------------------------------- result and learned
 
     def write_result(self, doc: dict[str, Any]) -> None:
+        """result.json: `doc`, a `ResultFile` record's data (`brachi.learning.session.
+        result_record`), whole: written anew, never patched."""
         write_json(self / RESULT, doc)
 
-    def read_result(self, finished: bool = False) -> dict[str, Any]:
-        """result.json as JSON data; ConfigError when it is missing or not one (`finished`:
-        or not a finished run's, with its trials, n_trials and coefficients)."""
+    def read_result(self) -> dict[str, Any]:
+        """result.json as JSON data; ConfigError when it is missing or not one (every field
+        of `ResultFile`)."""
         path = self / RESULT
-        doc = validate_json(ResultFile, data := read_json(path), str(path))
-        missing = [k for k in ("trials", "n_trials", "coefficients") if getattr(doc, k) is None]
-        if finished and missing:
-            raise ConfigError([Problem(str(path), 1, 1, missing[0], "field required (a "
-                                       "finished run's result.json has it)")])
+        validate_json(ResultFile, data := read_json(path), str(path))
         return data
 
     def write_learned(self, doc: dict[str, Any]) -> None:
+        """learned.yaml: `doc`, a `LearnedFile` record's data, whole."""
+        LearnedFile.model_validate(doc)
         write_atomic(self / LEARNED, yaml.safe_dump(doc, sort_keys=False))
-
-    def add_moves(self, moves: Sequence[dict[str, Any]]) -> None:
-        """The moves after the first, as `brachi.learning.moves` learned them: `moves` in
-        result.json (each move's record, its safety rails' `notes` and `rail_events` too) and
-        `moves:` in learned.yaml (each move's bars, hand and coefficients, learned or not)."""
-        learned = yaml.safe_load((self / LEARNED).read_text(encoding="utf-8"))  # ours, just written
-        learned["moves"] = [{k: m[k] for k in LEARNED_MOVE_KEYS} for m in moves]
-        self.write_learned(learned)
-        doc = read_json(self / RESULT)
-        doc["moves"] = list(moves)
-        self.write_result(doc)
 
     def load(self, overrides: Sequence[str] = (), learned_file: Path | None = None) -> tuple[
             Scenario, BehaviourTree, dict[str, float], list[dict[str, Any]]]:
@@ -315,16 +277,15 @@ class RunFolder:
         `gap`, `rise`, `free_hand`). `learned_file`: a learned.yaml to read instead of the
         folder's own."""
         learned_path = learned_file or self / LEARNED
-        config_path = self / CONFIG
-        if not config_path.is_file() and (self / CONFIG_FILE).is_file():
-            config_path = self / CONFIG_FILE  # written by learn() alone: the resolved config
-        for path in (learned_path, config_path):
+        settings_path = self / SETTINGS
+        if not settings_path.is_file() and (self / RESOLVED).is_file():
+            settings_path = self / RESOLVED  # written by a learn alone: the resolved config
+        for path in (learned_path, settings_path):
             if not path.is_file():
                 raise _not_found(path, "give a run folder written by `brachi learn`, or its "
                                  "learned.yaml")
-        if config_path.name == CONFIG:
-            config = self.read_config()
-            scenario, tree = config.load(overrides, config_path)
+        if settings_path.name == SETTINGS:
+            scenario, tree = self.read_settings().load(overrides, settings_path)
         else:
             scenario, tree = self.read_resolved_config(overrides)
         learned = load_learned(learned_path, tree)
@@ -333,10 +294,15 @@ class RunFolder:
     # ---------------------------------------------------------------- states/
 
     @property
+    def states(self) -> Path:
+        return self.path / STATES
+
+    @property
     def states_file(self) -> Path:
         return self.states / STATES_FILE
 
     def write_states(self, info: dict[str, Any]) -> None:
+        StatesFile.model_validate(info)
         write_json(self.states_file, info)
 
     def read_states(self) -> dict[str, Any]:
@@ -353,10 +319,10 @@ class RunFolder:
         return data
 
     def write_arrays(self, name: str, **arrays: Any) -> str:
-        """states/NAME.npz (see `write_arrays`); its path in the folder, as states.json
-        names it."""
+        """states/NAME.npz (compressed, in the order given); its path in the folder, as
+        states.json names it."""
         self.states.mkdir(parents=True, exist_ok=True)
-        write_arrays(self.states / f"{name}.npz", **arrays)
+        write_atomic(self.states / f"{name}.npz", npz_bytes(**arrays))
         return f"{STATES}/{name}.npz"
 
     def read_arrays(self, file: str) -> dict[str, Any]:
@@ -367,25 +333,8 @@ class RunFolder:
     def unchanged_on_error(self, *names: str) -> Iterator[None]:
         """The folder's files or folders `names` put back as they were when the block raises
         (a report that fails half-way leaves neither new nor half-rewritten figures)."""
-        keep = Path(tempfile.mkdtemp(prefix=".unchanged.", dir=self.path))
-        try:
-            for name in names:
-                if (self / name).is_dir():
-                    shutil.copytree(self / name, keep / name)
-                elif (self / name).exists():
-                    shutil.copy2(self / name, keep / name)
+        with _kept(self.path, names):
             yield
-        except BaseException:
-            for name in names:
-                if (self / name).is_dir():
-                    shutil.rmtree(self / name)
-                else:
-                    (self / name).unlink(missing_ok=True)
-                if (keep / name).exists():
-                    os.replace(keep / name, self / name)
-            raise
-        finally:
-            shutil.rmtree(keep, ignore_errors=True)
 
     # ---------------------------------------------------------------- the report
 
@@ -406,63 +355,33 @@ class RunFolder:
         write_atomic(self / MD_FILE, markdown)
         return self / HTML_FILE, self / MD_FILE
 
-    # ---------------------------------------------------------------- replay/
-
     def replay(self, out: Path | None = None) -> ReplayFolder:
         """Where `brachi replay` writes: OUT, or the folder's replay/ when none is given."""
         return ReplayFolder(self / REPLAY_DIR if out is None else out)
 
 
-class ReplayFolder:
-    """The output of `brachi replay`: replay.json, and the video and strobe picture."""
-
-    def __init__(self, path: str | os.PathLike[str]) -> None:
-        self.path = Path(path)
-
-    @contextmanager
-    def staged(self) -> Iterator[ReplayFolder]:
-        """A ReplayFolder in a temporary folder whose files move into this one when the block
-        ends without an error; with an error, nothing of it is left behind."""
-        base = self.path.parent
-        while not base.exists():
-            base = base.parent
-        tmp = Path(tempfile.mkdtemp(prefix=f".{self.path.name}.", dir=base))
-        try:
-            yield ReplayFolder(tmp)
-            self.path.mkdir(parents=True, exist_ok=True)
-            for file in tmp.iterdir():
-                os.replace(file, self.path / file.name)
-        finally:
-            shutil.rmtree(tmp, ignore_errors=True)
-
-    def __truediv__(self, name: str) -> Path:
-        return self.path / name
-
-    def write_doc(self, doc: dict[str, Any]) -> Path:
-        """`doc` as replay.json; its path."""
-        self.path.mkdir(parents=True, exist_ok=True)
-        write_json(self / REPLAY_FILE, doc)
-        return self / REPLAY_FILE
-
-    def write_gif(self, images: Any, fps: float) -> str:
-        """replay.gif: `images` (N, H, W, 3) at `fps`, looping; its name."""
-        write_atomic(self / REPLAY_GIF, _image_bytes(images, ".gif", duration=1000 / fps,
-                                                     loop=0))
-        return REPLAY_GIF
-
-    def write_mp4(self, images: Any, fps: float) -> str | None:
-        """replay.mp4 (H.264) of `images` at `fps`; its name, or None without an encoder
-        (imageio-ffmpeg)."""
-        if importlib.util.find_spec("imageio_ffmpeg") is None:
-            return None
-        write_atomic(self / REPLAY_MP4, _image_bytes(images, ".mp4", fps=fps, codec="libx264"))
-        return REPLAY_MP4
-
-    def write_strobe(self, image: Any, times: Sequence[float]) -> str:
-        """strobe.png, and strobe_times.txt: the times (s) of its frames; the PNG's name."""
-        write_atomic(self / STROBE_PNG, _image_bytes(image, ".png"))
-        write_atomic(self / STROBE_TIMES, " ".join(f"{t:.2f}" for t in times) + " s\n")
-        return STROBE_PNG
+@contextmanager
+def _kept(folder: Path, names: Sequence[str]) -> Iterator[None]:
+    """`RunFolder.unchanged_on_error`: copies of `names` in `folder` put back on an error."""
+    keep = Path(tempfile.mkdtemp(prefix=".unchanged.", dir=folder))
+    try:
+        for name in names:
+            if (folder / name).is_dir():
+                shutil.copytree(folder / name, keep / name)
+            elif (folder / name).exists():
+                shutil.copy2(folder / name, keep / name)
+        yield
+    except BaseException:
+        for name in names:
+            if (folder / name).is_dir():
+                shutil.rmtree(folder / name)
+            else:
+                (folder / name).unlink(missing_ok=True)
+            if (keep / name).exists():
+                os.replace(keep / name, folder / name)
+        raise
+    finally:
+        shutil.rmtree(keep, ignore_errors=True)
 
 
 def open_source(source: Path) -> tuple[RunFolder, Path | None]:
@@ -473,12 +392,12 @@ def open_source(source: Path) -> tuple[RunFolder, Path | None]:
     return RunFolder(source.parent), source
 
 
-def resume_run(run_dir: Path) -> tuple[Scenario, BehaviourTree, RunConfig, list[dict]]:
+def resume_run(run_dir: Path) -> tuple[Scenario, BehaviourTree, RunSettings, list[dict]]:
     """What `brachi learn --resume RUN_DIR` continues: the scenario and tree as the run
-    loaded them (checked against its resolved_config.json), its config, and the trials its
+    loaded them (checked against its resolved_config.json), its settings, and the trials its
     trials.jsonl recorded. ConfigError when any of it cannot be read or does not agree."""
     folder = RunFolder(run_dir)
-    config = folder.read_config()
-    scenario, tree = config.load((), folder / CONFIG)
+    settings = folder.read_settings()
+    scenario, tree = settings.load((), folder / SETTINGS)
     folder.check_same_config(scenario, tree)
-    return scenario, tree, config, folder.read_trials()
+    return scenario, tree, settings, folder.read_trials()

@@ -212,7 +212,7 @@ def compare_job(scenario_file: Path, learners: Sequence[str], seeds: int, noise:
     must be empty): compare.json and compare.png. Returns the folder and the document."""
     from brachi.config import load_scenario
     from brachi.learning import require_learners
-    from brachi.runs.folder import fresh_folder, write_json
+    from brachi.runs import fresh_folder, write_json
 
     _check_overrides(overrides)
     spec, tree = load_scenario(scenario_file, overrides)

@@ -78,7 +78,7 @@ def run_sweep(spec: SweepSpec, base: Path, out: Path, executor: str = "local",
               address: str | None = None, resume: bool = False, workers: int | None = None,
               on_cell: Callable[[dict, int, int], None] | None = None) -> list[dict]:
     """Run every cell not yet in out/sweep.jsonl; write sweep.csv, sweep.json and the map."""
-    from brachi.runs.records import read_sweep_rows
+    from brachi.runs.checks import read_sweep_rows
 
     if out.exists() and not out.is_dir():
         raise SweepError(f"--out:1:1: '{out}' is a file: give a folder for the sweep")
@@ -95,7 +95,7 @@ def run_sweep(spec: SweepSpec, base: Path, out: Path, executor: str = "local",
     todo = [c for c in all_cells if c.id not in done]
     rows = dict(done)
     if log_path.exists() and not (raw := log_path.read_bytes()).endswith(b"\n") and raw:
-        from brachi.runs.folder import write_atomic
+        from brachi.runs import write_atomic
 
         write_atomic(log_path, raw[: raw.rfind(b"\n") + 1])  # without the line a kill cut
     if todo:
@@ -130,7 +130,7 @@ def sweep_job(spec: SweepSpec, base: Path, out: Path, executor: str = "local",
 
 def write_tables(out: Path, spec: SweepSpec, rows: list[dict]) -> None:
     """sweep.csv (one row per cell, axes as columns) and sweep.json, written atomically."""
-    from brachi.runs.folder import write_atomic
+    from brachi.runs import write_atomic
 
     axes = list(spec.axes)
     buffer = io.StringIO()

@@ -50,9 +50,9 @@ def test_a_set_key_given_twice_is_refused_at_the_second(invoke, tmp_path: Path) 
 
 
 def test_replay_may_replace_an_override_of_the_run(tmp_path: Path) -> None:
-    from brachi.runs.folder import RunConfig
+    from brachi.runs import RunSettings
 
-    config = RunConfig(str(OVERHAND), ["ladder.spacing=0.42"])
+    config = RunSettings(str(OVERHAND), ["ladder.spacing=0.42"])
     scenario, _ = config.load(["ladder.spacing=0.44"], tmp_path / "config.json")
     assert scenario.ladder.spacing == 0.44
     with pytest.raises(Exception, match="also given as --set 'ladder.spacing=0.43'"):

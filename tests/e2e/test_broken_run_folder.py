@@ -318,12 +318,12 @@ def broken_file(draw: st.DrawFn, run: Path) -> tuple[str, bytes]:
 
 
 def _every_reader(folder: Path) -> None:
-    from brachi.jobs import _check_finished, check_report_files
+    from brachi.jobs import check_finished, check_report_files
     from brachi.runs.folder import RunFolder, resume_run
 
     files = RunFolder(folder)
-    for read in (files.load, lambda: _check_finished(files, resume_run(folder)[3]),
-                 lambda: files.read_result(finished=True), files.read_resolved_config):
+    for read in (files.load, lambda: check_finished(files, resume_run(folder)[3]),
+                 lambda: files.read_result(), files.read_resolved_config):
         try:
             read()
         except ConfigError as err:

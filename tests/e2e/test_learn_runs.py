@@ -11,7 +11,7 @@ import pytest
 from brachi.config import load_scenario
 from brachi.engine.trial import TrialRunner
 from brachi.envs.dm import robot_mass
-from brachi.learning.session import learn
+from brachi.jobs import learn_run
 
 ROOT = Path(__file__).resolve().parents[2]
 OVERHAND = ROOT / "scenarios" / "overhand.yaml"
@@ -55,7 +55,7 @@ def test_overhand_is_learned_by_the_pure_rule(learned_run: Path, learned_overhan
 @pytest.mark.slow
 def test_sidehand_is_learned_and_slower_than_overhand(tmp_path: Path, learned_overhand) -> None:
     scenario, tree = load_scenario(SIDEHAND)
-    learn(scenario, tree, tmp_path)
+    learn_run(tmp_path, scenario, tree)
     doc = json.loads((tmp_path / "result.json").read_text())
     assert_learned_honestly(doc, TrialRunner(scenario, tree), 5, (1.30, 1.76))
     overhand = learned_overhand.trials[-1]["bar_to_bar"]
@@ -67,7 +67,7 @@ def test_sidehand_is_learned_and_slower_than_overhand(tmp_path: Path, learned_ov
 def test_overhand_learns_when_the_task_changes(override: str, tmp_path: Path) -> None:
     """Two cells of the robustness set (spacing -8 %, mass x1.1) that the rule does learn."""
     scenario, tree = load_scenario(OVERHAND, [override])
-    learn(scenario, tree, tmp_path)
+    learn_run(tmp_path, scenario, tree)
     doc = json.loads((tmp_path / "result.json").read_text())
     assert doc["success"] and doc["steps"] <= 5, doc["message"]
     assert doc["rail_events"] == 0
@@ -81,7 +81,7 @@ def test_jacobian_learns_the_widest_spacing_of_the_robustness_set(tmp_path: Path
     """Spacing +15 % (0.46 m), noise off, within the sweep's 25 trials: the kick's timing t3
     sits at its lower bound there, and the step is solved with it held at that bound."""
     scenario, tree = load_scenario(OVERHAND, ["ladder.spacing=0.46"])
-    result = learn(scenario, tree, tmp_path, learner="jacobian")
+    result = learn_run(tmp_path, scenario, tree, learner="jacobian")
     doc = json.loads((tmp_path / "result.json").read_text())
     assert result.n_trials <= 25 and doc["success"], doc["message"]
     last = doc["trials"][-1]

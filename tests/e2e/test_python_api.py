@@ -9,28 +9,20 @@ from pathlib import Path
 import pytest
 
 from brachi.jobs import JobError, LearnJob, learn_job, make_report, replay_job
-from brachi.runs.folder import (
-    CONFIG,
-    CONFIG_FILE,
-    LEARNED,
-    RESULT,
-    TRIALS,
-    RunFolder,
-    RunFolderError,
-    write_atomic,
-)
+from brachi.runs import RunFolder, RunFolderError, write_atomic
+from brachi.runs.names import LEARNED, RESOLVED, RESULT, SETTINGS, TRIALS
 
 ROOT = Path(__file__).resolve().parents[2]
 OVERHAND = ROOT / "scenarios" / "overhand.yaml"
 
 
 def test_a_learn_job_writes_every_file_of_its_run_folder(learned_run: Path) -> None:
-    for name in (CONFIG, CONFIG_FILE, TRIALS, RESULT, LEARNED):
+    for name in (SETTINGS, RESOLVED, TRIALS, RESULT, LEARNED):
         assert (learned_run / name).is_file(), name
-    config = RunFolder(learned_run).read_config()
+    config = RunFolder(learned_run).read_settings()
     assert config.scenario_file == str(OVERHAND) and config.learner == "newton"
     doc = RunFolder(learned_run).read_result()
-    assert doc["success"] and doc["meta"]["config_file"] == CONFIG_FILE
+    assert doc["success"] and doc["meta"]["config_file"] == RESOLVED
     assert not (learned_run / "report.html").exists()  # report=False
 
 
@@ -49,11 +41,11 @@ def test_make_report_and_replay_job_take_a_learn_jobs_folder(learned_run: Path,
 
 
 def test_make_report_takes_a_folder_of_learn_alone(learned_run: Path, tmp_path: Path) -> None:
-    """What `brachi.learning.session.learn(scenario, tree, out)` writes: no config.json, no
+    """What `brachi.jobs.learn_run(out, scenario, tree)` writes: no config.json, no
     meta in result.json."""
     run = tmp_path / "plain"
     shutil.copytree(learned_run, run)
-    (run / CONFIG).unlink()
+    (run / SETTINGS).unlink()
     doc = json.loads((run / RESULT).read_text())
     del doc["meta"]
     (run / RESULT).write_text(json.dumps(doc, indent=2) + "\n")
@@ -83,7 +75,7 @@ def test_replay_job_takes_a_folder_of_learn_alone(learned_run: Path, tmp_path: P
     """No config.json: the scenario comes from resolved_config.json (--bars applies)."""
     run = tmp_path / "plain"
     shutil.copytree(learned_run, run)
-    (run / CONFIG).unlink()
+    (run / SETTINGS).unlink()
     done = replay_job(run, bars=3, video=False)
     assert done.doc["scenario"] == "overhand" and (run / "replay" / "replay.json").is_file()
     assert done.moves == 3 - 1 - RunFolder(run).read_resolved_config()[0].ladder.start

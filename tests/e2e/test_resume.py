@@ -15,7 +15,7 @@ from pathlib import Path
 import pytest
 
 from brachi.config import ConfigError
-from brachi.learning.session import learn
+from brachi.jobs import learn_run
 from brachi.runs.folder import RunFolder, resume_run
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -78,7 +78,7 @@ def short_run(invoke, tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 
 def test_config_json_records_the_learner_and_the_budget(short_run: Path) -> None:
-    config = RunFolder(short_run).read_config()
+    config = RunFolder(short_run).read_settings()
     assert config.scenario_file == str(OVERHAND) and config.overrides == []
     assert config.learner == "newton" and config.max_trials == 2
 
@@ -93,7 +93,7 @@ def test_resuming_a_finished_run_simulates_nothing(short_run: Path,
         raise AssertionError("a recorded trial was simulated again")
 
     monkeypatch.setattr("brachi.engine.trial.TrialRunner.run", no_trial)
-    result = learn(scenario, tree, short_run, max_trials=config.max_trials, resume=recorded)
+    result = learn_run(short_run, scenario, tree, max_trials=config.max_trials, resume=recorded)
     assert result.trials == recorded and not result.success
     assert (short_run / "trials.jsonl").read_text() == before
 
@@ -103,7 +103,7 @@ def test_a_recorded_trial_the_learner_does_not_ask_for_is_an_error(short_run: Pa
     scenario, tree, config, recorded = resume_run(short_run)
     recorded[1]["coefficients"]["r3"] += 1e-12
     with pytest.raises(ConfigError) as err:
-        learn(scenario, tree, tmp_path, max_trials=2, resume=recorded)
+        learn_run(tmp_path, scenario, tree, max_trials=2, resume=recorded)
     assert str(err.value).startswith(f"{tmp_path / 'trials.jsonl'}:2:1: coefficients: trial 1 "
                                      "was recorded with coefficients")
     assert "the scenario, the learner or brachi changed since the run started" in str(err.value)
@@ -114,7 +114,7 @@ def test_a_changed_scenario_is_refused(short_run: Path, tmp_path: Path) -> None:
     run.mkdir()
     for name in ("trials.jsonl", "resolved_config.json"):
         (run / name).write_text((short_run / name).read_text())
-    RunFolder(run).write_config(OVERHAND, ["ladder.spacing=0.44"], learner="newton",
+    RunFolder(run).write_settings(OVERHAND, ["ladder.spacing=0.44"], learner="newton",
                                 max_trials=2)
     with pytest.raises(ConfigError, match="the scenario changed since the run started"):
         resume_run(run)

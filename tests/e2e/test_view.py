@@ -165,7 +165,7 @@ def test_view_plays_the_untuned_trial(invoke, monkeypatch: pytest.MonkeyPatch) -
 def test_view_plays_a_runs_learned_trial(invoke, monkeypatch: pytest.MonkeyPatch, tmp_path: Path,
                                          trial_runner: TrialRunner) -> None:
     run = tmp_path / "run"
-    RunFolder(run).write_config(OVERHAND, ["ladder.spacing=0.42"])
+    RunFolder(run).write_settings(OVERHAND, ["ladder.spacing=0.42"])
     learned = {"r3": 1.1, "r5": 1.2, "t3": 0.95}
     (run / "learned.yaml").write_text(yaml.safe_dump({"coefficients": learned}))
     scenario, tree = load_scenario(OVERHAND, ["ladder.spacing=0.42"])

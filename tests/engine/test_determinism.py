@@ -14,7 +14,7 @@ from typing import Any
 import pytest
 
 from brachi.config import load_scenario
-from brachi.learning.session import learn
+from brachi.jobs import learn_run
 
 ROOT = Path(__file__).resolve().parents[2]
 OVERHAND = ROOT / "scenarios" / "overhand.yaml"
@@ -26,9 +26,9 @@ LEARN = """
 import sys
 from pathlib import Path
 from brachi.config import load_scenario
-from brachi.learning.session import learn
+from brachi.jobs import learn_run
 scenario, tree = load_scenario(sys.argv[1], sys.argv[3:])
-learn(scenario, tree, Path(sys.argv[2]))
+learn_run(Path(sys.argv[2]), scenario, tree)
 """
 
 
@@ -43,7 +43,7 @@ def without_timings(value: Any) -> Any:
 
 def run(out: Path, *overrides: str) -> dict:
     scenario, tree = load_scenario(OVERHAND, [*OVERRIDES, *overrides])
-    learn(scenario, tree, out)
+    learn_run(out, scenario, tree)
     return json.loads((out / "result.json").read_text())
 
 

@@ -12,6 +12,7 @@ import pytest
 
 from brachi.config import load_scenario
 from brachi.engine.trial import TrialResult, TrialRunner
+from brachi.jobs import learn_run
 from brachi.learning import Point, Problem, make_learner
 from brachi.learning.loop import MAX_FAILURES, drive
 from brachi.learning.session import learn
@@ -143,7 +144,7 @@ def overhand() -> tuple:
 @pytest.mark.slow
 def test_a_diverging_probe_inside_a_learn_run(overhand: tuple, tmp_path: Path) -> None:
     scenario, tree, runner = overhand
-    result = learn(scenario, tree, tmp_path, runner=DivergingRunner(runner, {2}))
+    result = learn_run(tmp_path, scenario, tree, runner=DivergingRunner(runner, {2}))
     trials = [json.loads(line) for line in (tmp_path / "trials.jsonl").read_text().splitlines()]
     failed = trials[2]
     assert failed["role"] == "probe r4" and failed["failure"].startswith(

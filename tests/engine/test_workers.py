@@ -16,10 +16,11 @@ import pytest
 from brachi.config import load_scenario
 from brachi.control import desired_trajectories
 from brachi.engine.trial import TrialRunner, tracked_steps
+from brachi.jobs import learn_run
 from brachi.learning import make_learner
 from brachi.learning.loop import drive
 from brachi.learning.pool import TrialPool
-from brachi.learning.session import learn, trial_seed
+from brachi.learning.session import trial_seed
 from brachi.measure.tracking import Record, sample
 from brachi.sim.grip import NO_BAR
 from brachi.sim.task import hang, update_grips
@@ -172,7 +173,7 @@ def test_one_and_two_workers_give_the_same_run(tmp_path: Path,
     docs, logs = [], []
     for workers in (1, 2):
         out = tmp_path / f"w{workers}"
-        result = learn(scenario, tree, out, workers=workers, meta={"workers": workers})
+        result = learn_run(out, scenario, tree, workers=workers, meta={"workers": workers})
         # the same run either way, caught or not: success is not what this test is about
         assert result.n_trials > len(scenario.learning.coefficients)
         docs.append(json.loads((out / "result.json").read_text()))

@@ -238,7 +238,7 @@ FUZZ = settings(max_examples=60, deadline=None, derandomize=True,
 @given(mutated())
 def test_mutated_files_raise_only_config_errors(invoke,
                                                 tmp_path: Path, case: tuple[Path, str]) -> None:
-    from brachi.jobs import check_file
+    from brachi.config.kinds import check_file
 
     path = _isolated(tmp_path, *case)
     try:

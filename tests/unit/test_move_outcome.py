@@ -6,13 +6,19 @@ from types import SimpleNamespace
 
 from brachi.learning.moves import MovesResult, _record
 from brachi.learning.session import LearnResult
-from brachi.runs.records import move_outcome, move_verdict, outside_note
+from brachi.learning.verdicts import move_outcome, move_verdict, outside_note
 
 
 def _trial(index: int, held: bool, within: dict[str, bool], cost: float) -> dict:
-    return {"index": index, "role": "current" if index == 0 else "probe", "held": held,
+    nothing = dict.fromkeys(("release_time", "closest_approach", "approach_speed",
+                             "approach_misalignment", "catch_work", "catch_peak_force",
+                             "failure"))
+    return {"index": index, "step": 1, "role": "current" if index == 0 else "probe",
+            "coefficients": {"r1": 1.0}, "performance": dict.fromkeys(within, 0.0),
+            "error": dict.fromkeys(within, 0.0), "caught": held, "held": held,
             "within_tolerance": within, "cost": cost, "catch_time": 1.0 if held else None,
-            "bar_to_bar": 1.2 if held else None}
+            "bar_to_bar": 1.2 if held else None, "peak_joint_speed": {}, "peak_torque": {},
+            **nothing}
 
 
 def _attempt(trials: list[dict], success: bool, first: int | None) -> LearnResult:
@@ -20,7 +26,7 @@ def _attempt(trials: list[dict], success: bool, first: int | None) -> LearnResul
                        coefficients={"r1": 1.0}, trials=trials, first_success=first)
 
 
-START = SimpleNamespace(free_hand="r")
+START = SimpleNamespace(free_hand="r")  # a MoveStart's hand
 
 
 def test_a_held_catch_outside_a_tolerance_is_recorded_as_such() -> None:

@@ -9,8 +9,9 @@ from pathlib import Path
 import pytest
 
 from brachi.config import ConfigError, load_behaviour, load_scenario
+from brachi.runs.checks import load_learned, resolved_models
 from brachi.runs.folder import RunFolder, config_doc
-from brachi.runs.records import load_learned, read_json, resolved_models
+from brachi.runs.jsonfile import read_json
 
 ROOT = Path(__file__).resolve().parents[2]
 TREE = load_behaviour(ROOT / "behaviours" / "overhand.yaml")
@@ -47,7 +48,7 @@ def test_config_json_names_each_bad_field(tmp_path: Path) -> None:
     folder = RunFolder(tmp_path)
     (tmp_path / "config.json").write_text('{"scenario_file": 3, "max_trials": 0, "x": 1}')
     path = tmp_path / "config.json"
-    assert problems(folder.read_config) == [
+    assert problems(folder.read_settings) == [
         f"{path}:1:19: scenario_file: must be text, got 3",  # each at its value
         f"{path}:1:1: overrides: field required",
         f"{path}:1:36: max_trials: must be greater than or equal to 1, got 0",
@@ -77,16 +78,15 @@ def test_resolved_config_is_checked_as_a_scenario_file_is(tmp_path: Path) -> Non
         "--set:1:16: ladder.spacing: must be a number, got 'wide'"]
 
 
-def test_result_json_of_a_finished_run_needs_its_trials(tmp_path: Path) -> None:
+def test_result_json_needs_every_field_of_its_record(tmp_path: Path) -> None:
     folder = RunFolder(tmp_path)
     (tmp_path / "result.json").write_text('{"success": false}')
-    assert folder.read_result() == {"success": False}
-    assert problems(folder.read_result, True) == [
-        f"{tmp_path / 'result.json'}:1:1: trials: field required (a finished run's "
-        "result.json has it)"]
+    found = problems(folder.read_result)
+    assert f"{tmp_path / 'result.json'}:1:1: trials: field required" in found
+    assert f"{tmp_path / 'result.json'}:1:1: scenario: field required" in found
     (tmp_path / "result.json").write_text('{"success": "no", "trials": [{"index": 0}]}')
     found = problems(folder.read_result)
-    assert found[0] == f"{tmp_path / 'result.json'}:1:13: success: must be true or false, got 'no'"
+    assert f"{tmp_path / 'result.json'}:1:13: success: must be true or false, got 'no'" in found
     assert f"{tmp_path / 'result.json'}:1:30: trials.0.step: field required" in found
 
 
@@ -97,8 +97,8 @@ def test_result_json_of_a_finished_run_needs_its_trials(tmp_path: Path) -> None:
     ("coefficients: {t3: 0}\n",
      "1:20: coefficients.t3: timing coefficient 't3' must be above 0 (Eq. 2), got 0"),
     ("coefficients: {t3: 1}\nmoves:\n  - {free_hand: right, gap: 0.4, rise: 0, success: true,"
-     " coefficients: {t4: -1}, move: 1, from_bar: 1, to_bar: 2}\n",
-     "3:77: moves.0.coefficients.t4: timing coefficient 't4' must be above 0 (Eq. 2), got -1"),
+     " within_tolerance: true, coefficients: {t4: -1}, move: 1, from_bar: 1, to_bar: 2}\n",
+     "3:101: moves.0.coefficients.t4: timing coefficient 't4' must be above 0 (Eq. 2), got -1"),
     ("coefficients: {t3: 2.3}\n",
      "1:20: coefficients.t3: timing coefficient 't3' 2.3 would move its onset past its "
      "window's margin, where Eq. 2 holds it (acting as 2): give a value in [0.04082, 2]"),
@@ -134,7 +134,7 @@ def test_a_replay_that_fails_leaves_no_folder(tmp_path: Path) -> None:
 def test_an_arrays_file_is_checked_array_by_array() -> None:
     import numpy as np
 
-    from brachi.runs.records import check_arrays
+    from brachi.runs.arrays import check_arrays
 
     spec = {"time": ("fiu", ("T",)), "values": ("fiu", ("T", "n", 3)), "names": ("U", ("n",)),
             "count": ("iu", ())}
@@ -152,7 +152,7 @@ def test_an_arrays_file_is_checked_array_by_array() -> None:
 
 
 def test_an_npz_file_that_is_not_one(tmp_path: Path) -> None:
-    from brachi.runs.folder import read_arrays
+    from brachi.runs.arrays import read_arrays
 
     path = tmp_path / "first.npz"
     path.write_bytes(b"PK")

@@ -1,0 +1,19 @@
+"""The run folder: every file name, the records (the one list of each file's fields), and
+the one module that reads and writes it (`brachi.runs.folder`)."""
+
+from brachi.runs.atomic import write_atomic, write_json
+from brachi.runs.folder import (
+    RunFolder,
+    RunFolderError,
+    RunSettings,
+    TrialLog,
+    config_doc,
+    fresh_folder,
+    open_source,
+    resume_run,
+)
+from brachi.runs.replay import ReplayFolder
+
+__all__ = ["ReplayFolder", "RunFolder", "RunFolderError", "RunSettings", "TrialLog",
+           "config_doc", "fresh_folder", "open_source", "resume_run", "write_atomic",
+           "write_json"]

@@ -1,0 +1,14 @@
+"""The names of a run folder's files and folders (see `brachi.runs.folder`)."""
+
+SETTINGS = "config.json"  # how the run was started: scenario file, overrides, learner, budget
+RESOLVED = "resolved_config.json"  # the scenario and behaviour tree as the run used them
+TRIALS = "trials.jsonl"
+RESULT = "result.json"
+LEARNED = "learned.yaml"
+STATES = "states"
+STATES_FILE = "states.json"
+FIGURE_DIR = "figures"
+HTML_FILE, MD_FILE = "report.html", "report.md"
+REPLAY_DIR, REPLAY_FILE = "replay", "replay.json"
+REPLAY_GIF, REPLAY_MP4 = "replay.gif", "replay.mp4"
+STROBE_PNG, STROBE_TIMES = "strobe.png", "strobe_times.txt"
