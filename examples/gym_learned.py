@@ -17,7 +17,7 @@ from collections.abc import Sequence
 import gymnasium
 import numpy as np
 
-import brachi  # noqa: F401  (registers brachi/Scenario-v0)
+import brachi.envs.gym  # noqa: F401  (registers brachi/Scenario-v0)
 from brachi.config import load_scenario
 from brachi.control import desired_trajectories, resolve_coefficients
 from brachi.jobs import read_coefficients

@@ -10,11 +10,7 @@ need them, so ``--help`` and ``check`` stay quick. Nothing outside this package 
 
 from __future__ import annotations
 
-import atexit
-import os
-import sys
-import threading
-from typing import Annotated, NoReturn
+from typing import Annotated
 
 import typer
 
@@ -23,6 +19,7 @@ from brachi.cli import (
     check,
     compare,
     diff,
+    examples,
     learn,
     model,
     replay,
@@ -36,12 +33,13 @@ from brachi.cli import (
 
 __all__ = ["app", "main"]
 
-COMMANDS = (learn, trial, check, tree, model, sweep, replay, report, compare, schema, view, diff)
+COMMANDS = (learn, trial, check, tree, model, sweep, replay, report, compare, schema, view, diff,
+            examples)
 
 app = typer.Typer(
     name="brachi",
     help="Learn brachiation for a simulated Gorilla Robot II from YAML (Kajima et al. 2003).",
-    epilog="Example: `brachi learn scenarios/overhand.yaml --max-steps 3`",
+    epilog="Example: `brachi learn overhand --max-steps 3`",
     no_args_is_help=True,
     add_completion=True,
     rich_markup_mode="markdown",
@@ -81,33 +79,6 @@ for _module in COMMANDS:
 
 
 def main() -> None:
-    """Entry point of the ``brachi`` console script."""
-    try:
-        app()
-    except SystemExit as done:
-        _exit(done.code)
-
-
-def _exit(code: object) -> NoReturn:
-    """End the process with `code` (SystemExit's): the exit handlers run and the output is
-    flushed, then the process ends without tearing its modules down one by one (MuJoCo's,
-    dm_control's and pydantic's take a few tenths of a second, longer than many a command).
-    Every file a command writes is closed when it returns. With a thread still running (a
-    library's) or a profiler, tracer or debugger watching (it writes its own results as the
-    interpreter ends), the interpreter ends as usual."""
-    if threading.active_count() > 1 or sys.getprofile() is not None or sys.gettrace() is not None:
-        sys.exit(code)
-    if code is None:
-        status = 0
-    elif isinstance(code, int):
-        status = code
-    else:
-        print(code, file=sys.stderr)
-        status = 1
-    atexit._run_exitfuncs()
-    for stream in (sys.stdout, sys.stderr):
-        try:
-            stream.flush()
-        except (OSError, ValueError):  # a closed pipe: nothing more can be said
-            pass
-    os._exit(status)
+    """Entry point of the ``brachi`` console script: the command's exit status, after a
+    normal interpreter exit (every file closed, every finaliser run)."""
+    app()

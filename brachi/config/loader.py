@@ -21,7 +21,7 @@ from typing import Any
 
 from pydantic import BaseModel, ConfigDict, ValidationError
 
-from brachi.assets import joint_ranges, marker_names
+from brachi.assets import joint_ranges, marker_names, scenario_file
 from brachi.config.errors import ConfigError, Problem
 from brachi.config.extends import Origin, merge, origins_of, parent_of
 from brachi.config.models import BehaviourTree, LadderSpec, Scenario
@@ -671,8 +671,9 @@ def load_scenario(
 ) -> tuple[Scenario, BehaviourTree]:
     """A scenario file with ``--set`` overrides applied (the first ``replaceable`` of them
     may be given again, see `apply_overrides`), and the behaviour file it names (a path
-    relative to the scenario file), both validated and cross-checked."""
-    doc = apply_overrides(load_yaml(path), overrides, replaceable=replaceable)
+    relative to the scenario file), both validated and cross-checked. A bare name that is
+    no file ("overhand") is the shipped scenario of that name (`brachi.assets`)."""
+    doc = apply_overrides(load_yaml(scenario_file(path)), overrides, replaceable=replaceable)
     try:
         scenario = validate_model(Scenario, doc)
     except ConfigError as err:  # a broken behaviour path is one more of the file's errors

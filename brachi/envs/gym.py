@@ -1,6 +1,11 @@
 """`brachi.load` as a Gymnasium environment (``pip install 'brachi[gym]'``).
 
-    import brachi, gymnasium
+Importing this module registers brachi's ids with Gymnasium (`GYM_IDS`), as Gymnasium's
+documentation asks of a package that provides environments; ``gymnasium.make`` can also
+import it itself, given ``"brachi.envs.gym:brachi/Overhand-v0"``.
+
+    import gymnasium
+    import brachi.envs.gym                            # registers the ids
     env = gymnasium.make("brachi/Overhand-v0")        # or brachi/Sidehand-v0
     env = gymnasium.make("brachi/Scenario-v0", scenario="my.yaml", overrides=["seed=3"])
     obs, info = env.reset(seed=0)
@@ -26,13 +31,27 @@ except ImportError as exc:  # the message says how to get it
     raise ImportError("brachi's Gymnasium environment needs Gymnasium: "
                       "pip install 'brachi[gym]'") from exc
 
-from brachi import register_gym
+from brachi.assets import shipped_scenario
 from brachi.config import BehaviourTree, Scenario
 from brachi.envs.dm import load
 
-__all__ = ["BrachiEnv"]
+__all__ = ["GYM_IDS", "BrachiEnv", "register"]
 
-register_gym()
+GYM_IDS = {"brachi/Overhand-v0": "overhand", "brachi/Sidehand-v0": "sidehand",
+           "brachi/Scenario-v0": None}
+"""Gymnasium id -> the shipped scenario it runs (Scenario-v0: give ``scenario=PATH``)."""
+
+
+def register() -> None:
+    """brachi's ids in Gymnasium's registry (done on this module's import; again is
+    harmless)."""
+    for env_id, name in GYM_IDS.items():
+        if env_id not in gymnasium.registry:
+            gymnasium.register(env_id, entry_point="brachi.envs.gym:BrachiEnv",
+                               kwargs={"scenario": str(shipped_scenario(name))} if name else {})
+
+
+register()
 
 
 class BrachiEnv(gymnasium.Env):

@@ -22,8 +22,7 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
-
-from brachi.measure.butterworth import butter, filtfilt
+from scipy.signal import butter, filtfilt
 
 __all__ = [
     "COG",
@@ -358,7 +357,7 @@ def low_pass(samples: np.ndarray, cutoff: float, rate: float) -> np.ndarray:
     b, a = _butterworth(cutoff, rate)
     if len(samples) <= 3 * max(len(a), len(b)):
         return samples
-    return filtfilt(b, a, samples)
+    return filtfilt(b, a, samples, axis=0)
 
 
 @functools.cache

@@ -16,7 +16,7 @@ import pytest
 gymnasium = pytest.importorskip("gymnasium")
 from gymnasium.utils.env_checker import check_env  # noqa: E402
 
-import brachi  # noqa: E402, F401  (registers brachi's ids)
+import brachi.envs.gym  # noqa: E402, F401  (registers brachi's ids)
 
 ROOT = Path(__file__).resolve().parents[2]
 OVERHAND = ROOT / "scenarios" / "overhand.yaml"
@@ -61,11 +61,18 @@ def test_one_seed_one_episode() -> None:
     assert not np.array_equal(markers(7), markers(8))
 
 
-def test_import_brachi_leaves_gymnasium_alone_and_registers_on_its_import() -> None:
-    out = python("import sys, brachi; print('gymnasium' in sys.modules); import gymnasium; "
+def test_import_brachi_leaves_gymnasium_alone_and_its_gym_module_registers_the_ids() -> None:
+    out = python("import sys, brachi; print('gymnasium' in sys.modules); import brachi.envs.gym; "
+                 "import gymnasium; "
                  "print(sorted(k for k in gymnasium.registry if k.startswith('brachi/')))")
     assert out.stdout.split("\n")[:2] == [
         "False", "['brachi/Overhand-v0', 'brachi/Scenario-v0', 'brachi/Sidehand-v0']"], out
+
+
+def test_gymnasium_imports_the_registering_module_itself() -> None:
+    out = python("import gymnasium; env = gymnasium.make('brachi.envs.gym:brachi/Overhand-v0'); "
+                 "print(env.action_space.shape)")
+    assert out.stdout.strip() == "(20,)", out.stderr
 
 
 def test_without_gymnasium_brachi_works_and_the_gym_env_says_how_to_get_it() -> None:

@@ -1,5 +1,5 @@
-"""The spline and the tracker's filter are computed without SciPy (importing scipy.interpolate
-and scipy.signal costs a second of every command's start) and equal SciPy's to the bit."""
+"""The spline is computed without SciPy (importing scipy.interpolate costs a few tenths of a
+second of every command's start) and equals SciPy's to the bit."""
 
 from __future__ import annotations
 
@@ -10,14 +10,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 from scipy.interpolate import CubicSpline
-from scipy.signal import butter as scipy_butter
-from scipy.signal import filtfilt as scipy_filtfilt
 
 from brachi.config import load_behaviour
 from brachi.control.spline import Primitive
 from brachi.control.trajectory import behaviour_primitive
-from brachi.measure import butterworth
-from brachi.measure.butterworth import butter, filtfilt
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -56,45 +52,12 @@ def test_every_shipped_primitive_is_scipys_spline() -> None:
     assert checked >= 10
 
 
-@pytest.mark.parametrize("seed", range(15))
-def test_the_filter_is_scipys_butter_and_filtfilt(seed: int) -> None:
-    rng = np.random.default_rng(seed)
-    rate = float(rng.choice([30.0, 60.0, 100.0, 120.0]))
-    order = int(rng.integers(1, 5))
-    wn = rng.uniform(0.5, 0.95 * rate / 2) / (rate / 2)
-    b, a = butter(order, wn)
-    sb, sa = scipy_butter(order, wn)
-    np.testing.assert_array_equal(b, sb)
-    np.testing.assert_array_equal(a, sa)
-    x = rng.normal(size=(int(rng.integers(3 * (order + 1) + 1, 500)), int(rng.integers(1, 31))))
-    np.testing.assert_array_equal(filtfilt(b, a, x), scipy_filtfilt(sb, sa, x, axis=0))
-    np.testing.assert_array_equal(filtfilt(b, a, x[:, 0]), scipy_filtfilt(sb, sa, x[:, 0]))
-
-
-def test_the_filter_runs_scipys_c_loop_and_the_numpy_recurrence_gives_its_numbers(
-        monkeypatch: pytest.MonkeyPatch) -> None:
-    assert butterworth.c_loop() is not None  # scipy is a dependency: its loop loads
-    rng = np.random.default_rng(7)
-    b, a = butter(2, 6.0 / 30.0)
-    x = rng.normal(size=(460, 51))
-    fast = filtfilt(b, a, x)
-    monkeypatch.setattr(butterworth, "c_loop", lambda: None)
-    np.testing.assert_array_equal(filtfilt(b, a, x), fast)
-    np.testing.assert_array_equal(filtfilt(b, a, x[:, 3]), scipy_filtfilt(b, a, x[:, 3]))
-
-
-def test_a_track_no_longer_than_the_padding_is_refused() -> None:
-    b, a = butter(2, 0.2)
-    with pytest.raises(ValueError, match="longer than the padding"):
-        filtfilt(b, a, np.zeros((9, 1)))
-
-
-def test_running_a_trial_imports_no_scipy_and_no_matplotlib() -> None:
-    # their imports cost seconds; the filter's C loop is loaded from its file alone
+def test_running_a_trial_imports_no_matplotlib() -> None:
+    # its import costs tenths of a second that a trial, a learn without its report, never needs
     code = ("import sys; from brachi.config import load_scenario; from brachi.engine.trial import "
             "TrialRunner; import brachi.jobs, brachi.report.meta; "
             f"s, t = load_scenario({str(ROOT / 'scenarios' / 'overhand.yaml')!r}); "
             "TrialRunner(s, t).run(None, seed=0); "
-            "print(sorted(m for m in sys.modules if m.split('.')[0] in ('scipy', 'matplotlib')))")
+            "print(sorted({m.split('.')[0] for m in sys.modules} & {'matplotlib'}))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]"
