@@ -19,6 +19,7 @@ from brachi.cli.console import (
     stderr,
     stdout,
 )
+from brachi.config.learners import LEARNERS
 
 if TYPE_CHECKING:
     from brachi.config import Scenario
@@ -40,8 +41,8 @@ SeedOption = Annotated[int | None, typer.Option(
 MaxStepsOption = Annotated[int | None, typer.Option(
     min=1, max=100, help="Learning steps at most (overrides learning.max_steps).")]
 LearnerOption = Annotated[str | None, typer.Option(
-    help="Learner: newton (the paper's rule), broyden, jacobian, affine, damped, cma, fdls or "
-    "bo; the same as --set learning.learner=NAME.", show_default=False)]
+    help=f"Learner, of: {', '.join(LEARNERS)} (newton: the paper's rule); the same as --set "
+    "learning.learner=NAME.", show_default=False)]
 MaxTrialsOption = Annotated[int | None, typer.Option(
     min=1, max=10000, help="Trials at most; default the trials the paper's rule runs in "
     "learning.max_steps steps.", show_default=False)]

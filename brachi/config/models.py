@@ -11,6 +11,8 @@ from typing import Annotated, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_serializer, model_validator
 
+from brachi.config.learners import LEARNERS
+
 __all__ = [
     "BarSpec",
     "Behaviour",
@@ -416,7 +418,7 @@ class IndexSpec(Strict):
         return self
 
 
-Learner = Literal["newton", "broyden", "jacobian", "affine", "damped", "cma", "fdls", "bo"]
+Learner = Literal[tuple(LEARNERS)]  # the registry's names (brachi.config.learners)
 
 
 class LearningSpec(Strict):

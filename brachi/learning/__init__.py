@@ -7,6 +7,8 @@ the optional bayesian-optimization package for the baselines).
 
 from __future__ import annotations
 
+import importlib
+import importlib.util
 from collections.abc import Sequence
 
 from brachi.config.learners import LEARNERS
@@ -14,10 +16,6 @@ from brachi.learning.base import Learner, Point, Problem
 
 __all__ = ["LEARNERS", "Learner", "Point", "Problem", "LearnerUnavailable", "make_learner",
            "require_learners", "runnable_learners", "unavailable"]
-
-
-# learners that need an optional package: name -> (module to import, how to install it)
-OPTIONAL: dict[str, tuple[str, str]] = {"bo": ("bayes_opt", "pip install 'brachi[bo]'")}
 
 
 class LearnerUnavailable(RuntimeError):
@@ -28,11 +26,9 @@ class LearnerUnavailable(RuntimeError):
 def unavailable(name: str) -> str | None:
     """Why learner `name` cannot run on this machine (its optional package is missing), or
     None when it can."""
-    import importlib.util
-
-    if name in OPTIONAL and importlib.util.find_spec(OPTIONAL[name][0]) is None:
-        module, install = OPTIONAL[name]
-        return f"the learner {name!r} needs the {module} package: {install}"
+    needs = LEARNERS[name].needs if name in LEARNERS else None
+    if needs is not None and importlib.util.find_spec(needs[0]) is None:
+        return f"the learner {name!r} needs the {needs[0]} package: {needs[1]}"
     return None
 
 
@@ -51,26 +47,10 @@ def require_learners(names: Sequence[str]) -> None:
 
 
 def make_learner(name: str, problem: Problem) -> Learner:
-    """The learner called `name` (a key of LEARNERS) for `problem`."""
-    if name == "newton":
-        from brachi.learning.newton import NewtonLearner
-        return NewtonLearner(problem)
-    if name == "broyden":
-        from brachi.learning.secant import BroydenLearner
-        return BroydenLearner(problem)
-    if name in ("affine", "damped"):
-        from brachi.learning.affine import AffineLearner
-        return AffineLearner(problem, damped=name == "damped")
-    if name == "jacobian":
-        from brachi.learning.jacobian import JacobianLearner
-        return JacobianLearner(problem)
-    if name == "bo":
-        from brachi.learning.bayes import BOLearner
-        return BOLearner(problem)  # ImportError naming `pip install 'brachi[bo]'` without it
-    if name == "cma":
-        from brachi.learning.baselines import CMALearner
-        return CMALearner(problem)
-    if name == "fdls":
-        from brachi.learning.baselines import FDLSLearner
-        return FDLSLearner(problem)
-    raise ValueError(f"unknown learner {name!r}; known: {', '.join(LEARNERS)}")
+    """The learner called `name` (a key of LEARNERS) for `problem`: its registry entry's
+    class, imported on first use (bo's optional package only when it is asked for)."""
+    if name not in LEARNERS:
+        raise ValueError(f"unknown learner {name!r}; known: {', '.join(LEARNERS)}")
+    entry = LEARNERS[name]
+    module, cls = entry.home.split(":")
+    return getattr(importlib.import_module(module), cls)(problem, **entry.options)

@@ -13,8 +13,9 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from brachi.config.models import Finite, Int
 
-__all__ = ["TRIAL_FIELDS", "fields_of", "LearnedFile", "LearnedMove", "MoveRecord", "ResolvedFile", "ResultFile",
-           "SettingsFile", "StatesFile", "SweepRow", "TrialFields", "TrialRecord"]
+__all__ = ["TRIAL_FIELDS", "LearnedFile", "LearnedMove", "MoveRecord", "ResolvedFile",
+           "ResultFile", "SettingsFile", "StatesFile", "SweepRow", "TrialFields", "TrialRecord",
+           "fields_of"]
 
 
 class Open(BaseModel):
@@ -189,10 +190,14 @@ class LearnedMove(BaseModel):
 
 
 class LearnedFile(BaseModel):
-    """learned.yaml, or any YAML file with a ``coefficients:`` mapping (`brachi trial
-    --coefficients`)."""
+    """learned.yaml (`brachi.learning.session.learned_record`: the scenario's name, whether
+    it was learned, the coefficients, the later moves), or any YAML file with a
+    ``coefficients:`` mapping (`brachi trial --coefficients`): a file without `moves` has no
+    later move."""
 
     model_config = ConfigDict(extra="allow", frozen=True, defer_build=True)
+    scenario: str | None = None
+    success: bool | None = None
     coefficients: dict[str, Finite]
     moves: list[LearnedMove] = []
 
