@@ -15,10 +15,12 @@ import importlib.resources
 import os
 import shutil
 import xml.etree.ElementTree as ET
+from dataclasses import dataclass
 from pathlib import Path
 
-__all__ = ["ROBOT_XML", "copy_examples", "joint_ranges", "marker_names", "shipped_files",
-           "shipped_scenario", "shipped_scenarios"]
+__all__ = ["ROBOT_XML", "CogLayout", "cog_layout", "cog_markers", "copy_examples",
+           "joint_ranges", "marker_names", "shipped_files", "shipped_scenario",
+           "shipped_scenarios"]
 
 ASSETS = Path(__file__).parent
 ROBOT_XML = ASSETS / "gorilla_ii" / "gorilla_ii.xml"
@@ -97,6 +99,42 @@ def joint_ranges(xml: Path = ROBOT_XML) -> dict[str, tuple[float, float]]:
         lo, hi = (float(v) for v in joint.get("range").split())
         ranges[joint.get("name")] = (lo, hi)
     return ranges
+
+
+@dataclass(frozen=True)
+class CogLayout:
+    """The segments of the paper's centre-of-gravity estimate on this robot, by name: each
+    (marker a, marker b, the bodies whose mass it carries) in `segments`; the legs, which
+    move together, in `legs` as (marker a, marker b, the left leg's bodies, the right's),
+    placed by the left leg's markers and carried to the right along the shoulder line
+    (`lateral`: its two markers). `brachi.sim.cog_model` weighs them on the compiled model."""
+
+    segments: tuple[tuple[str, str, tuple[str, ...]], ...]
+    legs: tuple[tuple[str, str, tuple[str, ...], tuple[str, ...]], ...]
+    lateral: tuple[str, str] = ("shoulder_l", "shoulder_r")
+
+
+def cog_layout(free_hand: str) -> CogLayout:
+    """The paper's three assumptions on this robot: the supporting arm's elbow straight (the
+    whole arm one segment, hand to shoulder), the free arm in two, trunk and head one
+    segment (pelvis to neck), both legs moving together. free_hand: "left" or "right"."""
+    if free_hand not in ("left", "right"):
+        raise ValueError(f"free_hand must be 'left' or 'right', got {free_hand!r}")
+    f, s = ("l", "r") if free_hand == "left" else ("r", "l")
+    return CogLayout(
+        segments=((f"hand_{s}", f"shoulder_{s}", (f"upper_arm_{s}", f"forearm_{s}", f"hand_{s}")),
+                  (f"shoulder_{f}", f"elbow_{f}", (f"upper_arm_{f}",)),
+                  (f"elbow_{f}", f"hand_{f}", (f"forearm_{f}", f"hand_{f}")),
+                  ("pelvis", "neck", ("torso",))),
+        legs=(("pelvis", "knee_l", ("thigh_l",), ("thigh_r",)),
+              ("knee_l", "ankle_l", ("shank_l", "foot_l"), ("shank_r", "foot_r"))))
+
+
+def cog_markers(free_hand: str) -> tuple[str, ...]:
+    """Every marker the centre-of-gravity estimate reads, in first-use order."""
+    layout = cog_layout(free_hand)
+    names = [m for a, b, *_ in (*layout.segments, *layout.legs) for m in (a, b)]
+    return tuple(dict.fromkeys([*names, *layout.lateral]))
 
 
 @functools.cache

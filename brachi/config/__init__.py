@@ -12,7 +12,7 @@ from brachi.config.loader import (
     load_yaml,
     parse_yaml,
 )
-from brachi.config.models import *  # noqa: F403
+from brachi.config.models import *  # noqa: F403  (every model, by name)
 from brachi.config.models import __all__ as _models
 
 __all__ = [

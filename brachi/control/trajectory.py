@@ -22,6 +22,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from brachi.config.models import Behaviour, BehaviourTree
+from brachi.config.tree import ONSET_MARGIN, timing_range
 from brachi.control.spline import Primitive
 
 __all__ = [
@@ -38,8 +39,6 @@ __all__ = [
     "timing_warp",
 ]
 
-ONSET_MARGIN = 0.02
-"""Fraction of the window kept clear at each end by the (moved) onset in Eq. 2."""
 
 
 # --------------------------------------------------------------------------- the equations
@@ -83,24 +82,6 @@ def moved_onset(t0: float, t1: float, onset: float, tk: float) -> tuple[float, f
     tau = min(max(float(onset), lo), hi)
     s = min(max(t0 + tk * (tau - t0), lo), hi)
     return tau, s
-
-
-def timing_range(tree: BehaviourTree, name: str) -> tuple[float, float]:
-    """The timing coefficient `name`'s values that `moved_onset` takes as they are: beyond
-    them the moved onset is clamped at the window's margin, so a larger (or smaller) value
-    does nothing more. The intersection over the behaviours it times; (0, inf) if none."""
-    low, high = 0.0, float("inf")
-    windows = tree.windows()
-    for cname, coord in tree.coordinators.items():
-        t0, t1 = windows[cname]
-        margin = ONSET_MARGIN * (t1 - t0)
-        for behaviour in coord.behaviours.values():
-            if behaviour.timing != name:
-                continue
-            tau = min(max(t0 + behaviour.onset_time, t0 + margin), t1 - margin)
-            low = max(low, margin / (tau - t0))
-            high = min(high, (t1 - margin - t0) / (tau - t0))
-    return low, high
 
 
 def timing_warp(t: ArrayLike, t0: float, t1: float, onset: float, tk: float) -> np.ndarray:

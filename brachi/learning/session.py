@@ -22,7 +22,8 @@ import numpy as np
 from brachi.config.errors import ConfigError
 from brachi.config.errors import Problem as ConfigProblem
 from brachi.config.models import BehaviourTree, Scenario
-from brachi.control import resolve_coefficients, timing_range
+from brachi.config.tree import timing_range
+from brachi.control import resolve_coefficients
 from brachi.engine.trial import TrialResult, TrialRunner
 from brachi.learning import make_learner
 from brachi.learning.base import Point, Problem

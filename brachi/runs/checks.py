@@ -15,11 +15,10 @@ from brachi.config.loader import (
     check_behaviour,
     check_runnable,
     check_scenario,
-    timing_names,
     validate_model,
 )
+from brachi.config.tree import timing_names, timing_range
 from brachi.config.yamldoc import Document, Mark, hint, load_yaml, read_bounded
-from brachi.control import timing_range
 from brachi.runs.jsonfile import MAX_JSON_BYTES, json_problem, parse_json, problem, validate_json
 from brachi.runs.records import LearnedFile, SweepRow
 

@@ -30,12 +30,10 @@ from collections.abc import Sequence
 import mujoco
 import numpy as np
 
+from brachi.assets import cog_layout
 from brachi.measure.tracking import DERIVED_POINTS, CogModel, Mirror, Segment
 
 __all__ = ["cog_model", "robot_com"]
-
-_SIDES = {"left": ("l", "r"), "right": ("r", "l")}
-
 
 def robot_com(model: mujoco.MjModel, data: mujoco.MjData, prefix: str = "") -> np.ndarray:
     """True centre of mass (m, world) of the robot: the subtree of its torso body.
@@ -52,34 +50,20 @@ def cog_model(model: mujoco.MjModel, free_hand: str, *, prefix: str = "") -> Cog
     (e.g. "gorilla_ii/" when dm_control attached it); the returned model uses bare marker
     names. Raises ValueError if a robot body with mass is left out of every segment.
     """
-    if free_hand not in _SIDES:
-        raise ValueError(f"free_hand must be 'left' or 'right', got {free_hand!r}")
-    f, s = _SIDES[free_hand]
+    layout = cog_layout(free_hand)
     pose = _DesignPose(model, prefix)
-    segment = pose.segment
-    arm_s = [f"upper_arm_{s}", f"forearm_{s}", f"hand_{s}"]
-    segments = (
-        segment(f"hand_{s}", f"shoulder_{s}", arm_s),
-        segment(f"shoulder_{f}", f"elbow_{f}", [f"upper_arm_{f}"]),
-        segment(f"elbow_{f}", f"hand_{f}", [f"forearm_{f}", f"hand_{f}"]),
-        segment("pelvis", "neck", ["torso"]),
-    )
+    segments = tuple(pose.segment(a, b, bodies) for a, b, bodies in layout.segments)
     # Legs: the left leg's markers place both; each copy carries the mean of the two legs.
-    thigh = ["thigh_l"], ["thigh_r"]
-    shank = ["shank_l", "foot_l"], ["shank_r", "foot_r"]
-    legs = (
-        segment("pelvis", "knee_l", thigh[0], pose.mean_mass(thigh)),
-        segment("knee_l", "ankle_l", shank[0], pose.mean_mass(shank)),
-    )
-    lateral = pose.site("shoulder_r") - pose.site("shoulder_l")
+    legs = tuple(pose.segment(a, b, left, pose.mean_mass((left, right)))
+                 for a, b, left, right in layout.legs)
+    lateral = pose.site(layout.lateral[1]) - pose.site(layout.lateral[0])
     lateral /= np.linalg.norm(lateral)
-    left_leg = pose.com_of(thigh[0] + shank[0])[1]
-    right_leg = pose.com_of(thigh[1] + shank[1])[1]
+    left_leg = pose.com_of([b for leg in layout.legs for b in leg[2]])[1]
+    right_leg = pose.com_of([b for leg in layout.legs for b in leg[3]])[1]
     mirror = Mirror(segments=legs, offset=float(np.dot(right_leg - left_leg, lateral)))
 
-    covered = set(pose.body_ids(arm_s + [f"upper_arm_{f}", f"forearm_{f}", f"hand_{f}",
-                                         "torso"]))
-    covered |= set(pose.body_ids(thigh[0] + thigh[1] + shank[0] + shank[1]))
+    covered = set(pose.body_ids([b for seg in layout.segments for b in seg[2]]))
+    covered |= set(pose.body_ids([b for leg in layout.legs for b in (*leg[2], *leg[3])]))
     _check_covered(model, model.body(prefix + "torso").id, covered)
     return CogModel(segments=segments, mirror=mirror)
 
