@@ -49,23 +49,9 @@ def compare(
     catch that missed. Writes compare.json and compare.png (cost against trial) into the
     output folder.
     """
-    from brachi.learning import runnable_learners
     from brachi.studies.compare import NOISE_SETTINGS, compare_job
 
-    if learners is None:  # every learner; one whose optional package is missing is skipped
-        runnable, skipped = runnable_learners()
-        for why in skipped:
-            stderr().print(f"skipping: {why}", markup=False, soft_wrap=True)
-        learners = ",".join(runnable)
-    names = [n.strip() for n in learners.split(",")]
-    unknown = [n for n in names if n and n not in LEARNERS]
-    if unknown or not any(names):
-        raise typer.BadParameter(f"unknown learner(s) {', '.join(unknown) or '(none)'}; "
-                                 f"known: {', '.join(LEARNERS)}", param_hint="--learners")
-    twice = [n for i, n in enumerate(names) if n in names[:i] or not n]
-    if twice:  # a run per learner: one named twice, or an empty name, would be dropped
-        raise typer.BadParameter(f"'{twice[0]}' is named twice" if twice[0] else
-                                 "an empty name between commas", param_hint="--learners")
+    names = _learner_names(learners)
     if noise not in NOISE_SETTINGS:
         raise typer.BadParameter("must be on, off or both", param_hint="--noise")
     err = stderr(piped_wrap=False)  # one line a run, whole, in a log file too
@@ -82,6 +68,28 @@ def compare(
     console.print(compare_table(doc))
     console.print(f"wrote {folder / 'compare.json'} and {folder / 'compare.png'}",
                   markup=False, soft_wrap=True)
+
+
+def _learner_names(learners: str | None) -> list[str]:
+    """--learners as names, each known and given once; every runnable one when not given
+    (one whose optional package is missing is skipped, with a line why)."""
+    from brachi.learning import runnable_learners
+
+    if learners is None:
+        runnable, skipped = runnable_learners()
+        for why in skipped:
+            stderr().print(f"skipping: {why}", markup=False, soft_wrap=True)
+        learners = ",".join(runnable)
+    names = [n.strip() for n in learners.split(",")]
+    unknown = [n for n in names if n and n not in LEARNERS]
+    if unknown or not any(names):
+        raise typer.BadParameter(f"unknown learner(s) {', '.join(unknown) or '(none)'}; "
+                                 f"known: {', '.join(LEARNERS)}", param_hint="--learners")
+    twice = [n for i, n in enumerate(names) if n in names[:i] or not n]
+    if twice:  # a run per learner: one named twice, or an empty name, would be dropped
+        raise typer.BadParameter(f"'{twice[0]}' is named twice" if twice[0] else
+                                 "an empty name between commas", param_hint="--learners")
+    return names
 
 
 def run_outcome(run: dict) -> str:

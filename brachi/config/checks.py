@@ -119,7 +119,16 @@ def check_scenario(
 ) -> list[Problem]:
     """Markers exist on the robot, are listed once, and every index reads a marker the tracker
     follows (or ``cog``/``com`` for a single ``of``); given the behaviour tree, every
-    coefficient named is named by some behaviour and timing coefficients stay above 0."""
+    coefficient named is named by some behaviour, timing coefficients stay above 0 and the
+    ladder has the bars the moves need."""
+    problems = _marker_problems(scenario, doc)
+    if tree is None:
+        return problems
+    return [*problems, *_timing_problems(scenario, doc, tree),
+            *_coefficient_problems(scenario, doc, tree), *_ladder_problems(scenario, doc)]
+
+
+def _marker_problems(scenario: Scenario, doc: Document) -> list[Problem]:
     markers = marker_names()
     followed = scenario.tracker.markers
     problems = []
@@ -134,12 +143,11 @@ def check_scenario(
     for name, spec in later.items():
         if spec == "same" and name not in scenario.indices:
             problems.append(doc.problem(f"continuous.indices.{name}", f"`same`: no index "
-                                        f"'{name}' in `indices`" + hint(name,
-                                                                         list(scenario.indices))))
-    for path_of, index in [*((f"indices.{n}.of", s) for n, s in scenario.indices.items()),
-                           *((f"continuous.indices.{n}.of", s) for n, s in later.items()
-                             if s != "same")]:
-        path = path_of
+                                        f"'{name}' in `indices`"
+                                        + hint(name, list(scenario.indices))))
+    for path, index in [*((f"indices.{n}.of", s) for n, s in scenario.indices.items()),
+                        *((f"continuous.indices.{n}.of", s) for n, s in later.items()
+                          if s != "same")]:
         if index.of == "cog":
             needed = [m for m in cog_markers(scenario.robot.free_hand) if m not in followed]
             found = [doc.problem(path, f"the tracker estimates 'cog' from the markers "
@@ -151,9 +159,14 @@ def check_scenario(
             found = [_check_marker(doc, f"{path}.{j}", m, followed, markers)
                      for j, m in enumerate(index.of)]
         problems.extend(p for p in found if p is not None)
-    if tree is None:
-        return problems
+    return problems
+
+
+def _timing_problems(scenario: Scenario, doc: Document, tree: BehaviourTree) -> list[Problem]:
+    """Initial timing coefficients above 0 and where Eq. 2 moves their onset; learned ones
+    bounded above 0."""
     timing = timing_names(tree)
+    problems = []
     for name, value in scenario.coefficients.items():
         if name not in timing:
             continue
@@ -172,7 +185,15 @@ def check_scenario(
         problems.append(doc.problem("learning.bounds.0", f"must be above 0: the timing "
                                     f"coefficient '{learned_timing[0]}' is learned (Eq. 2 needs "
                                     f"t > 0), got {low:g}"))
+    return problems
+
+
+def _coefficient_problems(scenario: Scenario, doc: Document,
+                          tree: BehaviourTree) -> list[Problem]:
+    """Every coefficient named (learned, later moves', initial) is some behaviour's, listed
+    once, and a learned one starts inside learning.bounds."""
     known = tree.coefficient_names()
+    problems = []
     for section in ("learning", "continuous"):
         seen: set[str] = set()
         for i, name in enumerate(getattr(scenario, section).coefficients):
@@ -183,15 +204,6 @@ def check_scenario(
             elif name in seen:
                 problems.append(doc.problem(path, f"coefficient '{name}' is listed twice"))
             seen.add(name)
-    ladder, moves = scenario.ladder, scenario.continuous.moves
-    if moves > 1 and ladder.start + moves > ladder.count - 1:
-        problems.append(doc.problem("continuous.moves", f"{moves} moves from bar {ladder.start} "
-                                    f"need {ladder.start + moves + 1} bars; the ladder has "
-                                    f"{ladder.count}"))
-    if moves > 1 and ladder.target != ladder.start + 1:
-        problems.append(doc.problem("ladder.target", f"moves learned one after another start "
-                                    f"with the move to the next bar, {ladder.start + 1}; got "
-                                    f"{ladder.target}"))
     for name in scenario.coefficients:
         if name not in known:
             problems.append(doc.problem(f"coefficients.{name}", f"no behaviour names coefficient "
@@ -206,4 +218,19 @@ def check_scenario(
             problems.append(doc.problem(f"coefficients.{name}" if given else "learning.bounds",
                                         f"the learned coefficient '{name}' starts at {what}, "
                                         f"outside learning.bounds [{low:g}, {high:g}]"))
+    return problems
+
+
+def _ladder_problems(scenario: Scenario, doc: Document) -> list[Problem]:
+    """The moves learned one after another fit the ladder's bars."""
+    ladder, moves = scenario.ladder, scenario.continuous.moves
+    problems = []
+    if moves > 1 and ladder.start + moves > ladder.count - 1:
+        problems.append(doc.problem("continuous.moves", f"{moves} moves from bar {ladder.start} "
+                                    f"need {ladder.start + moves + 1} bars; the ladder has "
+                                    f"{ladder.count}"))
+    if moves > 1 and ladder.target != ladder.start + 1:
+        problems.append(doc.problem("ladder.target", f"moves learned one after another start "
+                                    f"with the move to the next bar, {ladder.start + 1}; got "
+                                    f"{ladder.target}"))
     return problems

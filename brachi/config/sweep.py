@@ -166,6 +166,15 @@ def load_sweep(path: str | Path) -> tuple[SweepSpec, Path]:
     if problems:
         raise ConfigError(sorted(problems, key=lambda p: (p.line, p.col)))
     _, tree = load_scenario(base)  # the base's own errors, at its lines, not as an axis's
+    _check_axes(doc, spec, base)
+    _check_cells(doc, spec, base, tree)
+    return spec, base
+
+
+def _check_axes(doc: Document, spec: SweepSpec, base: Path) -> None:
+    """Each axis value set on the base scenario alone: ConfigError at the axis (its key or
+    its value) with the scenario's first problem, one per axis."""
+    problems = []
     for key, values in spec.axis_values().items():
         for j, value in enumerate(values):
             try:
@@ -181,8 +190,6 @@ def load_sweep(path: str | Path) -> tuple[SweepSpec, Path]:
                 break
     if problems:
         raise ConfigError(problems)
-    _check_cells(doc, spec, base, tree)
-    return spec, base
 
 
 def _check_cells(doc: Document, spec: SweepSpec, base: Path, tree) -> None:

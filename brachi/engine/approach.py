@@ -2,12 +2,17 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from brachi.measure import indices
-from brachi.measure.tracking import Track, sample_times
+from brachi.measure.tracking import Record, Track, sample, sample_times
 
-__all__ = ["approach_performance", "tracked_steps"]
+if TYPE_CHECKING:
+    from brachi.engine.trial import TrialRunner
+
+__all__ = ["approach_performance", "trial_performance", "tracked_steps"]
 
 
 def approach_performance(specs: dict, track: Track, hand: str, span: tuple[float, float],
@@ -38,3 +43,21 @@ def tracked_steps(times: np.ndarray, rate: float) -> np.ndarray:
     marks[at] = True
     marks[np.minimum(at + 1, times.size - 1)] = True
     return marks
+
+
+def trial_performance(runner: TrialRunner, steps: np.ndarray, sites: np.ndarray,
+                      com: np.ndarray, catch_time: float | None, end: float,
+                      seed: int) -> tuple[Track, dict[str, float]]:
+    """The track of a trial's recorded samples (`steps`: their physics steps; `sites` and
+    `com`: m) as the runner's tracker sees it (seed: its noise), and the performance indices
+    measured on it; end: s, the trial's last step."""
+    scenario, markers, hand = runner.scenario, runner.markers, f"hand_{runner.free}"
+    record = Record(time=runner.times[steps], sites=dict(
+        zip(markers, sites.transpose(1, 0, 2), strict=True)), com=com)
+    rng = np.random.default_rng(seed)
+    track = sample(record, markers, rate=scenario.tracker.rate, noise=scenario.tracker.noise,
+                   rng=rng, cog_model=runner.cog, cutoff=scenario.tracker.filter)
+    free_x = float(sites[0, markers.index(hand), 0])
+    return track, approach_performance(
+        scenario.indices, track, hand, (runner.window[0], min(runner.window[1], end)),
+        runner.target_bar, catch_time, free_x)

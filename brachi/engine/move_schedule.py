@@ -96,21 +96,11 @@ class MoveSchedule:
         if self.held is not None:
             return self.held
         if locomotion:
-            self._approach(side, move)
+            approach_at(runner, self.data, side, move)
         w = min(1.0, k / self.blend_steps) if move.index > 0 else 1.0
         w = w * w * (3 - 2 * w)  # smoothstep from the held set-points
         desired = self.desired
         return (1 - w) * self.blend_from + w * desired[min(k, len(desired) - 1)]
-
-    def _approach(self, side: str, move: Move) -> None:
-        """The free grip site's least distance to the bar it reaches for, and its speed."""
-        grips = self.runner.grips
-        site = self.data.site_xpos[grips.site[side]]
-        y, z = grips.bars[move.to_bar]
-        gap = math.hypot(site[1] - y, site[2] - z)
-        if move.closest_approach is None or gap < move.closest_approach:
-            move.closest_approach = gap
-            move.approach_speed = grips.speed(self.runner.model, self.data, side)
 
     def after_step(self, i: int, caught: str | None) -> None:
         runner, move, side, stepper = self.runner, self.move, self.side, self.stepper
@@ -202,7 +192,7 @@ class MoveSchedule:
                     self.frames.append(states[k - a - 1, runner.move_cols.qpos].copy())
             start = max(a + 1, self.start + self._locomotion_steps() - self.base)
             if self.held is None and start < b:
-                self._approach_rows(before[start - a - 1:])
+                approach_over(runner, self.side, self.move, before[start - a - 1:])
         if self._sensing():
             self.sense.load = self._sensed(sensors[:b - a])[-1]
 
@@ -214,21 +204,6 @@ class MoveSchedule:
         """`LoadSense`'s low-passed load after each row, by its recurrence."""
         return low_passed(self.sense.load, self.sense.blend,
                           rows[:, self.runner.move_cols.wrist[self.side]])
-
-    def _approach_rows(self, rows: np.ndarray) -> None:
-        """`_approach` over these rows: math.hypot's distance, recomputed where np.hypot's is
-        within NEAR_TIE of the rows' least, the first least row kept."""
-        runner, move = self.runner, self.move
-        y, z = runner.grips.bars[move.to_bar]
-        pos = rows[:, runner.move_cols.grip[self.side]]
-        rough = np.hypot(pos[:, 1] - y, pos[:, 2] - z)
-        least = rough.min()
-        for r in np.flatnonzero(rough <= least * (1 + NEAR_TIE)):
-            gap = math.hypot(pos[r, 1] - y, pos[r, 2] - z)
-            if move.closest_approach is None or gap < move.closest_approach:
-                move.closest_approach = gap
-                move.approach_speed = float(np.linalg.norm(
-                    rows[r, runner.move_cols.speed[self.side]]))
 
     def _next_move(self, i: int, t: float) -> None:
         """The rear hand lets go; the next move starts, or the run hangs on a hold and ends.
@@ -245,3 +220,29 @@ class MoveSchedule:
             stepper.stop, self.reason = i + 1 + self.hold_steps, f"{self.moves} moves done"
             return
         self.begin(move.index + 1, other, move.to_bar, a, t, self.held)
+
+
+def approach_at(runner: ContinuousRunner, data, side: str, move: Move) -> None:
+    """Into `move`: the free grip site's least distance to the bar it reaches for so far, and
+    its speed there, with this step's."""
+    grips = runner.grips
+    site = data.site_xpos[grips.site[side]]
+    y, z = grips.bars[move.to_bar]
+    gap = math.hypot(site[1] - y, site[2] - z)
+    if move.closest_approach is None or gap < move.closest_approach:
+        move.closest_approach = gap
+        move.approach_speed = grips.speed(runner.model, data, side)
+
+
+def approach_over(runner: ContinuousRunner, side: str, move: Move, rows: np.ndarray) -> None:
+    """`approach_at` over these sensor rows: math.hypot's distance, recomputed where
+    np.hypot's is within NEAR_TIE of the rows' least, the first least row kept."""
+    y, z = runner.grips.bars[move.to_bar]
+    pos = rows[:, runner.move_cols.grip[side]]
+    rough = np.hypot(pos[:, 1] - y, pos[:, 2] - z)
+    least = rough.min()
+    for r in np.flatnonzero(rough <= least * (1 + NEAR_TIE)):
+        gap = math.hypot(pos[r, 1] - y, pos[r, 2] - z)
+        if move.closest_approach is None or gap < move.closest_approach:
+            move.closest_approach = gap
+            move.approach_speed = float(np.linalg.norm(rows[r, runner.move_cols.speed[side]]))

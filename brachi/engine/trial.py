@@ -24,11 +24,10 @@ from dm_control import mjcf
 
 from brachi.config.models import BehaviourTree, Scenario
 from brachi.control import SetPoints, resolve_coefficients
-from brachi.engine.approach import approach_performance, tracked_steps
+from brachi.engine.approach import approach_performance, tracked_steps, trial_performance
 from brachi.engine.result import TrialResult
 from brachi.engine.schedule import NEAR_TIE, TrialSchedule
 from brachi.measure import indices
-from brachi.measure.tracking import Record, Track, sample
 from brachi.sim.chunks import ChunkStepper, Rollouts
 from brachi.sim.cog_model import cog_model
 from brachi.sim.grip import NO_BAR, Grips, GripState
@@ -243,8 +242,8 @@ class TrialRunner:
         k = schedule.k
         sites = schedule.sites[:k]
         if failure is None and np.all(np.isfinite(sites)):
-            track, perf = self._performance(schedule.steps[:k], sites, schedule.com[:k],
-                                            catch_time, float(time[-1]), seed)
+            track, perf = trial_performance(self, schedule.steps[:k], sites,
+                                            schedule.com[:k], catch_time, float(time[-1]), seed)
         else:
             track = None
             perf = {name: float("nan") for name in self.scenario.indices}
@@ -267,18 +266,3 @@ class TrialRunner:
         )
         schedule.approach(result)
         return result
-
-    def _performance(self, steps: np.ndarray, sites: np.ndarray, com: np.ndarray,
-                     catch_time: float | None, end: float,
-                     seed: int) -> tuple[Track, dict[str, float]]:
-        """The track of the recorded samples and the performance indices measured on it."""
-        record = Record(time=self.times[steps], sites=dict(
-            zip(self.markers, sites.transpose(1, 0, 2), strict=True)), com=com)
-        rng = np.random.default_rng(seed)
-        track = sample(record, self.markers, rate=self.scenario.tracker.rate,
-                       noise=self.scenario.tracker.noise, rng=rng, cog_model=self.cog,
-                       cutoff=self.scenario.tracker.filter)
-        free_x = float(sites[0, self.markers.index(f"hand_{self.free}"), 0])
-        return track, approach_performance(
-            self.scenario.indices, track, f"hand_{self.free}",
-            (self.window[0], min(self.window[1], end)), self.target_bar, catch_time, free_x)

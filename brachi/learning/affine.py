@@ -133,7 +133,11 @@ class AffineLearner:
         self.fitted = W
         x = self.xs[self.best]
         e = self.problem.target - self.ps[self.best]
-        dr = self._damped_step(W, e) if self.damped else self._newton_step(W, e)
+        if self.damped:
+            dr = self._damped_step(W, e)
+        else:
+            dr, note = newton_step(W, e)
+            self.notes.extend([f"step {self.steps}: {note}"] if note else [])
         x, acted = step_within(x, self.shrink * dr, self.problem)
         self.notes.extend(f"step {self.steps}: {line}" for line in acted)
         if any(self.held):
@@ -246,15 +250,6 @@ class AffineLearner:
         theta, *_ = np.linalg.lstsq(X, ps, rcond=None)
         return theta[:n].T, theta[n]
 
-    def _newton_step(self, W: np.ndarray, e: np.ndarray) -> np.ndarray:
-        cond = np.linalg.cond(W)
-        if np.isfinite(cond) and cond <= MAX_CONDITION:
-            return solve_step(W, e)
-        self.notes.append(f"step {self.steps}: W is ill-conditioned (cond {cond:.3g}); "
-                          "took a damped least-squares step")
-        lam = 1e-3 * float(np.linalg.norm(W, 2)) ** 2
-        return np.linalg.solve(W.T @ W + lam * np.eye(W.shape[1]), W.T @ e)
-
     def _damped_step(self, W: np.ndarray, e: np.ndarray) -> np.ndarray:
         J = W / self.problem.tolerance[:, None]
         z = e / self.problem.tolerance
@@ -273,3 +268,14 @@ class AffineLearner:
 
 def _within(r: np.ndarray, problem: Problem) -> bool:
     return bool(np.array_equal(problem.clip(r), r))
+
+
+def newton_step(W: np.ndarray, e: np.ndarray) -> tuple[np.ndarray, str | None]:
+    """The undamped step W dr = e, and a note when W is ill-conditioned and a damped
+    least-squares step was taken instead."""
+    cond = np.linalg.cond(W)
+    if np.isfinite(cond) and cond <= MAX_CONDITION:
+        return solve_step(W, e), None
+    lam = 1e-3 * float(np.linalg.norm(W, 2)) ** 2
+    return (np.linalg.solve(W.T @ W + lam * np.eye(W.shape[1]), W.T @ e),
+            f"W is ill-conditioned (cond {cond:.3g}); took a damped least-squares step")

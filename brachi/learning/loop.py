@@ -67,53 +67,76 @@ def drive(learner: Learner, evaluate: Evaluate, budget: int,
     """
     if budget < 1:
         raise ValueError(f"budget must be at least 1 trial, got {budget}")
-    t0 = time.perf_counter()
-    index, steps, failures = 0, 0, 0
-    first: int | None = None
-    wall: list[float] = []
     within = f"within {budget} trial{'' if budget == 1 else 's'}"
-    spent = spent or (lambda within: f"no held catch {within}")
-
-    def end(message: str) -> Outcome:
-        return Outcome(False, steps, index, message, learner.estimate, first, None, wall)
-
+    run = _Run(learner, evaluate, budget, any_role, lambda: (spent or _no_catch)(within))
     while True:
-        if index >= budget:
-            return end(spent(within))
+        if run.index >= budget:
+            return run.end(run.spent())
         points = learner.propose()
         if not points:
-            return end(learner.stopped or f"{learner.name} proposed nothing more")
-        if steps == 0 or any(p.role == "current" for p in points):
-            steps += 1
+            return run.end(learner.stopped or f"{learner.name} proposed nothing more")
+        if run.steps == 0 or any(p.role == "current" for p in points):
+            run.steps += 1
         if prefetch is not None:
-            prefetch([(index + k, p) for k, p in enumerate(points[:budget - index])])
+            prefetch([(run.index + k, p) for k, p in enumerate(points[:budget - run.index])])
+        done = run.batch(points)
+        if done is not None:
+            return done
+
+
+def _no_catch(within: str) -> str:
+    return f"no held catch {within}"
+
+
+class _Run:
+    """One drive as it goes: the trials run (`index`), the steps, failed trials in a row,
+    the first success and the cumulative wall time per trial."""
+
+    def __init__(self, learner: Learner, evaluate: Evaluate, budget: int, any_role: bool,
+                 spent: Callable[[], str]) -> None:
+        self.learner, self.evaluate, self.budget = learner, evaluate, budget
+        self.any_role, self.spent = any_role, spent
+        self.t0 = time.perf_counter()
+        self.index = self.steps = self.failures = 0
+        self.first: int | None = None
+        self.wall: list[float] = []
+
+    def end(self, message: str) -> Outcome:
+        return Outcome(False, self.steps, self.index, message, self.learner.estimate,
+                       self.first, None, self.wall)
+
+    def batch(self, points: Sequence[Point]) -> Outcome | None:
+        """Evaluate the batch's points in turn and tell the learner; the Outcome when the run
+        ends inside it, else None."""
+        learner = self.learner
         told: list[np.ndarray] = []
         perfs: list[np.ndarray] = []
         held: list[bool] | None = [] if getattr(learner, "told_held", False) else None
         for k, point in enumerate(points):
-            if index >= budget:
-                return end(spent(within))
-            p, ok, *caught = evaluate(index, steps, point)
+            if self.index >= self.budget:
+                return self.end(self.spent())
+            p, ok, *caught = self.evaluate(self.index, self.steps, point)
             p = np.asarray(p, float)
-            wall.append(time.perf_counter() - t0)
-            if ok and first is None:
-                first = index
-            index += 1
-            if ok and (point.role == "current" or any_role):
-                return Outcome(True, steps, index, f"caught and held at step {steps}",
-                               point.x.copy(), first, index - 1, wall)
+            self.wall.append(time.perf_counter() - self.t0)
+            if ok and self.first is None:
+                self.first = self.index
+            self.index += 1
+            if ok and (point.role == "current" or self.any_role):
+                return Outcome(True, self.steps, self.index, f"caught and held at step "
+                               f"{self.steps}", point.x.copy(), self.first, self.index - 1,
+                               self.wall)
             told.append(point.x)
             perfs.append(p)
             if held is not None:
                 held = None if not caught or caught[0] is None else [*held, bool(caught[0])]
             failed = not np.all(np.isfinite(p))
-            failures = failures + 1 if failed else 0
-            if failures >= MAX_FAILURES:
-                message = (f"stopped at step {steps}: {MAX_FAILURES} trials in a row failed "
-                           f"(trials {index - MAX_FAILURES} to {index - 1}; their `failure` "
-                           "says why)")
+            self.failures = self.failures + 1 if failed else 0
+            if self.failures >= MAX_FAILURES:
+                message = (f"stopped at step {self.steps}: {MAX_FAILURES} trials in a row "
+                           f"failed (trials {self.index - MAX_FAILURES} to {self.index - 1}; "
+                           "their `failure` says why)")
                 learner.notes.append(message)
-                return end(message)
+                return self.end(message)
             if failed and k == 0 and point.role == "current" and any(
                     q.role == "probe" for q in points[1:]):
                 break  # no probing around a point whose trial failed
@@ -121,3 +144,4 @@ def drive(learner: Learner, evaluate: Evaluate, budget: int,
             learner.tell(told, perfs, held=held)
         else:
             learner.tell(told, perfs)
+        return None

@@ -6,13 +6,13 @@ from brachi.runs.folder import (
     RunFolder,
     RunFolderError,
     RunSettings,
-    TrialLog,
     config_doc,
     fresh_folder,
     open_source,
     resume_run,
 )
 from brachi.runs.replay import ReplayFolder
+from brachi.runs.trials import TrialLog
 
 __all__ = ["ReplayFolder", "RunFolder", "RunFolderError", "RunSettings", "TrialLog",
            "config_doc", "fresh_folder", "open_source", "resume_run", "write_atomic",

@@ -26,16 +26,15 @@ import shutil
 import tempfile
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from datetime import datetime
 from pathlib import Path
-from typing import IO, Any
+from typing import Any
 
 import yaml
 
 from brachi.config import BehaviourTree, ConfigError, Problem, Scenario, load_scenario
 from brachi.config.loader import SET, regroup_overrides
-from brachi.config.yamldoc import read_bounded
 from brachi.runs.arrays import (
     check_states,
     check_strobe_arrays,
@@ -46,9 +45,7 @@ from brachi.runs.arrays import (
 from brachi.runs.atomic import write_atomic, write_json
 from brachi.runs.checks import load_learned, resolved_models
 from brachi.runs.jsonfile import (
-    MAX_JSON_BYTES,
     json_problem,
-    parse_json,
     read_json,
     validate_json,
 )
@@ -71,9 +68,9 @@ from brachi.runs.records import (
     ResultFile,
     SettingsFile,
     StatesFile,
-    TrialRecord,
 )
 from brachi.runs.replay import ReplayFolder
+from brachi.runs.trials import TrialLog, read_trials
 
 __all__ = ["RunFolder", "RunFolderError", "RunSettings", "TrialLog", "config_doc",
            "fresh_folder", "open_source", "resume_run", "write_atomic", "write_json"]
@@ -129,35 +126,6 @@ class RunSettings:
 def _not_found(path: Path, what: str = "give a run folder written by `brachi learn`") -> \
         ConfigError:
     return ConfigError([Problem(str(path), 1, 1, "", f"not found: {what}")])
-
-
-class TrialLog:
-    """trials.jsonl as a learn run writes it (what `brachi.learning.session.learn` is given
-    as its log): opened once, with resolved_config.json written beside it; resuming, only
-    once every recorded trial was found to be the one the learner asks for (a refused
-    resume changes nothing), the recorded trials rewritten whole (without a line a kill
-    may have cut short); then a line per trial, flushed as it ends."""
-
-    def __init__(self, folder: RunFolder, scenario: Scenario, tree: BehaviourTree) -> None:
-        self.folder, self.scenario, self.tree = folder, scenario, tree
-        self.name = str(folder / TRIALS)  # where problems with its records are reported
-        self.handle: IO[str] | None = None
-
-    def open(self, recorded: Sequence[dict]) -> None:
-        folder = self.folder
-        folder.write_resolved_config(self.scenario, self.tree)  # what `brachi report` reads
-        if recorded:
-            write_atomic(folder / TRIALS, "".join(json.dumps(e) + "\n" for e in recorded))
-        self.handle = open(folder / TRIALS, "a" if recorded else "w", encoding="utf-8")  # noqa: SIM115
-
-    def write(self, entry: dict) -> None:
-        self.handle.write(json.dumps(entry) + "\n")
-        self.handle.flush()
-
-    def close(self) -> None:
-        if self.handle is not None:
-            self.handle.close()
-            self.handle = None
 
 
 class RunFolder:
@@ -226,30 +194,11 @@ class RunFolder:
 
     def trial_log(self, scenario: Scenario, tree: BehaviourTree) -> TrialLog:
         """trials.jsonl (and resolved_config.json) as a learn run of `scenario` writes them."""
-        return TrialLog(self, scenario, tree)
+        return TrialLog(self.path, scenario, tree, self.write_resolved_config)
 
     def read_trials(self) -> list[dict]:
-        """The trials trials.jsonl holds, in order; a last line a kill cut short (no newline
-        at its end) is left out. ConfigError when a line is not a trial of index 0, 1, ...
-        in turn. No file: no trials."""
-        path = self / TRIALS
-        if not path.is_file():
-            return []
-        raw = read_bounded(str(path), MAX_JSON_BYTES, f"{MAX_JSON_BYTES // 1_000_000} MB")
-        lines = raw.decode("utf-8", "replace").split("\n")[:-1]  # last piece: cut short
-        trials = []
-        for number, line in enumerate(lines, start=1):
-            try:
-                entry = parse_json(line, str(path), number)
-            except ConfigError as err:
-                raise ConfigError([replace(p, message=p.message.replace(
-                    "not JSON", "not a JSON trial record")) for p in err.problems]) from None
-            validate_json(TrialRecord, entry, str(path), number, line)
-            if entry["index"] != number - 1:
-                raise ConfigError([Problem(str(path), number, 1, "index",
-                                           f"expected the record of trial {number - 1}")])
-            trials.append(entry)
-        return trials
+        """The trials trials.jsonl holds (`brachi.runs.trials.read_trials`)."""
+        return read_trials(self / TRIALS)
 
     # ---------------------------------------------------------------- result and learned
 
