@@ -10,6 +10,7 @@ need them, so ``--help`` and ``check`` stay quick. Nothing outside this package 
 
 from __future__ import annotations
 
+from importlib.metadata import PackageNotFoundError, version
 from typing import Annotated
 
 import typer
@@ -49,8 +50,6 @@ app = typer.Typer(
 
 def _version(value: bool) -> None:
     if value:
-        from importlib.metadata import PackageNotFoundError, version
-
         def of(dist: str) -> str:
             try:
                 return version(dist)

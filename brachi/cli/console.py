@@ -13,6 +13,8 @@ import typer
 from rich.console import Console
 
 from brachi.config import ConfigError
+from brachi.learning import LearnerUnavailable
+from brachi.runs import RunFolderError
 from brachi.views import num
 
 if TYPE_CHECKING:
@@ -63,9 +65,6 @@ def config_errors() -> Iterator[None]:
     """Bad input ends here: its problems on stderr, exit code 2, no traceback. A run folder
     that cannot serve (brachi.runs.folder.RunFolderError, brachi.jobs.JobError) and a learner
     whose optional package is missing (brachi.learning.LearnerUnavailable) too."""
-    from brachi.learning import LearnerUnavailable
-    from brachi.runs import RunFolderError
-
     try:
         yield
     except (ConfigError, RunFolderError, LearnerUnavailable) as err:

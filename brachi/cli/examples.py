@@ -7,6 +7,10 @@ from typing import Annotated
 
 import typer
 
+from brachi.assets import copy_examples
+from brachi.cli.console import fail
+from brachi.config.schema import write_schemas
+
 EXAMPLE = "brachi examples my-ladders && brachi learn my-ladders/scenarios/overhand.yaml"
 
 
@@ -22,10 +26,6 @@ def examples(
     copies run as they are: `brachi learn DIR/scenarios/overhand.yaml`. A shipped scenario
     also runs by name from anywhere: `brachi learn overhand`.
     """
-    from brachi.assets import copy_examples
-    from brachi.cli.console import fail
-    from brachi.config.schema import write_schemas
-
     if dest.exists() and not dest.is_dir():
         fail(f"{dest}:1:1: '{dest}' is a file: give a folder")
     try:

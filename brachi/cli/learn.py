@@ -8,6 +8,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Annotated
 
 import typer
+from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
 
 from brachi.cli.console import (
     SetOption,
@@ -20,6 +21,7 @@ from brachi.cli.console import (
     stdout,
 )
 from brachi.config.learners import LEARNERS
+from brachi.learning.verdicts import move_verdict, outside_note
 
 if TYPE_CHECKING:
     from brachi.config import Scenario
@@ -106,8 +108,6 @@ def _move_trial(step: int, index: int, res: TrialResult) -> None:
 
 
 def _move_done(move: dict) -> None:
-    from brachi.learning.verdicts import move_verdict, outside_note
-
     costs = ", ".join(f"{c:.2f}" for c in move["cost"])
     how = (f"caught at once with move {move['start_from']}'s coefficients" if move["reused"]
            else f"from move {move['start_from']}'s coefficients")
@@ -144,8 +144,6 @@ class _TrialProgress:
 
     def start(self, run_dir: Path, scenario: Scenario, max_trials: int | None,
               recorded: int) -> None:
-        from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
-
         if recorded:
             stderr().print(f"resuming {run_dir}: {recorded} recorded trials fed to the "
                            "learner without simulating", markup=False, soft_wrap=True)

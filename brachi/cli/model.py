@@ -9,6 +9,7 @@ from typing import Annotated
 import typer
 
 from brachi.cli.console import ScenarioArg, SetOption, config_errors, stdout
+from brachi.config import load_scenario
 
 EXAMPLE = "brachi model scenarios/overhand.yaml --xml build/overhand.xml"
 
@@ -21,7 +22,6 @@ def model(
     set_: SetOption = None,
 ) -> None:
     """Write the scenario's compiled MJCF, check MuJoCo loads it, print the robot's numbers."""
-    from brachi.config import load_scenario
     from brachi.envs.dm import build_task, export_xml, robot_mass, standing_height
 
     with config_errors():

@@ -7,6 +7,7 @@ from pathlib import Path
 from typing import Annotated
 
 import typer
+from rich.console import Console
 from rich.table import Table
 
 from brachi.cli.console import config_errors, stderr
@@ -39,8 +40,6 @@ def replay(
     available, replay.gif (replay.mp4 with an encoder) and strobe.png. Exits 0 when every move
     caught, 1 otherwise.
     """
-    from rich.console import Console
-
     from brachi.jobs import replay_job
 
     def starting(moves: int, count: int) -> None:

@@ -7,6 +7,9 @@ from typing import Annotated
 
 import typer
 
+from brachi.cli.console import fail
+from brachi.config.schema import stale_schemas, write_schemas
+
 EXAMPLE = "brachi schema --out schemas"
 
 
@@ -24,9 +27,6 @@ def schema(
     `# yaml-language-server: $schema=../schemas/behaviour.schema.json`. Checks that span
     files (joint names, ranges, markers) stay with `brachi check`.
     """
-    from brachi.cli.console import fail
-    from brachi.config.schema import stale_schemas, write_schemas
-
     if out.exists() and not out.is_dir():
         fail(f"--out:1:1: '{out}' is a file: give a folder for the schemas")
     if check:

@@ -7,8 +7,10 @@ from pathlib import Path
 from typing import Annotated
 
 import typer
+from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
 
 from brachi.cli.console import config_errors, fail, stderr, stdout
+from brachi.config.sweep import cells, load_sweep
 
 EXAMPLE = "brachi sweep scenarios/sweeps/overhand-robustness.yaml --executor ray"
 
@@ -40,9 +42,6 @@ def sweep(
     overrides, learner, seed, success, steps, trials, wall time) and, for two or more axes,
     success_map.png. Exits 0 when every cell ran.
     """
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
-
-    from brachi.config.sweep import cells, load_sweep
     from brachi.studies.sweep import SweepError, sweep_job
 
     with config_errors():

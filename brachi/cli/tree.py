@@ -8,6 +8,7 @@ from typing import Annotated
 import typer
 
 from brachi.cli.console import config_errors, stdout
+from brachi.config.kinds import load_any
 
 EXAMPLE = "brachi tree behaviours/overhand.yaml"
 
@@ -19,7 +20,6 @@ def tree(
     ],
 ) -> None:
     """Show the behaviour tree: coordinators, behaviours, joints, coefficients and knots."""
-    from brachi.config.kinds import load_any
     from brachi.views.tree import origin_marks, tree_view
 
     with config_errors():

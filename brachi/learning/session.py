@@ -28,6 +28,7 @@ from brachi.engine.trial import TrialResult, TrialRunner
 from brachi.learning import make_learner
 from brachi.learning.base import Point, Problem
 from brachi.learning.loop import drive
+from brachi.learning.pool import TrialPool
 from brachi.runs.records import LearnedFile, LearnedMove, ResultFile, fields_of
 
 __all__ = ["LearnResult", "OnTrial", "TrialLog", "default_budget", "learn", "learned_record",
@@ -166,8 +167,6 @@ class _Trials:
     def start(self, runner: TrialRunner | None, workers: int) -> None:
         """The runner (a pool of them with `workers` > 1 and none given) and trials.jsonl."""
         if runner is None and workers > 1:
-            from brachi.learning.pool import TrialPool
-
             self.pool = TrialPool(self.scenario, self.tree, workers)
             runner = self.pool.runner
         self.runner = runner or TrialRunner(self.scenario, self.tree)

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 
+import mujoco
 import numpy as np
 
 from brachi.report.figures import composite
@@ -64,8 +65,6 @@ def write_media(out: ReplayFolder, model, frames: np.ndarray, times: np.ndarray,
 def _following(model, frames: np.ndarray, axes: list[tuple[float, float]]) -> list:
     """A side camera per frame, its look-at point at the robot's y (smoothed over about a
     second, so the view glides), the ladder's height."""
-    import mujoco
-
     root = model.jnt_qposadr[int(np.flatnonzero(model.jnt_type == mujoco.mjtJoint.mjJNT_FREE)[0])]
     y = frames[:, root + 1]
     k = max(1, int(VIDEO_FPS))

@@ -23,7 +23,14 @@ from pathlib import Path
 
 import numpy as np
 
+from brachi.config import ConfigError, Problem, load_scenario
+from brachi.config.loader import SET
 from brachi.config.models import BehaviourTree, Scenario
+from brachi.engine.trial import TrialRunner
+from brachi.learning import require_learners
+from brachi.learning.session import learn
+from brachi.runs import fresh_folder, write_json
+from brachi.views.compare import count, misses
 
 NOISE = 0.002  # m, tracker noise of the "on" setting when the scenario sets none
 NOISE_SETTINGS = {"on": (True,), "off": (False,), "both": (True, False)}
@@ -41,9 +48,6 @@ def variant(scenario: Scenario, seed: int, noise: bool) -> Scenario:
 def run_one(scenario: Scenario, tree: BehaviourTree, learner: str, seed: int, noise: bool,
             budget: int) -> dict:
     """One learn run, as a JSON-ready record (see `compare`)."""
-    from brachi.engine.trial import TrialRunner
-    from brachi.learning.session import learn
-
     spec = variant(scenario, seed, noise)
     key = spec.model_copy(update={"seed": 0}).model_dump_json() + tree.model_dump_json()
     runner = _runners.get(key)
@@ -210,10 +214,6 @@ def compare_job(scenario_file: Path, learners: Sequence[str], seeds: int, noise:
                 on_run: Callable[[dict], None] | None = None) -> tuple[Path, dict]:
     """`compare` on a scenario file, written to OUT (default runs/compare-NAME-TIME, which
     must be empty): compare.json and compare.png. Returns the folder and the document."""
-    from brachi.config import load_scenario
-    from brachi.learning import require_learners
-    from brachi.runs import fresh_folder, write_json
-
     _check_overrides(overrides)
     spec, tree = load_scenario(scenario_file, overrides)
     require_learners(learners)
@@ -231,9 +231,6 @@ IGNORED = {"seed": "each run takes its seed, 0..K-1 (--seeds K)",
 
 def _check_overrides(overrides: Sequence[str]) -> None:
     """ConfigError at each --set of a value every run replaces (the seed, the learner)."""
-    from brachi.config import ConfigError, Problem
-    from brachi.config.loader import SET
-
     problems = [Problem(SET, n, 1, key, f"{IGNORED[key]}: the override would be ignored")
                 for n, text in enumerate(overrides, start=1)
                 if (key := text.partition("=")[0].strip()) in IGNORED]
@@ -258,18 +255,6 @@ def markdown_table(doc: dict) -> str:
                      f"{count(e['trials_to_tolerance'], budget)} | "
                      f"{misses(e['median_misses_after_first_catch'])} |")
     return "\n".join(lines)
-
-
-def count(value: float | None, budget: int) -> str:
-    """Trials as shown: the number, or "> budget" for none within it."""
-    if value is None:
-        return f"> {budget}"
-    return f"{value:g}"
-
-
-def misses(value: float | None) -> str:
-    """Median misses after the first held catch as shown: the number, or "-" for no catch."""
-    return "-" if value is None else f"{value:g}"
 
 
 def plot_costs(doc: dict, path: Path) -> None:

@@ -12,9 +12,17 @@ import io
 import json
 import os
 from collections.abc import Callable, Iterable, Iterator
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
+import numpy as np
+
+from brachi.config import load_scenario
 from brachi.config.sweep import Cell, SweepSpec, cells
+from brachi.learning import require_learners
+from brachi.learning.session import learn
+from brachi.runs import write_atomic
+from brachi.runs.checks import read_sweep_rows
 
 ROW_KEYS = ("cell", "overrides", "learner", "seed", "success", "steps", "trials",
             "bar_to_bar", "message", "wall_s")
@@ -23,9 +31,6 @@ TIMING_KEYS = ("wall_s",)
 
 def run_cell(base: str, cell: Cell) -> dict:
     """One cell's learn run; the row sweep.csv and sweep.json keep."""
-    from brachi.config import load_scenario
-    from brachi.learning.session import learn
-
     scenario, tree = load_scenario(base, cell.set_values())
     result = learn(scenario, tree, None, learner=cell.learner)
     return {
@@ -38,8 +43,6 @@ def run_cell(base: str, cell: Cell) -> dict:
 
 
 def _local(base: str, todo: list[Cell], workers: int) -> Iterator[dict]:
-    from concurrent.futures import ProcessPoolExecutor, as_completed
-
     if workers <= 1:
         for cell in todo:
             yield run_cell(base, cell)
@@ -78,8 +81,6 @@ def run_sweep(spec: SweepSpec, base: Path, out: Path, executor: str = "local",
               address: str | None = None, resume: bool = False, workers: int | None = None,
               on_cell: Callable[[dict, int, int], None] | None = None) -> list[dict]:
     """Run every cell not yet in out/sweep.jsonl; write sweep.csv, sweep.json and the map."""
-    from brachi.runs.checks import read_sweep_rows
-
     if out.exists() and not out.is_dir():
         raise SweepError(f"--out:1:1: '{out}' is a file: give a folder for the sweep")
     log_path = out / "sweep.jsonl"
@@ -95,8 +96,6 @@ def run_sweep(spec: SweepSpec, base: Path, out: Path, executor: str = "local",
     todo = [c for c in all_cells if c.id not in done]
     rows = dict(done)
     if log_path.exists() and not (raw := log_path.read_bytes()).endswith(b"\n") and raw:
-        from brachi.runs import write_atomic
-
         write_atomic(log_path, raw[: raw.rfind(b"\n") + 1])  # without the line a kill cut
     if todo:
         source = (_ray(str(base), todo, address) if executor == "ray"
@@ -119,8 +118,6 @@ def sweep_job(spec: SweepSpec, base: Path, out: Path, executor: str = "local",
                   list[dict], Path | None]:
     """`run_sweep`, then the success map: the rows, and OUT/success_map.png when drawn (two
     axes or more)."""
-    from brachi.learning import require_learners
-
     require_learners(spec.learners)
     rows = run_sweep(spec, base, out, executor=executor, address=address, resume=resume,
                      workers=workers, on_cell=on_cell)
@@ -130,8 +127,6 @@ def sweep_job(spec: SweepSpec, base: Path, out: Path, executor: str = "local",
 
 def write_tables(out: Path, spec: SweepSpec, rows: list[dict]) -> None:
     """sweep.csv (one row per cell, axes as columns) and sweep.json, written atomically."""
-    from brachi.runs import write_atomic
-
     axes = list(spec.axes)
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
@@ -149,8 +144,6 @@ def learner_grid(rows: list[dict], learner: str, x: tuple[str, list], y: tuple[s
     """`learner`'s success rate and median trials to success over its rows, per cell of the
     (x axis, values) x (y axis, values) grid, as (len(y), len(x)) arrays (NaN: no row; no
     success)."""
-    import numpy as np
-
     (xa, xs), (ya, ys) = x, y
     rate = np.full((len(ys), len(xs)), np.nan)
     med = np.full((len(ys), len(xs)), np.nan)
@@ -173,7 +166,6 @@ def success_map(spec: SweepSpec, rows: Iterable[dict], path: Path) -> bool:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    import numpy as np
 
     axes = spec.axis_values()
     if len(axes) < 2:

@@ -13,7 +13,7 @@ from rich.console import Group
 from rich.table import Table
 from rich.text import Text
 
-from brachi.config import BehaviourTree
+from brachi.config import BehaviourTree, load_behaviour, load_yaml
 from brachi.config.diff import BehaviourDiff, TreeDiff, align_knots
 
 __all__ = ["behaviour_tree", "render"]
@@ -24,8 +24,6 @@ MAX_ROWS = 12  # knot rows shown whole; a longer behaviour shows its changes wit
 
 def behaviour_tree(path: Path) -> BehaviourTree:
     """The behaviour tree of a behaviour file, or of the file a scenario's `behaviour:` names."""
-    from brachi.config import load_behaviour, load_yaml
-
     data = load_yaml(path).data
     if isinstance(data, dict) and isinstance(data.get("behaviour"), str):
         path = Path(os.path.normpath(path.parent / data["behaviour"]))

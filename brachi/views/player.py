@@ -18,6 +18,9 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
+import mujoco
+import numpy as np
+
 __all__ = ["Keys", "Recording", "display_problem", "glfw_problem", "launch", "open_viewer",
            "play", "record", "side_view", "viewer_problem"]
 
@@ -74,9 +77,6 @@ def glfw_problem() -> str | None:
 def record(runner: Any, values: dict[str, float] | None, seed: int) -> tuple[Any, Recording]:
     """Run one trial on ``runner`` (a TrialRunner) and keep its state before each physics
     step, read through MuJoCo's control callback (which observes and changes nothing)."""
-    import mujoco
-    import numpy as np
-
     states: dict[float, tuple[Any, Any]] = {}
 
     def observe(model: mujoco.MjModel, data: mujoco.MjData) -> None:
@@ -114,9 +114,6 @@ def play(handle: Any, model: Any, data: Any, rec: Recording, speed: float = 1.0,
     """Show ``rec`` in the viewer ``handle`` at ``speed`` times real time until the window
     closes; at the end, start again if ``loop``, else hold the last frame. Returns the number
     of frames shown (viewer syncs)."""
-    import mujoco
-    import numpy as np
-
     keys = keys or Keys()
     start, paused_at, shown, last = clock(), None, 0, (-1, False)
     while handle.is_running():
@@ -183,8 +180,6 @@ def launch(model: Any, data: Any, keys: Keys) -> Any:
 def side_view(handle: Any, scenario: Any) -> None:
     """Start the camera on the +x side looking along -x at the swing between the start and the
     target bar, as the report's pictures show it (drag to move it)."""
-    import mujoco
-
     ladder = scenario.ladder
     with handle.lock():
         cam = handle.cam

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from brachi.cli.compare import compare_table
+from brachi.views.compare import compare_table
 from brachi.config import load_scenario
 from brachi.studies.compare import (
     NOISE,
