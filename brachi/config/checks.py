@@ -125,7 +125,8 @@ def check_scenario(
     if tree is None:
         return problems
     return [*problems, *_timing_problems(scenario, doc, tree),
-            *_coefficient_problems(scenario, doc, tree), *_ladder_problems(scenario, doc)]
+            *_coefficient_problems(scenario, doc, tree), *_ladder_problems(scenario, doc),
+            *_continuous_problems(scenario, doc, tree)]
 
 
 def _marker_problems(scenario: Scenario, doc: Document) -> list[Problem]:
@@ -234,3 +235,16 @@ def _ladder_problems(scenario: Scenario, doc: Document) -> list[Problem]:
                                     f"with the move to the next bar, {ladder.start + 1}; got "
                                     f"{ladder.target}"))
     return problems
+
+
+def _continuous_problems(scenario: Scenario, doc: Document,
+                         tree: BehaviourTree) -> list[Problem]:
+    """The secondary swing starts inside the tree, before the locomotion it leads into."""
+    start = scenario.continuous.secondary_from
+    locomotion = next((c.start for c in tree.coordinators.values()
+                       if c.release == "free hand"), None)
+    if start is None or locomotion is None or start <= locomotion:
+        return []
+    return [doc.problem("continuous.secondary_from", f"{start:g} s is after the locomotion's "
+                        f"start ({locomotion:g} s of the tree): the secondary swing is the "
+                        "tree's time up to it")]

@@ -28,7 +28,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from brachi.config.errors import Problem
-from brachi.config.yamldoc import Document, Mark, hint, join_path, raise_problems
+from brachi.config.yamldoc import Document, Mark, hint, join_path, not_a_file, raise_problems
 
 __all__ = ["Origin", "merge", "origins_of", "parent_of"]
 
@@ -97,8 +97,10 @@ def parent_of(doc: Document, stack: Iterable[str] = ()) -> str | None:
         here = os.path.dirname(doc.file) or "."
         loop = [os.path.relpath(f, here) for f in chain[seen.index(os.path.realpath(parent)):]]
         raise_problems([doc.problem(KEY, "cycle: " + " extends ".join([*loop, loop[0]]))])
-    if not os.path.isfile(parent):
-        raise_problems([doc.problem(KEY, f"no such file '{parent}'")])
+    why = not_a_file(parent)
+    if why is not None:
+        raise_problems([doc.problem(KEY, f"no such file '{parent}'" if why == "no such file"
+                                    else f"'{parent}' is {why}")])
     return parent
 
 

@@ -68,6 +68,10 @@ class LadderSpec(Strict):
                 )
         if self.start == self.target:
             raise ValueError("target: must differ from start")
+        if self.target < self.start:
+            raise ValueError(f"target: bar {self.target} comes before the start bar "
+                             f"{self.start}: the robot moves along the ladder in travel order "
+                             "(y increasing), so the target is a bar after the start")
         return self
 
     @model_serializer(mode="wrap")

@@ -29,6 +29,7 @@ from brachi.config.yamldoc import (
     Document,
     Mark,
     load_yaml,
+    not_a_file,
     parse_yaml,
     raise_problems,
 )
@@ -182,8 +183,10 @@ def load_behaviour(path: str | os.PathLike[str]) -> BehaviourTree:
 def _missing(doc: Document, named: str) -> list[Problem]:
     """The problem of a scenario's `behaviour:` naming no file (relative to the scenario)."""
     behaviour = os.path.normpath(os.path.join(os.path.dirname(doc.file), named))
-    return [] if os.path.isfile(behaviour) else [
-        doc.problem("behaviour", f"no such file '{behaviour}'")]
+    why = not_a_file(behaviour)
+    return [] if why is None else [doc.problem("behaviour", f"{why} '{behaviour}'"
+                                               if why == "no such file" else
+                                               f"'{behaviour}' is {why}")]
 
 
 def load_scenario(

@@ -11,9 +11,11 @@ errors. Nothing in a file is evaluated.
 from __future__ import annotations
 
 import difflib
+import errno
 import math
 import os
 import re
+import stat
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from typing import Any, ClassVar, NamedTuple
@@ -341,9 +343,33 @@ def parse_yaml(text: str, file: str = "<string>", *, line: int = 1, col: int = 1
     return doc
 
 
+def not_a_file(path: str | os.PathLike[str]) -> str | None:
+    """Why `path` is no regular file to read, in a few words ("no such file", "a FIFO (named
+    pipe), not a file", "a symbolic link loop", ...), or None when it is one. A FIFO is never
+    opened: reading one waits for a writer."""
+    try:
+        mode = os.stat(path).st_mode
+    except FileNotFoundError:
+        return "no such file" if not os.path.islink(path) else "a symbolic link to nothing"
+    except OSError as exc:
+        if exc.errno == errno.ELOOP:
+            return "a symbolic link loop, not a file"
+        return f"cannot read file: {exc.strerror}"
+    for test, what in ((stat.S_ISDIR, "a folder"), (stat.S_ISFIFO, "a FIFO (named pipe)"),
+                       (stat.S_ISSOCK, "a socket"), (stat.S_ISCHR, "a character device"),
+                       (stat.S_ISBLK, "a block device")):
+        if test(mode):
+            return f"{what}, not a file"
+    return None
+
+
 def read_bounded(file: str, limit: int, shown: str) -> bytes:
-    """The bytes of ``file``, read no further than ``limit`` + 1: ConfigError when it cannot be
-    read or holds more than ``limit`` bytes (``shown``, e.g. "1 MB")."""
+    """The bytes of ``file``, read no further than ``limit`` + 1: ConfigError when it is no
+    regular file (`not_a_file`), cannot be read or holds more than ``limit`` bytes (``shown``,
+    e.g. "1 MB")."""
+    why = not_a_file(file)
+    if why is not None:
+        raise ConfigError([Problem(file, 1, 1, "", why)])
     try:
         with open(file, "rb") as handle:
             raw = handle.read(limit + 1)

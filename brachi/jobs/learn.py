@@ -22,6 +22,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from brachi.assets import scenario_file
 from brachi.config import BehaviourTree, ConfigError, Scenario, load_scenario
 from brachi.config.loader import SET, regroup_overrides
 from brachi.jobs.errors import JobError
@@ -169,7 +170,7 @@ def _new_setup(job: LearnJob) -> _Setup:
         raise regroup_overrides(err, [(SET, len(job.overrides), False), *options]) from None
     require_learners([spec.learning.learner])
     run_dir = fresh_folder(job.out, spec.name)
-    RunFolder(run_dir).write_settings(Path(job.scenario), overrides,
+    RunFolder(run_dir).write_settings(Path(scenario_file(job.scenario)), overrides,
                                     learner=spec.learning.learner, max_trials=job.max_trials)
     return _Setup(run_dir, spec, tree, job.learner, job.max_trials)
 

@@ -22,8 +22,8 @@ from brachi.config.yamldoc import Document, Mark, hint, load_yaml, read_bounded
 from brachi.runs.jsonfile import MAX_JSON_BYTES, json_problem, parse_json, problem, validate_json
 from brachi.runs.records import LearnedFile, SweepRow
 
-__all__ = ["Learned", "check_learned", "check_result", "load_learned", "read_sweep_rows",
-           "resolved_models"]
+__all__ = ["Learned", "check_learned", "check_result", "load_learned", "move_problems",
+           "read_sweep_rows", "resolved_models"]
 
 
 def _under(key: str, problems: list[Problem]) -> ConfigError:
@@ -78,8 +78,50 @@ def check_result(path: os.PathLike[str], data: dict[str, Any], scenario: Scenari
                for i, m in enumerate(data.get("moves") or [])]
     wrong = [(key, f"no value of the {what} '{missing[0]}'") for key, values, wanted, what
              in places if (missing := [n for n in wanted if n not in values])]
+    wrong += move_problems(data.get("moves") or [], scenario)
     if wrong:
         raise ConfigError([json_problem(file, key, message) for key, message in wrong])
+
+
+def move_problems(moves: Sequence[dict[str, Any]], scenario: Scenario) -> list[tuple[str, str]]:
+    """(field, message) of each way the later moves' records (result.json's or learned.yaml's
+    ``moves``, already of their record's shape) disagree with the run's scenario: move k is
+    the k-th, from bar ladder.start + k to the next bar, by the hand whose turn it is, with
+    that gap and rise, and a value for every coefficient the later moves learn; a move
+    within tolerance was learned."""
+    ladder, first = scenario.ladder, scenario.robot.free_hand
+    other = {"left": "right", "right": "left"}[first]
+    later = scenario.continuous.coefficients or scenario.learning.coefficients
+    wrong = []
+    for i, move in enumerate(moves):
+        at, k = f"moves.{i}", i + 1
+        bar = ladder.start + k
+        if move["move"] != k:
+            wrong.append((f"{at}.move", f"expected move {k} (the moves in order from 1), got "
+                          f"{move['move']}"))
+        if (move["from_bar"], move["to_bar"]) != (bar, bar + 1):
+            wrong.append((f"{at}.from_bar", f"move {k} goes from bar {bar} to bar {bar + 1} "
+                          f"of the run's ladder, got {move['from_bar']} -> {move['to_bar']}"))
+        elif bar + 1 < ladder.count and (abs(move["gap"] - ladder.gap(bar + 1)) > 1e-6
+                                         or abs(move["rise"] - ladder.rise(bar + 1)) > 1e-6):
+            wrong.append((f"{at}.gap", f"bar {bar} -> {bar + 1} of the run's ladder has gap "
+                          f"{ladder.gap(bar + 1):g} m and rise {ladder.rise(bar + 1):+g} m, got "
+                          f"{move['gap']:g} and {move['rise']:+g}"))
+        if bar + 1 >= ladder.count:
+            wrong.append((f"{at}.to_bar", f"the run's ladder has no bar {bar + 1} (it has "
+                          f"{ladder.count} bars)"))
+        hand = first if k % 2 == 0 else other
+        if move["free_hand"] != hand:
+            wrong.append((f"{at}.free_hand", f"move {k} is the {hand} hand's (the hands take "
+                          f"turns from robot.free_hand, {first}), got {move['free_hand']}"))
+        missing = [n for n in later if n not in move["coefficients"]]
+        if missing:
+            wrong.append((f"{at}.coefficients", f"no value of the learned coefficient "
+                          f"'{missing[0]}'"))
+        if move.get("within_tolerance") and not move["success"]:
+            wrong.append((f"{at}.within_tolerance", "a move within tolerance is one that was "
+                          "caught and held (success: true)"))
+    return wrong
 
 
 
@@ -145,15 +187,21 @@ def check_learned(doc: Document, tree: BehaviourTree) -> list[Problem]:
     return problems
 
 
-def load_learned(path: str | os.PathLike[str], tree: BehaviourTree) -> Learned:
-    """learned.yaml (or a file like it) checked against ``tree``; ConfigError at the line of
-    each bad value."""
+def load_learned(path: str | os.PathLike[str], tree: BehaviourTree,
+                 scenario: Scenario | None = None) -> Learned:
+    """learned.yaml (or a file like it) checked against ``tree`` and, given the run's
+    ``scenario``, its later moves against the scenario (`move_problems`); ConfigError at the
+    line of each bad value."""
     doc = load_yaml(path)
     problems = check_learned(doc, tree)
     try:
         spec = validate_model(LearnedFile, doc)
     except ConfigError as err:  # every problem at once, in the file's order
         problems = [*err.problems, *problems]
+    else:
+        if scenario is not None:
+            problems += [doc.problem(key, message) for key, message in
+                         move_problems([m.model_dump() for m in spec.moves], scenario)]
     if problems:
         once = {(p.line, p.col): p for p in reversed(problems)}
         raise ConfigError(sorted(once.values(), key=lambda p: (p.line, p.col)))

@@ -233,11 +233,14 @@ class RunFolder:
             if not path.is_file():
                 raise _not_found(path, "give a run folder written by `brachi learn`, or its "
                                  "learned.yaml")
-        if settings_path.name == SETTINGS:
-            scenario, tree = self.read_settings().load(overrides, settings_path)
-        else:
-            scenario, tree = self.read_resolved_config(overrides)
-        learned = load_learned(learned_path, tree)
+        def run_scenario(extra: Sequence[str]) -> tuple[Scenario, BehaviourTree]:
+            if settings_path.name == SETTINGS:
+                return self.read_settings().load(extra, settings_path)
+            return self.read_resolved_config(extra)
+
+        scenario, tree = run_scenario(overrides)
+        own = run_scenario(())[0] if overrides else scenario  # what its moves were learned on
+        learned = load_learned(learned_path, tree, own)
         return scenario, tree, learned.coefficients, learned.moves
 
     # ---------------------------------------------------------------- states/

@@ -103,7 +103,7 @@ def test_check_reports_yaml_syntax_and_missing_files(invoke, tmp_path: Path) -> 
     result = invoke("check", broken, tmp_path / "missing.yaml")
     assert result.exit_code == 2, result.output
     assert re.search(rf"^{re.escape(str(broken))}:\d+:\d+: ", result.stderr, re.M)
-    assert f"{tmp_path / 'missing.yaml'}:1:1: cannot read file" in result.stderr
+    assert f"{tmp_path / 'missing.yaml'}:1:1: no such file" in result.stderr
     assert "Traceback" not in result.output
 
 
