@@ -25,10 +25,9 @@ from brachi.config.models import BehaviourTree, Scenario
 from brachi.config.tree import timing_range
 from brachi.control import resolve_coefficients
 from brachi.engine.trial import TrialResult, TrialRunner
-from brachi.learning import make_learner
+from brachi.learning import make_learner, pool
 from brachi.learning.base import Point, Problem
 from brachi.learning.loop import drive
-from brachi.learning.pool import TrialPool
 from brachi.runs.records import LearnedFile, LearnedMove, ResultFile, fields_of
 
 __all__ = ["LearnResult", "OnTrial", "TrialLog", "default_budget", "learn", "learned_record",
@@ -167,7 +166,7 @@ class _Trials:
     def start(self, runner: TrialRunner | None, workers: int) -> None:
         """The runner (a pool of them with `workers` > 1 and none given) and trials.jsonl."""
         if runner is None and workers > 1:
-            self.pool = TrialPool(self.scenario, self.tree, workers)
+            self.pool = pool.TrialPool(self.scenario, self.tree, workers)
             runner = self.pool.runner
         self.runner = runner or TrialRunner(self.scenario, self.tree)
         if not self.recorded:
