@@ -10,6 +10,7 @@ need them, so ``--help`` and ``check`` stay quick. Nothing outside this package 
 
 from __future__ import annotations
 
+import signal
 from importlib.metadata import PackageNotFoundError, version
 from typing import Annotated
 
@@ -31,6 +32,7 @@ from brachi.cli import (
     trial,
     view,
 )
+from brachi.cli.console import raise_interrupted
 
 __all__ = ["app", "main"]
 
@@ -79,5 +81,7 @@ for _module in COMMANDS:
 
 def main() -> None:
     """Entry point of the ``brachi`` console script: the command's exit status, after a
-    normal interpreter exit (every file closed, every finaliser run)."""
+    normal interpreter exit (every file closed, every finaliser run). SIGTERM stops a command
+    as Ctrl-C does (`brachi.cli.console.interruptible`)."""
+    signal.signal(signal.SIGTERM, raise_interrupted)
     app()

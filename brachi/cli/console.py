@@ -3,8 +3,10 @@
 
 from __future__ import annotations
 
+import errno
+import signal
 import sys
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, NoReturn
@@ -21,8 +23,9 @@ if TYPE_CHECKING:
     from brachi.engine.trial import TrialResult
     from brachi.report import Report
 
-__all__ = ["ScenarioArg", "SetOption", "catch_state", "catch_word", "config_errors", "fail",
-           "num", "say_report", "stderr", "stdout", "trial_line"]
+__all__ = ["Interrupted", "ScenarioArg", "SetOption", "catch_state", "catch_word",
+           "config_errors", "fail", "file_system_says", "interruptible", "num",
+           "raise_interrupted", "say_report", "stderr", "stdout", "trial_line"]
 
 ScenarioArg = Annotated[
     Path, typer.Argument(metavar="SCENARIO", help="Scenario YAML file.", show_default=False)
@@ -69,6 +72,53 @@ def config_errors() -> Iterator[None]:
         yield
     except (ConfigError, RunFolderError, LearnerUnavailable) as err:
         fail(str(err))
+    except OSError as err:  # the file system said no: where, and why, in a line
+        fail(*file_system_says(err))
+
+
+MACHINE = {errno.ENOSPC, errno.EDQUOT, errno.EIO, errno.ENOMEM, errno.EMFILE, errno.ENFILE}
+"""errno values of a failure of the machine (exit 1), not of what was asked (exit 2)."""
+
+
+def file_system_says(err: OSError) -> tuple[str, int]:
+    """An OSError as a ``PATH:1:1: message`` line and its exit code: 1 for a failure of the
+    machine (a full disk, an I/O error), 2 for a folder that cannot serve (read-only,
+    vanished, not a folder)."""
+    where = err.filename or "brachi"
+    why = {errno.EROFS: "the file system is read-only", errno.EACCES: "permission denied",
+           errno.EPERM: "permission denied", errno.ENOENT: "no such file or folder (it "
+           "vanished?)", errno.ENOSPC: "no space left on the device",
+           errno.EDQUOT: "the disk quota is exceeded"}.get(err.errno, err.strerror or str(err))
+    return f"{where}:1:1: cannot write or read there: {why}", 1 if err.errno in MACHINE else 2
+
+
+@contextmanager
+def interruptible(resume: Callable[[], str | None]) -> Iterator[None]:
+    """Ctrl-C or SIGTERM (`brachi.cli.main` turns it into `Interrupted`) ends the command with
+    a line on what was kept and how to go on (`resume()`: the command that continues it, or
+    None), exit 130 (Ctrl-C) or 143 (SIGTERM), no traceback. Every file written is whole:
+    trials.jsonl and moves.jsonl a line per trial, the others written atomically."""
+    try:
+        yield
+    except KeyboardInterrupt as err:
+        signum = err.signum if isinstance(err, Interrupted) else signal.SIGINT
+        how = resume()
+        typer.echo(f"interrupted ({signal.Signals(signum).name}): every file written is "
+                   "whole" + (f"; `{how}` goes on from there" if how else ""), err=True)
+        raise typer.Exit(128 + signum) from None
+
+
+class Interrupted(KeyboardInterrupt):
+    """A signal asking the command to stop (SIGTERM), raised where the main thread is."""
+
+    def __init__(self, signum: int) -> None:
+        super().__init__(signal.Signals(signum).name)
+        self.signum = signum
+
+
+def raise_interrupted(signum: int, frame: object) -> None:
+    """The SIGTERM handler: stop as Ctrl-C does, with the signal's number."""
+    raise Interrupted(signum)
 
 
 def catch_state(trial: TrialResult) -> str:

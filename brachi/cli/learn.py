@@ -15,6 +15,7 @@ from brachi.cli.console import (
     catch_state,
     catch_word,
     config_errors,
+    interruptible,
     num,
     say_report,
     stderr,
@@ -83,7 +84,7 @@ def learn(
                    report=not no_report, resume=resume)
     progress = _TrialProgress()
     try:
-        with config_errors():
+        with config_errors(), interruptible(progress.resume_command):
             done = learn_job(job, on_trial=progress, hooks=_hooks(progress))
     finally:
         progress.stop()
@@ -157,6 +158,10 @@ class _TrialProgress:
         )
         self.task = self.progress.add_task("learning", total=total)
         self.progress.start()
+
+    def resume_command(self) -> str | None:
+        """What continues this run once its folder is made."""
+        return f"brachi learn --resume {self.run_dir}" if self.scenario is not None else None
 
     def stop(self) -> None:
         if self.progress is not None:

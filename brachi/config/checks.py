@@ -13,7 +13,7 @@ from brachi.config.models import BehaviourTree, Scenario
 from brachi.config.tree import ONSET_MARGIN, timing_names, timing_range
 from brachi.config.yamldoc import Document, hint
 
-__all__ = ["check_behaviour", "check_runnable", "check_scenario"]
+__all__ = ["check_behaviour", "check_runnable", "check_scenario", "coefficient_problems"]
 
 
 def _outside(angle: float, joint: str, lo: float, hi: float) -> str:
@@ -248,3 +248,33 @@ def _continuous_problems(scenario: Scenario, doc: Document,
     return [doc.problem("continuous.secondary_from", f"{start:g} s is after the locomotion's "
                         f"start ({locomotion:g} s of the tree): the secondary swing is the "
                         "tree's time up to it")]
+
+
+def coefficient_problems(values: object, tree: BehaviourTree) -> list[tuple[str, str, bool]]:
+    """(coefficient name, message, whether the name itself is wrong) of each way a mapping of
+    coefficient values is not the tree's: a name no behaviour names, a value that is no
+    finite number, a timing coefficient not above 0 or past where Eq. 2 moves its onset.
+    ("", message, False) when `values` is no mapping of names to numbers."""
+    if not isinstance(values, dict):
+        return [("", f"must be a mapping of coefficient names to numbers, got "
+                     f"{type(values).__name__}", False)]
+    known, timing = tree.coefficient_names(), timing_names(tree)
+    wrong = []
+    for name, value in values.items():
+        if not isinstance(name, str) or name not in known:
+            wrong.append((str(name), f"no behaviour names coefficient '{name}'"
+                          + hint(str(name), known), True))
+        elif isinstance(value, bool) or not isinstance(value, int | float) or \
+                not math.isfinite(value):
+            wrong.append((name, f"must be a finite number, got {value!r}", False))
+        elif name in timing:
+            low, high = timing_range(tree, name)
+            if value <= 0:
+                wrong.append((name, f"timing coefficient '{name}' must be above 0 (Eq. 2), "
+                              f"got {value:g}", False))
+            elif not low <= value <= high:
+                wrong.append((name, f"timing coefficient '{name}' {value:g} would move its "
+                              f"onset past its window's margin, where Eq. 2 holds it (acting "
+                              f"as {min(max(value, low), high):.4g}): give a value in "
+                              f"[{low:.4g}, {high:.4g}]", False))
+    return wrong

@@ -14,19 +14,24 @@ from __future__ import annotations
 import math
 import os
 from collections.abc import Mapping, Sequence
+from dataclasses import replace
 from pathlib import Path
 
 import mujoco
 import numpy as np
 from dm_control import composer, mjcf
 
-from brachi.config import BehaviourTree, Scenario, load_scenario
+from brachi.config import BehaviourTree, ConfigError, Problem, Scenario, load_scenario
+from brachi.config.checks import coefficient_problems
+from brachi.config.validation import SET
 from brachi.control import desired_trajectories, resolve_coefficients
 from brachi.envs.episode import TrialTask
 from brachi.sim.task import PREFIX, Brachiation
 
 __all__ = [
     "build_task",
+    "checked_coefficients",
+    "checked_overrides",
     "export_xml",
     "initial_posture",
     "load",
@@ -78,13 +83,47 @@ def load(
     the scenario's ``seed``.
 
     Raises:
-        brachi.config.ConfigError: the scenario or its behaviour file is invalid.
+        brachi.config.ConfigError: the scenario or its behaviour file is invalid, an override
+        is no ``KEY=VALUE`` text or sets what the scenario does not allow, or a coefficient
+        is none of the tree's or no value it may take.
     """
-    scenario, tree = load_scenario(scenario_path, overrides)
-    task = build_task(scenario, tree, coefficients)
+    try:
+        scenario, tree = load_scenario(scenario_path, checked_overrides(overrides))
+    except ConfigError as err:  # an override's problem at its place in the list given
+        raise ConfigError([replace(p, file="overrides") if p.file == SET else p
+                           for p in err.problems]) from None
+    task = build_task(scenario, tree, checked_coefficients(coefficients, tree))
     # legacy_step=False: each step is one mj_step, as a trial steps
     return composer.Environment(task, random_state=scenario.seed, legacy_step=False,
                                 strip_singleton_obs_buffer_dim=True)
+
+
+def checked_overrides(overrides: object) -> list[str]:
+    """`overrides` as the list of ``KEY=VALUE`` texts it must be (a ConfigError at
+    ``overrides:N:1`` otherwise: a lone string would be read letter by letter)."""
+    if isinstance(overrides, str | bytes) or not isinstance(overrides, Sequence):
+        raise ConfigError([Problem("overrides", 1, 1, "", "give a list of 'KEY=VALUE' texts "
+                                   f"(as --set takes them), got {type(overrides).__name__}")])
+    bad = [(i, o) for i, o in enumerate(overrides, start=1) if not isinstance(o, str)]
+    if bad:
+        raise ConfigError([Problem("overrides", i, 1, "", f"must be a 'KEY=VALUE' text, got "
+                                   f"{o!r}") for i, o in bad])
+    return list(overrides)
+
+
+def checked_coefficients(coefficients: Mapping[str, float] | None,
+                         tree: BehaviourTree) -> dict[str, float] | None:
+    """`coefficients` checked as a learned.yaml's are: every name some behaviour's, every value
+    a finite number, timing coefficients where Eq. 2 holds (a ConfigError at
+    ``coefficients:1:1: NAME: ...`` naming each that is not)."""
+    if coefficients is None:
+        return None
+    wrong = coefficient_problems(dict(coefficients) if isinstance(coefficients, Mapping)
+                                 else coefficients, tree)
+    if wrong:
+        raise ConfigError([Problem("coefficients", 1, 1, name, message)
+                           for name, message, _ in wrong])
+    return {name: float(value) for name, value in coefficients.items()}
 
 
 def export_xml(task: Brachiation, path: str | os.PathLike[str]) -> mujoco.MjModel:

@@ -36,8 +36,8 @@ from brachi.learning.session import (
     result_record,
 )
 from brachi.report.meta import run_meta
-from brachi.runs import RunFolder, fresh_folder, resume_run
-from brachi.runs.names import RESULT
+from brachi.runs import RunFolder, clear_leftovers, fresh_folder, resume_run
+from brachi.runs.names import HTML_FILE, MD_FILE, RESULT
 
 if TYPE_CHECKING:
     from brachi.report import Report
@@ -129,6 +129,8 @@ class _Setup:
     learner: str | None
     max_trials: int | None
     recorded: list[dict] = field(default_factory=list)
+    moves: list[dict] = field(default_factory=list)  # the later moves' recorded trials
+    report: bool = True
 
 
 def _resume_setup(job: LearnJob) -> _Setup:
@@ -140,19 +142,28 @@ def _resume_setup(job: LearnJob) -> _Setup:
     if not Path(job.resume).is_dir():
         raise JobError(f"{job.resume}:1:1: not a folder: give the run folder of a `brachi "
                        "learn` that was cut short")
-    spec, tree, settings, recorded = resume_run(job.resume)
-    check_finished(RunFolder(job.resume), recorded)
+    resumed = resume_run(job.resume)
+    clear_leftovers(RunFolder(job.resume))  # half-made files a kill left: made again
+    settings, spec = resumed.settings, resumed.scenario
+    report = settings.report and job.report
+    check_finished(RunFolder(job.resume), resumed.trials, spec, report)
     require_learners([settings.learner or spec.learning.learner])
-    return _Setup(Path(job.resume), spec, tree, settings.learner, settings.max_trials, recorded)
+    return _Setup(Path(job.resume), spec, resumed.tree, settings.learner, settings.max_trials,
+                  resumed.trials, resumed.moves, report)
 
 
-def check_finished(folder: RunFolder, recorded: list[dict]) -> None:
-    """A run whose result.json holds every recorded trial ended: resuming it would only
-    write its result again."""
+def check_finished(folder: RunFolder, recorded: list[dict], scenario: Scenario,
+                   report: bool) -> None:
+    """JobError for a run that ended (resuming it would only write its files again): its
+    result.json holds every recorded trial and, when it learns later moves, their records,
+    and it has its report when it ends with one."""
     if not (folder / RESULT).is_file():
         return
     result = folder.read_result()
-    if result["n_trials"] == len(recorded) == len(result["trials"]):
+    first = result["n_trials"] == len(recorded) == len(result["trials"])
+    moves = scenario.continuous.moves == 1 or not result["success"] or "moves" in result
+    reported = not report or all((folder / name).is_file() for name in (HTML_FILE, MD_FILE))
+    if first and moves and reported:
         raise JobError(f"{folder / RESULT}:1:1: the run finished ({len(recorded)} trials, "
                        f"success: {'yes' if result['success'] else 'no'}): nothing to resume; "
                        "start a new run with `brachi learn`")
@@ -171,8 +182,9 @@ def _new_setup(job: LearnJob) -> _Setup:
     require_learners([spec.learning.learner])
     run_dir = fresh_folder(job.out, spec.name)
     RunFolder(run_dir).write_settings(Path(scenario_file(job.scenario)), overrides,
-                                    learner=spec.learning.learner, max_trials=job.max_trials)
-    return _Setup(run_dir, spec, tree, job.learner, job.max_trials)
+                                      learner=spec.learning.learner, max_trials=job.max_trials,
+                                      report=job.report)
+    return _Setup(run_dir, spec, tree, job.learner, job.max_trials, report=job.report)
 
 
 def learn_job(job: LearnJob, on_trial: OnTrial | None = None,
@@ -192,8 +204,8 @@ def learn_job(job: LearnJob, on_trial: OnTrial | None = None,
         hooks.on_learned(result)
     done = LearnJobResult(setup.run_dir, spec, tree, result, resumed=len(setup.recorded))
     if result.success and spec.continuous.moves > 1:
-        done.moves = _moves(done, hooks)
-    if job.report:
+        done.moves = _moves(done, hooks, setup.moves)
+    if setup.report:
         from brachi.jobs.report import learn_report  # matplotlib: 0.4 s a --no-report learn saves
 
         done.report = learn_report(setup.run_dir, spec, tree, job.workers)
@@ -215,14 +227,22 @@ def learn_run(run_dir: Path, scenario: Scenario, tree: BehaviourTree,
     return result
 
 
-def _moves(done: LearnJobResult, hooks: LearnHooks) -> MovesResult:
-    """The moves after the first, learned one after another, recorded in the run folder:
-    result.json and learned.yaml written again whole, with the moves."""
+def _moves(done: LearnJobResult, hooks: LearnHooks, recorded: list[dict]) -> MovesResult:
+    """The moves after the first, learned one after another, their trials into moves.jsonl
+    as they come (resuming, the `recorded` ones fed back first), then result.json and
+    learned.yaml written again whole, with the moves."""
     if hooks.on_moves_start is not None:
         hooks.on_moves_start(done.scenario.continuous.moves - 1)
-    moves = learn_moves(done.scenario, done.tree, done.result.coefficients,
-                        hooks.on_move_trial, hooks.on_move)
     folder = RunFolder(done.run_dir)
+    log = folder.moves_log()
+    log.start(recorded)
+    try:
+        moves = learn_moves(done.scenario, done.tree, done.result.coefficients,
+                            hooks.on_move_trial, hooks.on_move, log=log, resume=recorded)
+    except BaseException:
+        log.close(whole=False)  # a refused resume changes nothing; an interrupted run's lines
+        raise
+    log.close()
     meta = folder.read_result().get("meta")
     folder.write_result(result_record(done.scenario, done.result, meta, moves.moves))
     folder.write_learned(learned_record(done.scenario, done.result, moves.moves))

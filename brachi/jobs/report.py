@@ -12,6 +12,8 @@ from brachi.report.page import Report, build_report
 from brachi.runs import RunFolder
 from brachi.runs.checks import check_result
 from brachi.runs.names import FIGURE_DIR, HTML_FILE, MD_FILE
+from brachi.runs.records import fingerprint
+from brachi.runs.resume import check_fingerprint
 
 __all__ = ["check_report_files", "learn_report", "make_report"]
 
@@ -52,7 +54,8 @@ def check_report_files(run_dir: Path) -> None:
         raise ConfigError([Problem(str(folder.path), 1, 1, "", "not a folder: give a run "
                                    "folder written by `brachi learn`")])
     result = folder.read_result()
-    scenario, _ = folder.read_resolved_config()
+    scenario, tree = folder.read_resolved_config()
+    check_fingerprint(folder, fingerprint(scenario, tree))
     check_result(folder.path / "result.json", result, scenario)
     if folder.states_file.exists():
         folder.read_states()

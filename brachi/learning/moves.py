@@ -32,20 +32,31 @@ catch.
 
 from __future__ import annotations
 
+import json
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from typing import Protocol
 
 import numpy as np
 
+from brachi.config.errors import ConfigError
+from brachi.config.errors import Problem as ConfigProblem
 from brachi.config.models import BehaviourTree, Scenario
 from brachi.engine.continuous import ContinuousRunner, MoveStart
 from brachi.engine.mirror import mirror_flips
 from brachi.engine.trial import TrialResult
-from brachi.learning.session import LearnResult, OnTrial, default_budget, learn
+from brachi.learning.session import (
+    LearnResult,
+    OnTrial,
+    TrialLog,
+    default_budget,
+    learn,
+    trial_seed,
+)
 from brachi.learning.verdicts import move_verdict
 from brachi.measure import indices
-from brachi.runs.records import MoveRecord, fields_of
+from brachi.runs.records import MoveRecord, fields_of, fingerprint
 
 __all__ = ["MoveTrials", "MovesResult", "carried", "learn_moves", "move_scenario",
            "SAME_GEOMETRY"]
@@ -148,7 +159,8 @@ class MovesResult:
 
 def learn_moves(scenario: Scenario, tree: BehaviourTree, first: dict[str, float],
                 on_trial: OnTrial | None = None,
-                on_move: Callable[[dict], None] | None = None) -> MovesResult:
+                on_move: Callable[[dict], None] | None = None,
+                log: MoveLog | None = None, resume: Sequence[dict] = ()) -> MovesResult:
     """Learn moves 1 .. continuous.moves - 1 after move 0 was learned with `first`.
 
     Each record: move, from_bar, to_bar, free_hand, gap and rise (m), success, message,
@@ -157,7 +169,11 @@ def learn_moves(scenario: Scenario, tree: BehaviourTree, first: dict[str, float]
     bar_to_bar (s), catch_trial and catch_cost (the trial that met the success rule, None when
     none did), within_tolerance (that trial had every index within its tolerance) and
     outside_tolerance (the indices it had outside), notes, rail_events and trials.
-    `on_move(record)` after each move.
+    `on_move(record)` after each move. log: where each attempt's trials go as they come
+    (`MoveLog`); resume: the trials a killed run recorded (`brachi.runs.trials.MovesLog`'s
+    lines, with their move and attempt), fed back to each attempt's learner and checked as
+    a first move's are; a move whose held catch was recorded is run again at it once, to
+    start the next move from the very state it left (a ConfigError if it is not the same).
     """
     ladder, spec = scenario.ladder, move_scenario(scenario)
     runner = ContinuousRunner(spec, tree)  # measures the move's indices
@@ -167,30 +183,20 @@ def learn_moves(scenario: Scenario, tree: BehaviourTree, first: dict[str, float]
         out.message = (f"move 0's learned coefficients do not catch bar {ladder.start + 1} in "
                        f"continuous locomotion ({warm.stop_reason}): no later move to learn")
         return out
+    session = _Session(spec, tree, runner, on_trial, log, resume, fingerprint(scenario, tree))
     start, previous = warm.starts[0], dict(runner.coefficients(first))
     jacobian, first_all = None, dict(previous)
     for k in range(1, scenario.continuous.moves):
         bar = ladder.start + k
         gap, rise = ladder.gap(bar + 1), ladder.rise(bar + 1)
         starts = _starts(out.moves, k, start.free_hand, gap, rise, previous, first_all)
-        attempts: list[tuple[int, str, LearnResult]] = []
-        while len(attempts) < min(len(starts), scenario.continuous.attempts):
-            origin, why, initial = starts[len(attempts)]
-            trials = MoveTrials(runner, start, initial)
-            result = learn(spec, tree, None, on_trial, runner=trials,
-                           max_trials=default_budget(spec), any_role=True,
-                           jacobian=carried(jacobian, spec.learning.learner, why, attempts))
-            attempts.append((origin, why, result))
-            if result.success:
-                break
-            if (held := best_held(result, why, len(starts) > len(attempts))) is not None:
-                starts.insert(len(attempts), (k, f"attempt {len(attempts)}'s {HELD}",
-                                              {**initial, **held}))
+        trials, attempts = session.move(k, start, starts, jacobian)
         record = _record(k, start, bar, gap, rise, attempts)
         out.moves.append(record)
         if on_move is not None:
             on_move(record)
-        after = trials.start_after(result.coefficients) if result.success else None
+        result = attempts[-1][2]
+        after = session.start_after(k, trials, result) if result.success else None
         if after is None:
             before = f"; before it, {out.outcome()}" if out.caught else ""
             out.message = f"move {k} not learned: {result.message}{before}"
@@ -200,6 +206,69 @@ def learn_moves(scenario: Scenario, tree: BehaviourTree, first: dict[str, float]
             jacobian = result.jacobian
     out.message = out.outcome()
     return out
+
+
+class MoveLog(Protocol):
+    """Where the later moves' trials go as they come: `attempt(move, n)` is the `TrialLog`
+    of attempt n of move `move`."""
+
+    def attempt(self, move: int, attempt: int) -> TrialLog: ...
+
+
+class _Session:
+    """The later moves' learning as it goes: each move's attempts (`move`), the recorded
+    trials fed back to them, and where each held catch leaves the robot (`start_after`)."""
+
+    def __init__(self, spec: Scenario, tree: BehaviourTree, runner: ContinuousRunner,
+                 on_trial: OnTrial | None, log: MoveLog | None, resume: Sequence[dict],
+                 stamp: str) -> None:
+        self.spec, self.tree, self.runner, self.on_trial = spec, tree, runner, on_trial
+        self.log, self.stamp = log, stamp
+        self.recorded: dict[tuple[int, int], list[dict]] = {}
+        for entry in resume:  # each attempt's records as its learn() wrote them
+            self.recorded.setdefault((entry["move"], entry["attempt"]), []).append(
+                {k: v for k, v in entry.items() if k not in ("move", "attempt")})
+
+    def move(self, k: int, start: MoveStart, starts: list[tuple[int, str, dict[str, float]]],
+             jacobian: np.ndarray | None
+             ) -> tuple[MoveTrials, list[tuple[int, str, LearnResult]]]:
+        """Move k's attempts, from each start in turn until one meets the success rule (up
+        to continuous.attempts); the last attempt's trials and every attempt's result."""
+        spec = self.spec
+        attempts: list[tuple[int, str, LearnResult]] = []
+        while len(attempts) < min(len(starts), spec.continuous.attempts):
+            origin, why, initial = starts[len(attempts)]
+            n = len(attempts) + 1
+            trials = MoveTrials(self.runner, start, initial)
+            result = learn(spec, self.tree, self.log.attempt(k, n) if self.log else None,
+                           self.on_trial, runner=trials, max_trials=default_budget(spec),
+                           any_role=True, resume=self.recorded.get((k, n), ()),
+                           jacobian=carried(jacobian, spec.learning.learner, why, attempts),
+                           stamp=self.stamp)
+            attempts.append((origin, why, result))
+            if result.success:
+                break
+            if (held := best_held(result, why, len(starts) > len(attempts))) is not None:
+                starts.insert(len(attempts), (k, f"attempt {len(attempts)}'s {HELD}",
+                                              {**initial, **held}))
+        return trials, attempts
+
+    def start_after(self, k: int, trials: MoveTrials, result: LearnResult) -> MoveStart | None:
+        """Where move k's held catch left the robot. A catch fed back from the records was
+        not simulated: it is run again once here, and must give its record to the bit."""
+        after = trials.start_after(result.coefficients)
+        if after is not None or result.first_success is None:
+            return after
+        won = result.trials[result.first_success]
+        again = trials.run(dict(result.coefficients),
+                           seed=trial_seed(self.spec.seed, won["index"])).summary()
+        if json.dumps(again) != json.dumps({name: won[name] for name in again}):
+            raise ConfigError([ConfigProblem(
+                self.log.attempt(k, 1).name if self.log else "moves.jsonl", 1, 1, "",
+                f"move {k}'s recorded held catch (trial {won['index']}) is not what running "
+                "it again gives: the run was made by another brachi or on another machine's "
+                "physics")])
+        return trials.start_after(result.coefficients)
 
 
 def best_held(result: LearnResult, why: str, others: bool = True) -> dict[str, float] | None:

@@ -28,7 +28,14 @@ from brachi.engine.trial import TrialResult, TrialRunner
 from brachi.learning import make_learner, pool
 from brachi.learning.base import Point, Problem
 from brachi.learning.loop import drive
-from brachi.runs.records import LearnedFile, LearnedMove, ResultFile, fields_of
+from brachi.runs.records import (
+    LearnedFile,
+    LearnedMove,
+    ResultFile,
+    fields_of,
+    fingerprint,
+    other_run,
+)
 
 __all__ = ["LearnResult", "OnTrial", "TrialLog", "default_budget", "learn", "learned_record",
            "problem_of", "result_record", "succeeded", "trial_seed"]
@@ -66,6 +73,7 @@ class LearnResult:
     trial_wall: list[float] = field(default_factory=list)  # s since the start, per trial
     best: TrialResult | None = None  # the last trial of role "current"
     jacobian: np.ndarray | None = None  # W as the learner last had it, if it keeps one
+    fingerprint: str = ""  # the run's configuration, stamped on its records
 
 
 def trial_seed(seed: int, index: int) -> int:
@@ -87,7 +95,8 @@ def learn(scenario: Scenario, tree: BehaviourTree, log: TrialLog | None = None,
           learner: str | None = None, max_trials: int | None = None,
           workers: int = 1,
           resume: Sequence[dict] | None = None,
-          jacobian: np.ndarray | None = None, any_role: bool = False) -> LearnResult:
+          jacobian: np.ndarray | None = None, any_role: bool = False,
+          stamp: str | None = None) -> LearnResult:
     """Learn the scenario's coefficients with `learner` (default: learning.learner).
 
     The run ends at the first held catch of a point the learner puts forward as its estimate
@@ -100,7 +109,9 @@ def learn(scenario: Scenario, tree: BehaviourTree, log: TrialLog | None = None,
     (`RunFolder.read_trials`): they are not run again but fed to the learner, each checked
     against the point the learner proposes (ConfigError on a mismatch); `log` is opened with
     them and gets the new ones. jacobian: a W measured before (`Problem.jacobian`).
-    any_role: the first held catch of any trial (a probe's too) ends the run.
+    any_role: the first held catch of any trial (a probe's too) ends the run. stamp: the
+    fingerprint every record carries (`brachi.runs.records.fingerprint`; default the
+    scenario's and the tree's): a recorded trial of another is refused.
     """
     spec = scenario.learning
     name = learner or spec.learner
@@ -112,7 +123,8 @@ def learn(scenario: Scenario, tree: BehaviourTree, log: TrialLog | None = None,
     agent = make_learner(name, problem)
     budget = default_budget(scenario) if max_trials is None else max_trials
     t_start = time.perf_counter()
-    trials = _Trials(scenario, tree, names, list(resume or ()), log, on_trial)
+    stamp = stamp or fingerprint(scenario, tree)
+    trials = _Trials(scenario, tree, names, list(resume or ()), log, on_trial, stamp)
     trials.start(runner, workers)
     try:
         outcome = drive(agent, trials.evaluate, budget,
@@ -130,7 +142,7 @@ def learn(scenario: Scenario, tree: BehaviourTree, log: TrialLog | None = None,
         trials=trials.trials, message=outcome.message, notes=list(agent.notes),
         wall_time=time.perf_counter() - t_start, learner=name,
         first_success=outcome.first_success, trial_wall=outcome.wall,
-        best=trials.last_current, jacobian=getattr(agent, "W", None))
+        best=trials.last_current, jacobian=getattr(agent, "W", None), fingerprint=stamp)
 
 
 def _spent(within: str, trials: list[dict], rule: str) -> str:
@@ -154,8 +166,9 @@ class _Trials:
     it in trials.jsonl and `trials`, and tells `on_trial`."""
 
     def __init__(self, scenario: Scenario, tree: BehaviourTree, names: list[str],
-                 recorded: list[dict], log: TrialLog | None, on_trial: OnTrial | None) -> None:
-        self.scenario, self.tree, self.names = scenario, tree, names
+                 recorded: list[dict], log: TrialLog | None, on_trial: OnTrial | None,
+                 stamp: str) -> None:
+        self.scenario, self.tree, self.names, self.stamp = scenario, tree, names, stamp
         self.recorded, self.sink, self.on_trial = recorded, log, on_trial
         self.trials: list[dict] = []
         self.last_current: TrialResult | None = None
@@ -202,14 +215,16 @@ class _Trials:
                 else f"probe {self.names[point.coefficient]}")
         if index < len(self.recorded):
             entry = self.recorded[index]
-            _check_recorded(entry, index, step, role, resolve_coefficients(
-                self.scenario, self.tree, self.values(point)), self.log_name)
+            _check_recorded(entry, index, step, role,  # every coefficient, as the runner has
+                            self.runner.coefficients(self.values(point)), self.log_name,
+                            self.stamp)
             res = TrialResult.from_summary(entry)
         else:
             res = (self.pool.result(index) if self.pool is not None else
                    self.runner.run(self.values(point),
                                    seed=trial_seed(self.scenario.seed, index)))
-            entry = {"index": index, "step": step, "role": role, **res.summary()}
+            entry = {"index": index, "step": step, "role": role, "fingerprint": self.stamp,
+                     **res.summary()}
             self.open_log()
             if self.log is not None:
                 self.log.write(entry)
@@ -260,8 +275,13 @@ def problem_of(scenario: Scenario, start: np.ndarray, names: Sequence[str] = (),
 
 
 def _check_recorded(entry: dict, index: int, step: int, role: str,
-                    coefficients: dict[str, float], where: str) -> None:
-    """A recorded trial must be the one the learner asks for now, to the last bit."""
+                    coefficients: dict[str, float], where: str, stamp: str) -> None:
+    """A recorded trial must be this run's (its fingerprint) and the one the learner asks
+    for now, to the last bit."""
+    if entry.get("fingerprint") != stamp:
+        raise ConfigError([ConfigProblem(where, index + 1, 1, "fingerprint",
+                                         other_run(f"trial {index}", entry.get("fingerprint"),
+                                                   stamp))])
     mine = {"step": step, "role": role, "coefficients": coefficients}
     for key, value in mine.items():
         if entry.get(key) != value:
@@ -278,7 +298,8 @@ def result_record(scenario: Scenario, result: LearnResult, meta: dict | None = N
     metadata) as is, every trial, and the later moves' records when `moves` are given."""
     best = result.trials[-1] if result.trials else {}
     return fields_of(ResultFile, {
-        "scenario": scenario.name, "learner": result.learner, "success": result.success,
+        "scenario": scenario.name, "fingerprint": result.fingerprint,
+        "learner": result.learner, "success": result.success,
         "message": result.message, "notes": result.notes, "rail_events": len(result.notes),
         "steps": result.steps, "n_trials": result.n_trials,
         "first_success": result.first_success, "coefficients": result.coefficients,
@@ -295,5 +316,5 @@ def learned_record(scenario: Scenario, result: LearnResult,
     each later move's bars, hand and coefficients (learned or not) when `moves` are given."""
     later = [{k: m[k] for k in LearnedMove.model_fields} for m in moves or ()]
     return fields_of(LearnedFile, {
-        "scenario": scenario.name, "success": result.success,
+        "scenario": scenario.name, "fingerprint": result.fingerprint, "success": result.success,
         "coefficients": result.coefficients, **({"moves": later} if moves is not None else {})})

@@ -8,8 +8,6 @@ looked like.
 
 from __future__ import annotations
 
-import hashlib
-import json
 import platform
 import subprocess
 from datetime import UTC, datetime
@@ -19,21 +17,10 @@ from typing import Any
 
 import brachi
 from brachi.config.models import BehaviourTree, Scenario
-from brachi.runs import config_doc
 from brachi.runs.names import RESOLVED
+from brachi.runs.records import canonical_json, config_doc, config_sha256
 
 __all__ = ["canonical_json", "config_doc", "config_sha256", "git_revision", "run_meta"]
-
-
-def canonical_json(doc: Any) -> str:
-    """Sorted keys, no whitespace, no NaN: one text for one value."""
-    return json.dumps(doc, sort_keys=True, separators=(",", ":"), ensure_ascii=False,
-                      allow_nan=False)
-
-
-def config_sha256(doc: dict[str, Any]) -> str:
-    """Hex sha256 of the canonical JSON of a `config_doc`."""
-    return hashlib.sha256(canonical_json(doc).encode("utf-8")).hexdigest()
 
 
 def git_revision(where: Path | None = None) -> tuple[str | None, bool | None]:

@@ -9,11 +9,11 @@ from brachi.runs.folder import (
     config_doc,
     fresh_folder,
     open_source,
-    resume_run,
 )
 from brachi.runs.replay import ReplayFolder
+from brachi.runs.resume import Resumed, clear_leftovers, resume_run
 from brachi.runs.trials import TrialLog
 
-__all__ = ["ReplayFolder", "RunFolder", "RunFolderError", "RunSettings", "TrialLog",
-           "config_doc", "fresh_folder", "open_source", "resume_run", "write_atomic",
-           "write_json"]
+__all__ = ["ReplayFolder", "Resumed", "RunFolder", "RunFolderError", "RunSettings", "TrialLog",
+           "clear_leftovers", "config_doc", "fresh_folder", "open_source", "resume_run",
+           "write_atomic", "write_json"]

@@ -9,6 +9,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from brachi.config import BehaviourTree, ConfigError, Problem, Scenario
+from brachi.config.checks import coefficient_problems
 from brachi.config.loader import (
     SET,
     apply_overrides,
@@ -17,8 +18,7 @@ from brachi.config.loader import (
     check_scenario,
     validate_model,
 )
-from brachi.config.tree import timing_names, timing_range
-from brachi.config.yamldoc import Document, Mark, hint, load_yaml, read_bounded
+from brachi.config.yamldoc import Document, Mark, load_yaml, read_bounded
 from brachi.runs.jsonfile import MAX_JSON_BYTES, json_problem, parse_json, problem, validate_json
 from brachi.runs.records import LearnedFile, SweepRow
 
@@ -156,10 +156,8 @@ class Learned:
 
 def check_learned(doc: Document, tree: BehaviourTree) -> list[Problem]:
     """Every coefficient (the moves' too) is named by a behaviour of ``tree``, and timing
-    coefficients are above 0 (Eq. 2); what is not a mapping or a number is left to the
-    schema."""
-    known = tree.coefficient_names()
-    timing = timing_names(tree)
+    coefficients are above 0 and where Eq. 2 moves their onset (`coefficient_problems`);
+    what is not a mapping or a number is left to the schema."""
     data = doc.data if isinstance(doc.data, dict) else {}
     moves = data.get("moves") if isinstance(data.get("moves"), list) else []
     sections = [("coefficients", data.get("coefficients"))] + [
@@ -167,23 +165,13 @@ def check_learned(doc: Document, tree: BehaviourTree) -> list[Problem]:
         if isinstance(m, dict)]
     problems = []
     for prefix, values in sections:
-        for name, value in values.items() if isinstance(values, dict) else ():
-            path = f"{prefix}.{name}"
-            if name not in known:
-                problems.append(doc.problem(path, f"no behaviour names coefficient '{name}'"
-                                            + hint(name, known), key=True))
-            elif (name in timing and isinstance(value, int | float)
-                  and not isinstance(value, bool)):
-                low, high = timing_range(tree, name)
-                if value <= 0:
-                    problems.append(doc.problem(path, f"timing coefficient '{name}' must be "
-                                                f"above 0 (Eq. 2), got {value:g}"))
-                elif not low <= value <= high:
-                    problems.append(doc.problem(
-                        path, f"timing coefficient '{name}' {value:g} would move its onset past "
-                        f"its window's margin, where Eq. 2 holds it (acting as "
-                        f"{min(max(value, low), high):.4g}): give a value in "
-                        f"[{low:.4g}, {high:.4g}]"))
+        if not isinstance(values, dict):
+            continue
+        numbers = {k: v for k, v in values.items()
+                   if isinstance(v, int | float) and not isinstance(v, bool)}
+        for name, message, key in coefficient_problems(
+                {k: numbers.get(k, 1.0) for k in values}, tree):
+            problems.append(doc.problem(f"{prefix}.{name}", message, key=key))
     return problems
 
 

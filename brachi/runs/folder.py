@@ -20,7 +20,6 @@ makes sure a reader never sees half a file.
 
 from __future__ import annotations
 
-import json
 import os
 import shutil
 import tempfile
@@ -54,6 +53,7 @@ from brachi.runs.names import (
     HTML_FILE,
     LEARNED,
     MD_FILE,
+    MOVES,
     REPLAY_DIR,
     RESOLVED,
     RESULT,
@@ -64,26 +64,22 @@ from brachi.runs.names import (
 )
 from brachi.runs.records import (
     LearnedFile,
+    MoveTrialRecord,
     ResolvedFile,
     ResultFile,
     SettingsFile,
     StatesFile,
+    config_doc,
 )
 from brachi.runs.replay import ReplayFolder
-from brachi.runs.trials import TrialLog, read_trials
+from brachi.runs.trials import MovesLog, TrialLog, read_trials
 
 __all__ = ["RunFolder", "RunFolderError", "RunSettings", "TrialLog", "config_doc",
-           "fresh_folder", "open_source", "resume_run", "write_atomic", "write_json"]
+           "fresh_folder", "open_source", "write_atomic", "write_json"]
 
 
 class RunFolderError(Exception):
     """A folder cannot serve as asked (not empty for a new run, ...); the message says why."""
-
-
-def config_doc(scenario: Scenario, tree: BehaviourTree) -> dict[str, Any]:
-    """The resolved configuration as JSON-ready data; validates back into the models."""
-    return {"scenario": scenario.model_dump(mode="json", by_alias=True),
-            "behaviour": tree.model_dump(mode="json", by_alias=True)}
 
 
 def fresh_folder(out: Path | None, name: str, prefix: str = "") -> Path:
@@ -107,6 +103,7 @@ class RunSettings:
     overrides: list[str]
     learner: str | None = None  # None: the scenario's learning.learner
     max_trials: int | None = None  # None: the default budget
+    report: bool = True  # the run ends with its report
 
     def load(self, overrides: Sequence[str], path: Path) -> tuple[Scenario, BehaviourTree]:
         """The run's scenario and tree, plus `overrides`; a bad override of the run's own is
@@ -140,19 +137,22 @@ class RunFolder:
     # ---------------------------------------------------------------- config.json
 
     def write_settings(self, scenario_file: Path, overrides: Sequence[str],
-                       learner: str | None = None, max_trials: int | None = None) -> None:
-        """config.json: the scenario file (absolute), every --set the run applied and, when
-        given, the learner and the trial budget."""
+                       learner: str | None = None, max_trials: int | None = None,
+                       report: bool = True) -> None:
+        """config.json: the scenario file (absolute), every --set the run applied, the learner
+        and the trial budget when given, and whether the run ends with its report."""
         self.path.mkdir(parents=True, exist_ok=True)
         doc = SettingsFile(scenario_file=str(Path(scenario_file).resolve()),
-                           overrides=list(overrides), learner=learner, max_trials=max_trials)
+                           overrides=list(overrides), learner=learner, max_trials=max_trials,
+                           report=report)
         write_json(self / SETTINGS, doc.model_dump(exclude_none=True))
 
     def read_settings(self) -> RunSettings:
         """config.json; ConfigError when it is missing or not one."""
         path = self / SETTINGS
         doc = validate_json(SettingsFile, read_json(path), str(path))
-        return RunSettings(doc.scenario_file, list(doc.overrides), doc.learner, doc.max_trials)
+        return RunSettings(doc.scenario_file, list(doc.overrides), doc.learner, doc.max_trials,
+                           doc.report)
 
     # ---------------------------------------------------------------- resolved_config.json
 
@@ -176,20 +176,6 @@ class RunFolder:
         validate_json(ResolvedFile, data := read_json(path), str(path))
         return data
 
-    def check_same_config(self, scenario: Scenario, tree: BehaviourTree) -> None:
-        """ConfigError when resolved_config.json (the scenario and tree the run started with)
-        differs from `scenario` and `tree`; nothing when the run has none."""
-        path = self / RESOLVED
-        if not path.is_file():
-            return
-        saved = self.read_resolved_doc()
-        now = json.loads(json.dumps(config_doc(scenario, tree)))
-        changed = [key for key in ("scenario", "behaviour") if saved.get(key) != now[key]]
-        if changed:
-            raise ConfigError([Problem(str(path), 1, 1, "", f"the {' and the '.join(changed)} "
-                                       "changed since the run started (a YAML file it reads "
-                                       "was edited?): resuming would mix two set-ups")])
-
     # ---------------------------------------------------------------- trials.jsonl
 
     def trial_log(self, scenario: Scenario, tree: BehaviourTree) -> TrialLog:
@@ -199,6 +185,14 @@ class RunFolder:
     def read_trials(self) -> list[dict]:
         """The trials trials.jsonl holds (`brachi.runs.trials.read_trials`)."""
         return read_trials(self / TRIALS)
+
+    def moves_log(self) -> MovesLog:
+        """moves.jsonl as the later moves' learning writes it."""
+        return MovesLog(self.path)
+
+    def read_move_trials(self) -> list[dict]:
+        """The later moves' trials moves.jsonl holds, in order (no file: none)."""
+        return read_trials(self / MOVES, MoveTrialRecord)
 
     # ---------------------------------------------------------------- result and learned
 
@@ -342,14 +336,3 @@ def open_source(source: Path) -> tuple[RunFolder, Path | None]:
     if source.is_dir():
         return RunFolder(source), None
     return RunFolder(source.parent), source
-
-
-def resume_run(run_dir: Path) -> tuple[Scenario, BehaviourTree, RunSettings, list[dict]]:
-    """What `brachi learn --resume RUN_DIR` continues: the scenario and tree as the run
-    loaded them (checked against its resolved_config.json), its settings, and the trials its
-    trials.jsonl recorded. ConfigError when any of it cannot be read or does not agree."""
-    folder = RunFolder(run_dir)
-    settings = folder.read_settings()
-    scenario, tree = settings.load((), folder / SETTINGS)
-    folder.check_same_config(scenario, tree)
-    return scenario, tree, settings, folder.read_trials()

@@ -3,6 +3,7 @@
 SETTINGS = "config.json"  # how the run was started: scenario file, overrides, learner, budget
 RESOLVED = "resolved_config.json"  # the scenario and behaviour tree as the run used them
 TRIALS = "trials.jsonl"
+MOVES = "moves.jsonl"  # the later moves' trials, a line each as it ends
 RESULT = "result.json"
 LEARNED = "learned.yaml"
 STATES = "states"

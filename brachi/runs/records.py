@@ -7,15 +7,60 @@ holds as it is (``extra="allow"``).
 
 from __future__ import annotations
 
+import hashlib
+import json
 from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
-from brachi.config.models import Finite, Int
+from brachi.config.models import BehaviourTree, Finite, Int, Scenario
 
-__all__ = ["TRIAL_FIELDS", "LearnedFile", "LearnedMove", "MoveRecord", "ResolvedFile",
-           "ResultFile", "SettingsFile", "StatesFile", "SweepRow", "TrialFields", "TrialRecord",
-           "fields_of"]
+__all__ = ["TRIAL_FIELDS", "LearnedFile", "LearnedMove", "MoveRecord", "MoveTrialRecord",
+           "ResolvedFile", "ResultFile", "SettingsFile", "StatesFile", "SweepRow", "TrialFields",
+           "TrialRecord", "canonical_json", "config_doc", "config_sha256", "fields_of",
+           "fingerprint", "other_run"]
+
+
+def config_doc(scenario: Scenario, tree: BehaviourTree) -> dict[str, Any]:
+    """The resolved configuration (resolved_config.json's data): the scenario and the tree as
+    JSON-ready data, which validate back into the models."""
+    return {"scenario": scenario.model_dump(mode="json", by_alias=True),
+            "behaviour": tree.model_dump(mode="json", by_alias=True)}
+
+
+def canonical_json(doc: Any) -> str:
+    """Sorted keys, no whitespace, no NaN: one text for one value."""
+    return json.dumps(doc, sort_keys=True, separators=(",", ":"), ensure_ascii=False,
+                      allow_nan=False)
+
+
+def config_sha256(doc: dict[str, Any]) -> str:
+    """Hex sha256 of the canonical JSON of a `config_doc`."""
+    return hashlib.sha256(canonical_json(doc).encode("utf-8")).hexdigest()
+
+
+def fingerprint(scenario: Scenario, tree: BehaviourTree) -> str:
+    """A run's configuration in a word, stamped on every record the run writes: the
+    scenario's name and the first 16 hex digits of `config_sha256` of the resolved scenario
+    and tree ("overhand/1f0c..."). Two runs share it exactly when they ran the same
+    configuration (a uniform ladder and the same bars given one by one are one ladder)."""
+    scenario = scenario.model_copy(update={"ladder": scenario.ladder.expanded()})
+    return f"{scenario.name}/{config_sha256(config_doc(scenario, tree))[:16]}"
+
+
+def other_run(what: str, theirs: object, mine: str) -> str:
+    """Why a record with fingerprint `theirs` is not this run's (`mine`), in words that say
+    what differs: another scenario, or another configuration of the same one."""
+    if not isinstance(theirs, str) or "/" not in theirs:
+        return (f"{what} has no run's fingerprint ({theirs!r}): it is no record of this run "
+                f"({mine})")
+    name, mine_name = theirs.rpartition("/")[0], mine.rpartition("/")[0]
+    if name != mine_name:
+        return (f"{what} was recorded by a run of scenario '{name}' ({theirs}), not of this "
+                f"run's '{mine_name}' ({mine}): the files are not one run's")
+    return (f"{what} was recorded by another configuration of scenario '{name}' ({theirs}, "
+            f"this run's {mine}): a setting, the behaviour tree or brachi's defaults differ; "
+            "the files are not one run's")
 
 
 class Open(BaseModel):
@@ -32,6 +77,7 @@ class SettingsFile(BaseModel):
     overrides: list[str]
     learner: str | None = None
     max_trials: int | None = Field(default=None, ge=1)
+    report: bool = True  # whether the run ends with its report (false: --no-report)
 
 
 class ResolvedFile(Open):
@@ -77,6 +123,15 @@ class TrialRecord(TrialFields):
     index: int = Field(ge=0)
     step: int = Field(ge=0)
     role: str
+    fingerprint: str  # the run's configuration (`fingerprint`)
+
+
+class MoveTrialRecord(TrialRecord):
+    """A line of moves.jsonl: a trial of a later move (`move`, from 1) in one of its learning's
+    attempts (`attempt`, from 1; `index`: the trial's number in that attempt)."""
+
+    move: int = Field(ge=1)
+    attempt: int = Field(ge=1)
 
 
 TRIAL_FIELDS = tuple(TrialFields.model_fields)
@@ -120,6 +175,7 @@ class ResultFile(Open):
     with every trial, and ``moves`` when the run learned later moves."""
 
     scenario: str
+    fingerprint: str  # the run's configuration (`fingerprint`)
     learner: str
     success: bool
     message: str
@@ -197,6 +253,7 @@ class LearnedFile(BaseModel):
 
     model_config = ConfigDict(extra="allow", frozen=True, defer_build=True)
     scenario: str | None = None
+    fingerprint: str | None = None  # the run's configuration, in a run folder's learned.yaml
     success: bool | None = None
     coefficients: dict[str, Finite]
     moves: list[LearnedMove] = []

@@ -319,10 +319,11 @@ def broken_file(draw: st.DrawFn, run: Path) -> tuple[str, bytes]:
 
 def _every_reader(folder: Path) -> None:
     from brachi.jobs import check_finished, check_report_files
-    from brachi.runs.folder import RunFolder, resume_run
+    from brachi.runs import RunFolder, resume_run
 
     files = RunFolder(folder)
-    for read in (files.load, lambda: check_finished(files, resume_run(folder)[3]),
+    for read in (files.load, lambda: check_finished(files, resume_run(folder).trials,
+                                                     *files.read_resolved_config()[:1], True),
                  lambda: files.read_result(), files.read_resolved_config):
         try:
             read()

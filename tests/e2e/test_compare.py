@@ -7,7 +7,6 @@ from pathlib import Path
 
 import pytest
 
-from brachi.views.compare import compare_table
 from brachi.config import load_scenario
 from brachi.studies.compare import (
     NOISE,
@@ -21,6 +20,7 @@ from brachi.studies.compare import (
     trials_to_tolerance,
     variant,
 )
+from brachi.views.compare import compare_table
 
 ROOT = Path(__file__).resolve().parents[2]
 OVERHAND = ROOT / "scenarios" / "overhand.yaml"

@@ -16,7 +16,7 @@ import pytest
 
 from brachi.config import ConfigError
 from brachi.jobs import learn_run
-from brachi.runs.folder import RunFolder, resume_run
+from brachi.runs import RunFolder, resume_run
 
 ROOT = Path(__file__).resolve().parents[2]
 OVERHAND = ROOT / "scenarios" / "overhand.yaml"
@@ -86,7 +86,9 @@ def test_config_json_records_the_learner_and_the_budget(short_run: Path) -> None
 def test_resuming_a_finished_run_simulates_nothing(short_run: Path,
                                                    monkeypatch: pytest.MonkeyPatch) -> None:
     before = (short_run / "trials.jsonl").read_text()
-    scenario, tree, config, recorded = resume_run(short_run)
+    resumed = resume_run(short_run)
+    scenario, tree, config, recorded = (resumed.scenario, resumed.tree, resumed.settings,
+                                        resumed.trials)
     assert [r["index"] for r in recorded] == [0, 1]
 
     def no_trial(*args: object, **kwargs: object) -> None:
@@ -100,7 +102,8 @@ def test_resuming_a_finished_run_simulates_nothing(short_run: Path,
 
 def test_a_recorded_trial_the_learner_does_not_ask_for_is_an_error(short_run: Path,
                                                                    tmp_path: Path) -> None:
-    scenario, tree, config, recorded = resume_run(short_run)
+    resumed = resume_run(short_run)
+    scenario, tree, recorded = resumed.scenario, resumed.tree, resumed.trials
     recorded[1]["coefficients"]["r3"] += 1e-12
     with pytest.raises(ConfigError) as err:
         learn_run(tmp_path, scenario, tree, max_trials=2, resume=recorded)
@@ -123,7 +126,8 @@ def test_a_changed_scenario_is_refused(short_run: Path, tmp_path: Path) -> None:
 def _record(index: int) -> str:
     """A trials.jsonl line of trial `index` (a missed trial's numbers)."""
     return json.dumps({
-        "index": index, "step": 1, "role": "current", "coefficients": {"r3": 1.0},
+        "index": index, "step": 1, "role": "current", "fingerprint": "overhand/0123456789abcdef",
+        "coefficients": {"r3": 1.0},
         "performance": {"d_hand": 0.1}, "error": {"d_hand": -0.1},
         "within_tolerance": {"d_hand": False}, "cost": 1.0, "caught": False, "held": False,
         **dict.fromkeys(("catch_time", "release_time", "bar_to_bar", "failure",
@@ -145,7 +149,7 @@ def test_recorded_trials_leave_out_a_line_cut_short(tmp_path: Path) -> None:
         RunFolder(tmp_path).read_trials()
     bad = _record(1).replace('"cost": 1.0', '"cost": "x"')
     log.write_text(f"{_record(0)}\n{bad}\n")
-    with pytest.raises(ConfigError, match=r"trials.jsonl:2:179: cost: must be a number"):
+    with pytest.raises(ConfigError, match=r"trials.jsonl:2:223: cost: must be a number"):
         RunFolder(tmp_path).read_trials()
     assert RunFolder(tmp_path / "nowhere").read_trials() == []
 

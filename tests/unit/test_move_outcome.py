@@ -14,6 +14,7 @@ def _trial(index: int, held: bool, within: dict[str, bool], cost: float) -> dict
                              "approach_misalignment", "catch_work", "catch_peak_force",
                              "failure"))
     return {"index": index, "step": 1, "role": "current" if index == 0 else "probe",
+            "fingerprint": "continuous/0123456789abcdef",
             "coefficients": {"r1": 1.0}, "performance": dict.fromkeys(within, 0.0),
             "error": dict.fromkeys(within, 0.0), "caught": held, "held": held,
             "within_tolerance": within, "cost": cost, "catch_time": 1.0 if held else None,

@@ -27,8 +27,8 @@ def test_every_package_folder_is_listed_and_the_shipped_files_are_mapped_into_it
 
 
 def test_every_shipped_yaml_file_is_package_data() -> None:
-    in_clone = sorted(p.relative_to(ROOT).as_posix()
-                      for kind in ("behaviours", "scenarios") for p in (ROOT / kind).rglob("*.yaml"))
+    in_clone = sorted(p.relative_to(ROOT).as_posix() for kind in ("behaviours", "scenarios")
+                      for p in (ROOT / kind).rglob("*.yaml"))
     assert [name for name, _ in shipped_files()] == in_clone
     globs = PYPROJECT["tool"]["setuptools"]["package-data"]["brachi.assets.scenarios"]
     assert {str(Path(name).parent.relative_to("scenarios")) for name in in_clone
