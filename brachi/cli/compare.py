@@ -8,7 +8,7 @@ from typing import Annotated
 
 import typer
 
-from brachi.cli.console import config_errors, stderr, stdout
+from brachi.cli.console import config_errors, interruptible, stderr, stdout
 from brachi.learning import LEARNERS
 from brachi.views.compare import compare_table, run_outcome
 
@@ -60,7 +60,7 @@ def compare(
                   f"{run_outcome(run)}, {run['n_trials']} trials run, "
                   f"{run['total_wall_s']:.1f} s", markup=False)
 
-    with config_errors():
+    with config_errors(), interruptible(lambda: None):
         folder, doc = compare_job(scenario, names, seeds, noise, budget, workers, out,
                                   tuple(set_ or ()), on_run=progress)
     console = stdout(piped_wrap=False)

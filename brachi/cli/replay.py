@@ -10,7 +10,7 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
-from brachi.cli.console import config_errors, stderr
+from brachi.cli.console import config_errors, interruptible, stderr
 
 EXAMPLE = "brachi replay runs/continuous-20261212-120000 --bars 9"
 
@@ -45,7 +45,7 @@ def replay(
     def starting(moves: int, count: int) -> None:
         stderr().print(f"replaying {moves} moves on a {count}-bar ladder ...")
 
-    with config_errors():
+    with config_errors(), interruptible(lambda: None):
         done = replay_job(source, bars=bars, out=out, overrides=tuple(set_ or ()), video=video,
                           on_start=starting, ladder=ladder)
     console = Console()

@@ -7,7 +7,7 @@ from typing import Annotated
 
 import typer
 
-from brachi.cli.console import config_errors, fail, say_report
+from brachi.cli.console import config_errors, fail, interruptible, say_report
 
 EXAMPLE = "brachi report runs/overhand-20250101-120000"
 
@@ -30,7 +30,7 @@ def report(
     from brachi.report import ReportError
 
     try:
-        with config_errors():
+        with config_errors(), interruptible(lambda: None):
             built = make_report(run_dir, workers)
     except ReportError as err:
         fail(str(err))

@@ -9,7 +9,7 @@ from typing import Annotated
 import typer
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
 
-from brachi.cli.console import config_errors, fail, stderr, stdout
+from brachi.cli.console import config_errors, fail, interruptible, stderr, stdout
 from brachi.config.sweep import cells, load_sweep
 
 EXAMPLE = "brachi sweep scenarios/sweeps/overhand-robustness.yaml --executor ray"
@@ -57,8 +57,9 @@ def sweep(
         progress.console.print(f"{mark} {row['cell']}: {row['trials']} trials", markup=False)
         progress.update(task, completed=done)
 
+    resume_command = f"brachi sweep {sweep_file} --out {out} --resume"
     try:
-        with progress, config_errors():
+        with progress, config_errors(), interruptible(lambda: resume_command):
             rows, figure = sweep_job(spec, base, out, executor=executor.value, address=address,
                                      resume=resume, workers=workers, on_cell=on_cell)
     except SweepError as err:

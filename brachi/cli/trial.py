@@ -9,7 +9,15 @@ from typing import TYPE_CHECKING, Annotated
 import typer
 from rich.table import Table
 
-from brachi.cli.console import ScenarioArg, SetOption, config_errors, num, stdout, trial_line
+from brachi.cli.console import (
+    ScenarioArg,
+    SetOption,
+    config_errors,
+    interruptible,
+    num,
+    stdout,
+    trial_line,
+)
 
 if TYPE_CHECKING:
     from brachi.config import Scenario
@@ -34,7 +42,7 @@ def trial(
     """Run one trial and print its indices, errors, catch, hold and bar-to-bar time."""
     from brachi.jobs import trial_job
 
-    with config_errors():
+    with config_errors(), interruptible(lambda: None):
         spec, result = trial_job(scenario, set_ or (), coefficients)
     if as_json:
         typer.echo(json.dumps(result.summary(), indent=2))
