@@ -1,4 +1,5 @@
-"""Learned coefficients through brachi's Gymnasium environment, one physics step per action.
+"""Learned coefficients through brachi's Gymnasium environment, one physics step per action
+(``control_hz=None``).
 
     python examples/gym_learned.py scenarios/overhand.yaml runs/overhand-<time>/learned.yaml
     python examples/gym_learned.py scenarios/overhand.yaml r5=1.42 r6=1.46 --set seed=1
@@ -29,7 +30,8 @@ def run(scenario: str, values: dict[str, float], overrides: Sequence[str] = (),
     trial --json` prints one), the return, and whether it terminated (a fall or a held
     catch) rather than ran out of time."""
     env = gymnasium.make("brachi/Scenario-v0", scenario=scenario, overrides=overrides,
-                         coefficients=values)  # coefficients: the posture reset() hangs in
+                         coefficients=values,  # coefficients: the posture reset() hangs in
+                         control_hz=None)  # an action every physics step
     sim = env.unwrapped
     coefficients = resolve_coefficients(sim.scenario, sim.tree, values)
     times = np.arange(sim.max_steps + 1) * sim.dt

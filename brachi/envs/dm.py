@@ -23,6 +23,7 @@ from dm_control import composer, mjcf
 from brachi.config import BehaviourTree, Scenario, load_scenario
 from brachi.control import desired_trajectories, resolve_coefficients
 from brachi.envs.episode import TrialTask
+from brachi.envs.options import EnvOptions, env_options
 from brachi.sim.task import PREFIX, Brachiation
 
 __all__ = [
@@ -55,12 +56,17 @@ def build_task(
     scenario: Scenario,
     tree: BehaviourTree,
     coefficients: Mapping[str, float] | None = None,
+    options: EnvOptions | None = None,
 ) -> TrialTask:
-    """The Composer task of ``scenario``, its servos set to the tree's posture at t = 0 s."""
+    """The Composer task of ``scenario``, its servos set to the tree's posture at t = 0 s;
+    options: the action mode and residual scale (`brachi.envs.options`)."""
     # The robot's actuator list gives the joint order without compiling the model.
     probe = Brachiation(scenario)
     joints = [_joint_name(a.joint) for a in probe.robot.actuators]
-    return TrialTask(scenario, tree, initial_posture(scenario, tree, joints, coefficients))
+    options = options or EnvOptions(control_hz=None)
+    return TrialTask(scenario, tree, initial_posture(scenario, tree, joints, coefficients),
+                     residual=options.residual, residual_scale=options.residual_scale,
+                     coefficients=dict(coefficients or {}))
 
 
 def load(
@@ -68,20 +74,25 @@ def load(
     overrides: Sequence[str] = (),
     *,
     coefficients: Mapping[str, float] | None = None,
+    **options: object,
 ) -> composer.Environment:
     """A Composer environment of the scenario file, ``KEY=VALUE`` overrides applied: one trial
     whose set-points the agent gives, one physics step per action (`brachi.envs.episode`).
 
-    Actions are the 20 servo set-points (rad, actuator order, within the joint ranges);
-    ``reset()`` hangs the robot from the start bar by both hands in the behaviour tree's
-    posture at t = 0 s (with ``coefficients``). The environment's random state is seeded with
-    the scenario's ``seed``.
+    Actions (``action_mode``): ``"setpoints"`` (the default), the 20 servo set-points (rad,
+    actuator order, within the joint ranges); ``"residual"``, 20 offsets in [-1, 1], times
+    ``residual_scale`` rad (default 0.2), added to the behaviour tree's set-points of that
+    step. ``reset()`` hangs the robot from the start bar by both hands in the behaviour tree's
+    posture at t = 0 s (with ``coefficients``, which also give the residual mode's
+    set-points). The environment's random state is seeded with the scenario's ``seed``.
 
     Raises:
-        brachi.config.ConfigError: the scenario or its behaviour file is invalid.
+        brachi.config.ConfigError: the scenario or its behaviour file is invalid, or an
+            option is unknown or bad.
     """
+    checked = env_options(options, control_hz=None, allowed=("action_mode", "residual_scale"))
     scenario, tree = load_scenario(scenario_path, overrides)
-    task = build_task(scenario, tree, coefficients)
+    task = build_task(scenario, tree, coefficients, checked)
     # legacy_step=False: each step is one mj_step, as a trial steps
     return composer.Environment(task, random_state=scenario.seed, legacy_step=False,
                                 strip_singleton_obs_buffer_dim=True)

@@ -1,22 +1,20 @@
 """The Composer task of `brachi.load`: one trial, its set-points given step by step.
 
 Each environment step is one physics step (`trial.timestep`) run as `brachi trial` runs it
-(`brachi.engine.trial.TrialSchedule` on the same compiled model): the action's 20 set-points (rad,
-actuator order) are applied, MuJoCo steps, the grip check runs; the free hand opens at the
-behaviour tree's locomotion start (the step `brachi trial` opens it at), and after a catch
-by the free hand the rear hand opens `grip.release_delay` later. Unlike a trial, the
-set-points stay the agent's after the catch (a trial freezes them).
+(`brachi.engine.trial.TrialSchedule` on the same compiled model): the set-points are
+applied, MuJoCo steps, the grip check runs; the free hand opens at the behaviour tree's
+locomotion start (the step `brachi trial` opens it at), and after a catch by the free hand
+the rear hand opens `grip.release_delay` later. What an action is (`brachi.envs.agent`):
 
-Reward, in the scenario's own terms:
-    each step from the free hand's release to the catch: how much nearer (m) the free hand's
-    grip site came to the target bar's axis (yz plane), over the gap (m along y) from the
-    start bar to the target bar;
-    at the last step: 1 for a held catch (`brachi trial`'s caught and held), minus the
-    scenario's cost (its indices' errors over their tolerances, as `brachi trial` computes it
-    from the tracker, the noise drawn from the episode's random state; at most COST_CAP).
+    "setpoints": the 20 servo set-points (rad, actuator order); they stay the agent's after
+        the catch (a trial freezes them);
+    "residual": 20 offsets in [-1, 1], times `residual_scale` rad, added to the behaviour
+        tree's set-points at that step (from the catch on, those of the catch, as a trial):
+        a zero action is the trial itself.
 
-The episode ends as a trial does, and when the robot falls:
-    a fall (no hand holds; discount 0);
+The reward is `brachi.envs.reward`'s. The episode ends as a trial does, and when the robot
+falls:
+    a fall (no hand holds; discount 0), or a divergence (an absurd velocity; discount 0);
     `grip.release_delay` + `trial.hold` after a catch: the held catch is judged (discount 0);
     the catch window closing without a catch (the tree's last window + 0.1 s; discount 1,
     a time limit).
@@ -29,15 +27,18 @@ import collections
 import mujoco
 import numpy as np
 from dm_control.composer.observation import observable
+from dm_env import specs
 
 from brachi.config.models import BehaviourTree, Scenario
-from brachi.engine.trial import TrialResult, TrialRunner, TrialSchedule
-from brachi.measure.tracking import LiveTracker
+from brachi.engine.trial import TrialResult, TrialRunner
+from brachi.envs.agent import AgentSchedule, Markers, judge
+from brachi.envs.options import RESIDUAL_SCALE
+from brachi.envs.reward import Reward
 from brachi.sim.robot import SIDES
-from brachi.sim.stepper import Stepper
-from brachi.sim.task import PREFIX, Brachiation
+from brachi.sim.stepper import DIVERGENCE_EVERY, Stepper, diverged
+from brachi.sim.task import Brachiation
 
-COST_CAP = 10.0  # the cost counted at most: a trial whose indices cannot be measured is inf
+__all__ = ["TrialTask"]
 
 
 class TrialTask(Brachiation):
@@ -46,20 +47,25 @@ class TrialTask(Brachiation):
     Observables besides the robot's (`brachi.sim.robot.GorillaIIObservables`), all enabled:
     time (1,) s; grip (2,): the bar each hand (left, right) holds, -1 for none; markers
     (M, 3) m: the tracker's markers (`TrialRunner.markers`, world frame) at its rate with
-    its noise, unfiltered; target_bar (2,) m: the target bar's axis minus the free hand's
-    grip site, (y, z).
+    its noise, unfiltered (`brachi.envs.agent.Markers`); target_bar (2,) m: the target bar's
+    axis minus the free hand's grip site, (y, z). coefficients: the tree's (the posture
+    reset hangs in, and in residual mode the set-points the offsets are added to).
     """
 
     def __init__(self, scenario: Scenario, tree: BehaviourTree,
-                 posture: dict[str, float] | None = None) -> None:
+                 posture: dict[str, float] | None = None, *, residual: bool = False,
+                 residual_scale: float = RESIDUAL_SCALE,
+                 coefficients: dict[str, float] | None = None) -> None:
         super().__init__(scenario, posture)
         self._tree = tree
+        self.residual, self.residual_scale = residual, residual_scale
+        self._given = dict(coefficients or {})
         self.result: TrialResult | None = None
         self._observables = collections.OrderedDict(
             time=observable.Generic(lambda physics: np.array([physics.data.time])),
             grip=observable.Generic(lambda physics: np.array(
                 [self.grip_state.holding[s] for s in SIDES], float)),
-            markers=observable.Generic(lambda physics: self._tracker.latest.copy()),
+            markers=observable.Generic(lambda physics: self._markers.latest.copy()),
             target_bar=observable.Generic(lambda physics: self._target_offset()),
         )
         for item in self._observables.values():
@@ -84,15 +90,21 @@ class TrialTask(Brachiation):
         step = self._schedule.catch_step
         return None if step is None else step * self._runner.dt
 
+    def action_spec(self, physics):
+        if not self.residual:
+            return super().action_spec(physics)
+        nu = physics.model.nu
+        return specs.BoundedArray((nu,), np.float64, -np.ones(nu), np.ones(nu), "residual")
+
     # -- composer.Task -------------------------------------------------------------------
     def after_compile(self, physics, random_state) -> None:
         self._grips = None  # a new model
         self._runner = runner = TrialRunner(self.scenario, self._tree, self, physics)
-        tracker = self.scenario.tracker
-        self._tracker = LiveTracker(len(runner.markers), tracker.rate, tracker.noise)
-        self._actions = np.zeros((runner.n_steps + 1, runner.model.nu))
+        self._coefficients = runner.coefficients(self._given)
+        self._desired = runner.set_points(self._coefficients)
+        self._markers = Markers(runner)
+        self._reward_terms = Reward(runner)
         self._free_site = runner.data.site_xpos[runner.grips.site[runner.free]]  # a view
-        self._marker_ids = [runner.model.site(f"{PREFIX}{n}").id for n in runner.markers]
         self._step = 0
         self._reward = 0.0
 
@@ -102,47 +114,44 @@ class TrialTask(Brachiation):
         self.grip_state = stepper.hang(self.scenario, self._posture)
         self._check = stepper.check
         stepper.stop = runner.n_steps
-        self._schedule = TrialSchedule(runner, stepper, self._actions, keep=False)
+        self._schedule = AgentSchedule(runner, stepper, self._desired, self.residual)
         self._schedule.record(0)
         self._step, self._reward, self.result = 0, 0.0, None
         rng = np.random.default_rng(random_state.randint(2**32, dtype=np.uint64))
         self._noise_seed = int(rng.integers(2**32))  # the judged trial's tracker noise
-        self._tracker.reset(0.0, self._markers(), rng)
-        self._gap = self._free_gap()
-        ladder = self.scenario.ladder
-        self._span = abs(ladder.axes[ladder.target][0] - ladder.axes[ladder.start][0])
+        self._markers.reset(self._schedule.sites[0], rng)
+        self._reward_terms.reset()
 
     def before_step(self, physics, action, random_state) -> None:
-        i = self._step
-        self._actions[i] = action
-        self._schedule.controls(i)  # the trial's grip schedule; its set-points are not used
-        physics.set_control(action)
+        action = np.asarray(action, dtype=np.float64)
+        self._schedule.act(action * self.residual_scale if self.residual else action)
+        physics.set_control(self._schedule.controls(self._step))
 
     def after_step(self, physics, random_state) -> None:
         runner, stepper, schedule = self._runner, self._stepper, self._schedule
         i = self._step
-        approaching = schedule.catch_step is None and i >= schedule.release_step
         schedule.after_step(i, self._check())
-        if stepper.none_held:
-            stepper.stop = min(stepper.stop, i + 1)  # a fall ends it, after a catch too
+        if i % DIVERGENCE_EVERY == 0 and diverged(runner.data):
+            stepper.failure = f"simulation diverged at t={runner.data.time:.3f} s"
+            stepper.stop = i + 1
         self._step = i = i + 1
         schedule.record(i)  # as a trial records it: before the observables' forward
+        self._markers.feed(schedule)
         mujoco.mj_forward(runner.model, runner.data)
-        self._tracker.update(float(runner.data.time), self._markers())
-        gap, self._reward = self._free_gap(), 0.0
-        if approaching:
-            self._reward = (self._gap - gap) / self._span
-        self._gap = gap
+        self._reward = self._reward_terms.step(schedule.nearest, self.grip_state,
+                                               schedule.torque[i])  # step i - 1's
         if i >= stepper.stop:
-            self.result = self._judge(i)
-            self._reward += float(self.result.success) - min(self.result.cost, COST_CAP)
+            self.result = judge(runner, self._trial_coefficients(), schedule,
+                                self.grip_state, stepper.failure, self._noise_seed, i)
+            self._reward += Reward.end(self.result)
 
     def get_reward(self, physics) -> float:
         return self._reward
 
     def get_discount(self, physics) -> float:
         if self.should_terminate_episode(physics) and (
-                self._stepper.none_held or self._schedule.catch_step is not None):
+                self._stepper.none_held or self._schedule.catch_step is not None
+                or self._stepper.failure is not None):
             return 0.0
         return 1.0
 
@@ -150,22 +159,11 @@ class TrialTask(Brachiation):
         return self._step >= self._stepper.stop
 
     # -- helpers -------------------------------------------------------------------------
-    def _judge(self, last: int) -> TrialResult:
-        """The episode as `brachi trial` would report it (its coefficients unknown: {})."""
-        try:
-            return self._runner.measure({}, self._actions, self._schedule, self.grip_state,
-                                        None, self._noise_seed, False, last)
-        except ValueError:  # no tracker sample in the approach window: it fell before
-            return self._runner.measure({}, self._actions, self._schedule, self.grip_state,
-                                        "no tracker sample in the approach window",
-                                        self._noise_seed, False, last)
-
-    def _markers(self) -> np.ndarray:
-        return self._runner.data.site_xpos[self._marker_ids]
+    def _trial_coefficients(self) -> dict[str, float]:
+        """What the judged trial names as its coefficients: the tree's in residual mode,
+        none in set-point mode (the agent's set-points are no tree's)."""
+        return dict(self._coefficients) if self.residual else {}
 
     def _target_offset(self) -> np.ndarray:
         bar_y, bar_z = self._runner.target_bar
         return np.array([bar_y - self._free_site[1], bar_z - self._free_site[2]])
-
-    def _free_gap(self) -> float:
-        return float(np.hypot(*self._target_offset()))

@@ -11,9 +11,12 @@ import it itself, given ``"brachi.envs.gym:brachi/Overhand-v0"``.
     obs, info = env.reset(seed=0)
     obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
 
-The same episode as `brachi.load`'s (see `brachi.envs.episode`): one physics step per action;
-terminated on a fall or the judged held catch (the dm_env discount 0), truncated when the
-catch window closes without a catch.
+    env = gymnasium.make("brachi/Overhand-v0", control_hz=50, action_mode="residual")
+
+The same episode as `brachi.load`'s (see `brachi.envs.episode`), each action held for the
+physics steps of one control period (`control_hz`, default 50 Hz; None: one physics step),
+run in C by default (`brachi.envs.chunked`); terminated on a fall, a divergence or the judged
+held catch (the dm_env discount 0), truncated when the catch window closes without a catch.
 """
 
 from __future__ import annotations
@@ -32,8 +35,11 @@ except ImportError as exc:  # the message says how to get it
                       "pip install 'brachi[gym]'") from exc
 
 from brachi.assets import shipped_scenario
-from brachi.config import BehaviourTree, Scenario
+from brachi.config import BehaviourTree, Scenario, load_scenario
+from brachi.envs.agent import OBSERVATIONS
+from brachi.envs.chunked import ChunkedEpisode
 from brachi.envs.dm import load
+from brachi.envs.options import EnvOptions, env_options
 
 __all__ = ["GYM_IDS", "BrachiEnv", "register"]
 
@@ -55,27 +61,50 @@ register()
 
 
 class BrachiEnv(gymnasium.Env):
-    """A scenario file's trial, set-points given step by step.
+    """A scenario file's trial, an action every control period.
 
-    Actions: Box of the 20 servo set-points (rad, actuator order `joints`, within the joint
-    ranges), float64. Observations: the observables of `brachi.load` (names and shapes in
-    `observation_names`), flattened in that order into one float64 Box, or a Dict with
-    ``flatten=False``. ``reset(seed=...)`` seeds the environment's random state, which draws
-    each episode's tracker noise. info: ``time`` (s), ``catch_time`` (s, None before the free
-    hand catches) and at the last step ``trial``: the episode as `brachi trial --json`
-    reports a trial.
+    Keyword arguments besides the scenario's (`brachi.envs.options.EnvOptions`):
+    ``control_hz`` (default 50; None: every physics step), ``action_mode`` ("setpoints" or
+    "residual"), ``residual_scale`` (rad, default 0.2) and ``engine`` ("c", the default, or
+    "python": `brachi.load`'s Composer environment stepped once per physics step, the same
+    episode more slowly); an unknown or bad one raises `brachi.config.ConfigError`.
+
+    Actions: in "setpoints" mode a Box of the 20 servo set-points (rad, actuator order
+    `joints`, within the joint ranges), in "residual" mode a Box of 20 offsets in [-1, 1]
+    (times residual_scale rad, added to the tree's set-points at every physics step); float64.
+    Observations: the observables of `brachi.load` (names and shapes in `observation_names`),
+    flattened in that order into one float64 Box, or a Dict with ``flatten=False``.
+    ``reset(seed=...)`` seeds the environment's random state, which draws each episode's
+    tracker noise. info: ``time`` (s), ``catch_time`` (s, None before the free hand catches)
+    and at the last step ``trial``: the episode as `brachi trial --json` reports a trial.
     """
 
     metadata: dict[str, Any] = {"render_modes": []}
 
     def __init__(self, scenario: str | os.PathLike[str], overrides: Sequence[str] = (),
-                 coefficients: Mapping[str, float] | None = None, flatten: bool = True) -> None:
-        self._env = load(scenario, list(overrides), coefficients=coefficients)
-        self.task = self._env.task
-        action = self._env.action_spec()
-        self.action_space = spaces.Box(action.minimum, action.maximum, dtype=np.float64)
-        specs = self._env.observation_spec()
-        self.observation_names = {name: spec.shape for name, spec in specs.items()}
+                 coefficients: Mapping[str, float] | None = None, flatten: bool = True,
+                 **options: Any) -> None:
+        self.options: EnvOptions = env_options(options)
+        spec, tree = load_scenario(scenario, list(overrides))
+        self.substeps = self.options.substeps(spec.trial.timestep)
+        self._env = self._episode = None
+        if self.options.engine == "python":
+            self._env = load(scenario, list(overrides), coefficients=coefficients,
+                             action_mode=self.options.action_mode,
+                             residual_scale=self.options.residual_scale)
+            action = self._env.action_spec()
+            low, high = action.minimum, action.maximum
+            self.random_state = self._env.random_state
+        else:
+            self._episode = ChunkedEpisode(spec, tree, self.options, coefficients)
+            low, high = self._episode.model.actuator_ctrlrange.T.copy()
+            if self.options.residual:
+                low, high = -np.ones_like(low), np.ones_like(high)
+            self.random_state = np.random.RandomState(spec.seed)
+        self.action_space = spaces.Box(low, high, dtype=np.float64)
+        shapes = self._episode.shapes if self._episode else {
+            name: spec.shape for name, spec in self._env.observation_spec().items()}
+        self.observation_names = {name: shapes[name] for name in OBSERVATIONS}
         boxes = {name: spaces.Box(-np.inf, np.inf, shape, np.float64)
                  for name, shape in self.observation_names.items()}
         size = sum(int(np.prod(shape)) for shape in self.observation_names.values())
@@ -84,59 +113,120 @@ class BrachiEnv(gymnasium.Env):
                                   else spaces.Dict(boxes))
 
     @property
+    def runner(self):
+        """The `TrialRunner` of the episode's compiled model (its joints, markers, steps)."""
+        return self._env.task.runner if self._env is not None else self._episode.runner
+
+    @property
     def joints(self) -> list[str]:
         """Joint names in actuator order: what each action entry sets."""
-        return self.task.runner.joints
+        return self.runner.joints
 
     @property
     def scenario(self) -> Scenario:
-        return self.task.scenario
+        return self.runner.scenario
 
     @property
     def tree(self) -> BehaviourTree:
-        return self.task.tree
+        return self.runner.tree
+
+    @property
+    def physics_dt(self) -> float:
+        """s: one physics step."""
+        return self.runner.dt
 
     @property
     def dt(self) -> float:
-        """s: one step, the physics step."""
-        return self.task.runner.dt
+        """s: one step of this environment, `substeps` physics steps."""
+        return self.runner.dt * self.substeps
 
     @property
     def max_steps(self) -> int:
         """The most steps an episode lasts (a catch at the window's end, then the hold)."""
-        return self.task.runner.n_steps
+        return -(-self.runner.n_steps // self.substeps)
+
+    @property
+    def physics_steps(self) -> int:
+        """The physics steps this episode has run."""
+        return round(self.runner.data.time / self.runner.dt)
+
+    @property
+    def episode(self) -> ChunkedEpisode | None:
+        """With the C engine, the episode underneath (`brachi.envs.chunked`); else None."""
+        return self._episode
+
+    @property
+    def data(self):
+        """The MjData the episode steps (read it; writing to it changes the episode)."""
+        return self.runner.data
 
     @property
     def dm_env(self):
-        """The dm_control Composer environment underneath (`brachi.load`'s)."""
+        """With engine="python", the dm_control Composer environment underneath
+        (`brachi.load`'s); None with the C engine."""
         return self._env
+
+    @property
+    def result(self):
+        """The last episode as a `TrialResult`, once it ended (None before)."""
+        return self._env.task.result if self._env is not None else self._episode.result
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
         if seed is not None:
-            self._env.random_state.seed(int(self.np_random.integers(2**32)))
-        step = self._env.reset()
-        return self._observation(step.observation), self._info()
+            self.random_state.seed(int(self.np_random.integers(2**32)))
+        if self._env is not None:
+            observation = self._observation(self._env.reset().observation)
+        else:
+            observation = self._shape(self._episode.reset(self.random_state))
+        return observation, self._info()
 
     def step(self, action):
-        step = self._env.step(np.asarray(action, dtype=np.float64))
-        terminated = bool(step.last() and step.discount == 0)
-        truncated = bool(step.last() and not terminated)
+        action = np.asarray(action, dtype=np.float64)
+        if self._env is not None:
+            observation, reward, last, discount = self._step_python(action)
+        else:
+            observation, reward, last, discount = self._episode.step(action)
+            observation = self._shape(observation)
+        terminated = bool(last and discount == 0)
+        truncated = bool(last and not terminated)
         info = self._info()
-        if step.last():
-            info["trial"] = self.task.result.summary()
-        return self._observation(step.observation), float(step.reward), terminated, \
-            truncated, info
+        if last:
+            info["trial"] = self.result.summary()
+        return observation, float(reward), terminated, truncated, info
 
     def close(self) -> None:
         if self._env is not None:
             self._env.close()
             self._env = None
+        self._episode = None
+
+    def _step_python(self, action: np.ndarray) -> tuple[Any, float, bool, float]:
+        reward = 0.0
+        for _ in range(self.substeps):
+            step = self._env.step(action)
+            reward += step.reward
+            if step.last():
+                break
+        return self._observation(step.observation), reward, step.last(), step.discount
 
     def _observation(self, observation: Mapping[str, np.ndarray]):
         if self._flatten:
-            return np.concatenate([np.ravel(v).astype(np.float64) for v in observation.values()])
-        return {name: np.asarray(v, np.float64) for name, v in observation.items()}
+            return np.concatenate([np.ravel(observation[k]).astype(np.float64)
+                                   for k in OBSERVATIONS])
+        return {name: np.asarray(observation[name], np.float64) for name in OBSERVATIONS}
+
+    def _shape(self, flat: np.ndarray):
+        if self._flatten:
+            return flat
+        out, k = {}, 0
+        for name, shape in self.observation_names.items():
+            size = int(np.prod(shape))
+            out[name] = flat[k:k + size].reshape(shape)
+            k += size
+        return out
 
     def _info(self) -> dict[str, Any]:
-        return {"time": float(self._env.physics.data.time), "catch_time": self.task.catch_time}
+        catch = (self._env.task.catch_time if self._env is not None
+                 else self._episode.catch_time)
+        return {"time": float(self.runner.data.time), "catch_time": catch}

@@ -43,8 +43,10 @@ def test_a_scenario_file_with_overrides_and_a_dict_of_observations() -> None:
     obs, info = env.reset(seed=1)
     assert set(obs) == set(env.observation_space.spaces) and obs["markers"].shape == (10, 3)
     obs, reward, terminated, truncated, info = env.step(obs["gorilla_ii/servo_setpoints"])
-    assert info == {"time": 0.001, "catch_time": None} and obs["time"][0] == 0.001
-    assert (reward, terminated, truncated) == (0.0, False, False)
+    # 50 Hz: 20 physics steps of 1 ms
+    assert env.unwrapped.substeps == 20 and info["catch_time"] is None
+    assert info["time"] == pytest.approx(0.02) and obs["time"][0] == info["time"]
+    assert -0.1 * 0.02 < reward < 0 and not (terminated or truncated)  # the effort alone
 
 
 def test_one_seed_one_episode() -> None:
@@ -54,7 +56,7 @@ def test_one_seed_one_episode() -> None:
         env = gymnasium.make("brachi/Overhand-v0", overrides=noisy)
         obs, _ = env.reset(seed=seed)
         for _ in range(20):
-            obs, *_ = env.step(env.unwrapped.dm_env.physics.data.ctrl.copy())
+            obs, *_ = env.step(env.unwrapped.data.ctrl.copy())
         return obs
 
     np.testing.assert_array_equal(markers(7), markers(7))
@@ -96,4 +98,6 @@ def test_the_example_catches_at_brachi_trials_physics_step(learned_run: Path, in
     assert trial["caught"] and trial["held"] and episode["held"]
     assert episode["catch_time"] == trial["catch_time"]  # the same physics step
     assert episode["cost"] == trial["cost"] and episode["performance"] == trial["performance"]
-    assert terminated and 1 - trial["cost"] < total < 2 - trial["cost"]  # held, nearer the bar
+    # held (1 + 1) in tolerance (1), nearer the bar (below 1), less the effort
+    assert all(trial["within_tolerance"].values())
+    assert terminated and 3 < total < 4

@@ -14,7 +14,7 @@ import brachi
 from brachi.config import load_scenario
 from brachi.control import desired_trajectories, resolve_coefficients
 from brachi.engine.trial import CATCH_LATE, TrialRunner
-from brachi.envs.episode import COST_CAP
+from brachi.envs.reward import EFFORT
 
 ROOT = Path(__file__).resolve().parents[2]
 OVERHAND = ROOT / "scenarios" / "overhand.yaml"
@@ -100,8 +100,10 @@ def test_a_fall_ends_the_episode_with_discount_0() -> None:
     last = steps[-1]
     assert len(steps) < 50 and last.discount == 0.0
     assert last.observation["grip"].tolist() == [-1, -1]
-    assert last.reward == -COST_CAP  # nothing could be measured: cost inf, counted at the cap
-    assert all(s.discount == 1.0 and s.reward == 0.0 for s in steps[1:-1])
+    assert not env.task.result.held
+    # before the release nothing but the effort: the servos' torque, never above its limit
+    assert all(-EFFORT * 0.002 <= s.reward <= 0 for s in steps[1:])
+    assert all(s.discount == 1.0 for s in steps[1:-1])
 
 
 def test_the_untuned_episode_is_the_untuned_trial() -> None:
@@ -119,12 +121,13 @@ def test_the_untuned_episode_is_the_untuned_trial() -> None:
     assert result.performance == trial.performance and result.cost == trial.cost
     end = steps[-1].observation["time"][0]  # one step after the window closes, as a trial
     assert steps[-1].discount == 1.0 and 0 < end - (runner.window[1] + CATCH_LATE) <= 2 * 0.002
-    shaped = [s.reward for s in steps[1:-1]]
+    rewards = [s.reward for s in steps[1:]]
     release = runner.locomotion_start
-    assert all(r == 0 for s, r in zip(steps[1:], shaped, strict=False)
-               if s.observation["time"][0] <= release)
-    gain = sum(shaped) + steps[-1].reward + trial.cost  # the shaping: nearer the bar, in spacings
-    assert 0 < gain < 1
+    assert all(-EFFORT * 0.002 <= r <= 0 for s, r in zip(steps[1:], rewards, strict=True)
+               if s.observation["time"][0] <= release)  # only the effort before the release
+    # the approach sums to 1 - closest approach / gap (0.40 m), the effort is what is left
+    effort = sum(rewards) - (1 - trial.closest_approach / 0.40)
+    assert -EFFORT * end < effort < 0
 
 
 class TestLoadIsADmEnv(test_utils.EnvironmentTestMixin, unittest.TestCase):
