@@ -20,12 +20,17 @@
    for the GIL takes none, so a ratio above 1 is the cores running slower side by side.
 3. `brachi learn scenarios/overhand.yaml --no-report` as a subprocess, wall time, with the
    default workers and with `--workers 1`.
-4. Peak memory (max resident set size) of this process and of its largest child.
+4. The Gymnasium environment at 50 Hz (`benchmarks/gym_speed.py`): its physics steps per
+   second against the bare loop's on the same model, controls and grip events, with random
+   set-points, random residuals and zero residuals (`gym_ratio`: the lowest; needs
+   Gymnasium, `pip install -e '.[gym]'`).
+5. Peak memory (max resident set size) of this process and of its largest child.
 
 Timings are medians over `--rounds` repetitions, the sides compared taken in turn so that a
 change of machine load hits them alike; the load average is printed. `--json FILE` writes
 the figures, with engine_ratio (C engine / bare loop, the lower of the two trials; above 1:
-faster), threads_speedup (the step's trials on `--workers` threads against one),
+faster), gym_ratio (the Gymnasium environment at 50 Hz / bare loop, the lowest of its
+cases), threads_speedup (the step's trials on `--workers` threads against one),
 learn_default_s and learn_workers1_s (median wall s).
 """
 
@@ -266,6 +271,8 @@ def main() -> None:
     parser.add_argument("--rounds", type=int, default=7, help="repetitions per timing")
     parser.add_argument("--learn-rounds", type=int, default=5,
                         help="repetitions of each `brachi learn` run")
+    parser.add_argument("--gym-episodes", type=int, default=2,
+                        help="episodes of the Gymnasium environment per round and case")
     parser.add_argument("--json", type=Path, metavar="FILE", help="write the figures here")
     args = parser.parse_args()
     print(f"machine: {os.cpu_count()} cores, load average {os.getloadavg()[0]:.2f} "
@@ -303,12 +310,22 @@ def main() -> None:
         print(f"  {label:<16} exit {r['exit']}, {r['wall_s']:.2f} s wall (learning "
               f"{r['learn_s']:.2f} s, {r['trials']} trials, success {r['success']})"
               f"{'' if r['same'] else '  (runs differ!)'}")
+    gym = None
+    try:
+        import gym_speed
+
+        gym = gym_speed.gym_speed(args.rounds, args.gym_episodes)
+        print()
+        gym_speed.report(gym)
+    except ImportError as exc:  # Gymnasium is an extra
+        print(f"\nthe Gymnasium environment: not measured ({exc})")
     me = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     kids = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
     print(f"\npeak memory: this process {me:.0f} MB, largest child {kids:.0f} MB")
     print(f"load average after: {os.getloadavg()[0]:.2f}")
     if args.json:
         doc = {"engine_ratio": min(r["ratio"] for r in engines.values()),
+               "gym_ratio": gym and gym["gym_ratio"], "gym": gym,
                "threads_speedup": steps[False]["speedup"],
                "threads_speedup_reusing": steps[True]["speedup"],
                "bare_threads_speedup": bare["speedup"],

@@ -76,10 +76,13 @@ class Reward:
         return reward + self.effort(forces)
 
     def effort(self, forces: np.ndarray) -> float:
-        """-EFFORT * dt * sum over the rows (physics steps) of mean((force / limit)^2)."""
-        load = np.square(forces * self.inverse_limit).mean(axis=-1).sum()
-        return -EFFORT * self.dt * (float(load) if math.isfinite(load) else forces.size
-                                    / self.inverse_limit.size)
+        """-EFFORT * dt * sum over the rows (physics steps) of mean((force / limit)^2); a row
+        that is not finite (a divergence) counts as every servo at its limit."""
+        scaled = (forces * self.inverse_limit).ravel()
+        load = float(scaled @ scaled) / self.inverse_limit.size
+        if not math.isfinite(load):
+            load = scaled.size / self.inverse_limit.size
+        return -EFFORT * self.dt * load
 
     @staticmethod
     def end(result: TrialResult) -> float:
