@@ -14,8 +14,8 @@ Each physics step earns (an action earns the sum over its physics steps):
 - effort, in [-EFFORT * T, 0] over an episode of T s: -EFFORT * dt * the mean over the 20
   servos of (torque / its limit)^2. The servos are torque-limited and the paper's motion
   is a smooth one; without it a policy may chatter between saturated set-points at no cost.
-  It is small (a robot hanging still spends about 0.01 a second): it breaks ties, it does
-  not rule.
+  It is small (the untuned motion spends 0.012 in its 7 s, random set-points about 0.4): it
+  breaks ties, it does not rule.
 
 and the episode's last step earns, from the judged trial (`brachi trial`'s own numbers):
 
