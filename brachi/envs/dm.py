@@ -26,12 +26,14 @@ from brachi.config.checks import coefficient_problems
 from brachi.config.validation import SET
 from brachi.control import desired_trajectories, resolve_coefficients
 from brachi.envs.episode import TrialTask
+from brachi.envs.options import EnvOptions, env_options
 from brachi.sim.task import PREFIX, Brachiation
 
 __all__ = [
     "build_task",
     "checked_coefficients",
     "checked_overrides",
+    "checked_scenario",
     "export_xml",
     "initial_posture",
     "load",
@@ -60,12 +62,17 @@ def build_task(
     scenario: Scenario,
     tree: BehaviourTree,
     coefficients: Mapping[str, float] | None = None,
+    options: EnvOptions | None = None,
 ) -> TrialTask:
-    """The Composer task of ``scenario``, its servos set to the tree's posture at t = 0 s."""
+    """The Composer task of ``scenario``, its servos set to the tree's posture at t = 0 s;
+    options: the action mode and residual scale (`brachi.envs.options`)."""
     # The robot's actuator list gives the joint order without compiling the model.
     probe = Brachiation(scenario)
     joints = [_joint_name(a.joint) for a in probe.robot.actuators]
-    return TrialTask(scenario, tree, initial_posture(scenario, tree, joints, coefficients))
+    options = options or EnvOptions(control_hz=None)
+    return TrialTask(scenario, tree, initial_posture(scenario, tree, joints, coefficients),
+                     residual=options.residual, residual_scale=options.residual_scale,
+                     coefficients=dict(coefficients or {}))
 
 
 def load(
@@ -73,29 +80,43 @@ def load(
     overrides: Sequence[str] = (),
     *,
     coefficients: Mapping[str, float] | None = None,
+    **options: object,
 ) -> composer.Environment:
     """A Composer environment of the scenario file, ``KEY=VALUE`` overrides applied: one trial
     whose set-points the agent gives, one physics step per action (`brachi.envs.episode`).
 
-    Actions are the 20 servo set-points (rad, actuator order, within the joint ranges);
-    ``reset()`` hangs the robot from the start bar by both hands in the behaviour tree's
-    posture at t = 0 s (with ``coefficients``). The environment's random state is seeded with
-    the scenario's ``seed``.
+    Actions (``action_mode``): ``"setpoints"`` (the default), the 20 servo set-points (rad,
+    actuator order, within the joint ranges); ``"residual"``, 20 offsets in [-1, 1], times
+    ``residual_scale`` rad (default 0.2), added to the behaviour tree's set-points of that
+    step. ``reset()`` hangs the robot from the start bar by both hands in the behaviour tree's
+    posture at t = 0 s (with ``coefficients``, which also give the residual mode's
+    set-points). The environment's random state is seeded with the scenario's ``seed``.
 
     Raises:
         brachi.config.ConfigError: the scenario or its behaviour file is invalid, an override
-        is no ``KEY=VALUE`` text or sets what the scenario does not allow, or a coefficient
-        is none of the tree's or no value it may take.
+        is no ``KEY=VALUE`` text or sets what the scenario does not allow, a coefficient is
+        none of the tree's or no value it may take, or an option is unknown or bad.
     """
-    try:
-        scenario, tree = load_scenario(scenario_path, checked_overrides(overrides))
-    except ConfigError as err:  # an override's problem at its place in the list given
-        raise ConfigError([replace(p, file="overrides") if p.file == SET else p
-                           for p in err.problems]) from None
-    task = build_task(scenario, tree, checked_coefficients(coefficients, tree))
+    checked = env_options(options, control_hz=None, allowed=("action_mode", "residual_scale"))
+    scenario, tree, _, coefficients = checked_scenario(scenario_path, overrides, coefficients)
+    task = build_task(scenario, tree, coefficients, checked)
     # legacy_step=False: each step is one mj_step, as a trial steps
     return composer.Environment(task, random_state=scenario.seed, legacy_step=False,
                                 strip_singleton_obs_buffer_dim=True)
+
+
+def checked_scenario(path: str | os.PathLike[str], overrides: object, coefficients: object
+                     ) -> tuple[Scenario, BehaviourTree, list[str], dict[str, float] | None]:
+    """The scenario file (or shipped scenario) with `overrides`, its tree, the overrides and
+    the coefficients, each checked as the command line checks them: a ConfigError at
+    ``overrides:N:COL`` or ``coefficients: NAME`` for a bad one."""
+    overrides = checked_overrides(overrides)
+    try:
+        scenario, tree = load_scenario(path, overrides)
+    except ConfigError as err:  # an override's problem at its place in the list given
+        raise ConfigError([replace(p, file="overrides") if p.file == SET else p
+                           for p in err.problems]) from None
+    return scenario, tree, overrides, checked_coefficients(coefficients, tree)
 
 
 def checked_overrides(overrides: object) -> list[str]:
@@ -115,13 +136,13 @@ def checked_coefficients(coefficients: Mapping[str, float] | None,
                          tree: BehaviourTree) -> dict[str, float] | None:
     """`coefficients` checked as a learned.yaml's are: every name some behaviour's, every value
     a finite number, timing coefficients where Eq. 2 holds (a ConfigError at
-    ``coefficients:1:1: NAME: ...`` naming each that is not)."""
+    ``coefficients: NAME: ...`` naming each that is not)."""
     if coefficients is None:
         return None
     wrong = coefficient_problems(dict(coefficients) if isinstance(coefficients, Mapping)
                                  else coefficients, tree)
     if wrong:
-        raise ConfigError([Problem("coefficients", 1, 1, name, message)
+        raise ConfigError([Problem("coefficients", 0, 0, name, message)
                            for name, message, _ in wrong])
     return {name: float(value) for name, value in coefficients.items()}
 

@@ -214,11 +214,11 @@ def test_a_file_system_that_says_no_is_a_line_that_names_the_place(
 
 
 @pytest.mark.parametrize(("kwargs", "message"), [
-    ({"coefficients": {"t3": 0}}, "coefficients:1:1: t3: timing coefficient 't3' must be above 0"),
-    ({"coefficients": {"zz": 1.0}}, "coefficients:1:1: zz: no behaviour names coefficient 'zz'"),
-    ({"coefficients": {"r3": "big"}}, "coefficients:1:1: r3: must be a finite number, got 'big'"),
-    ({"coefficients": {"r3": float("nan")}}, "coefficients:1:1: r3: must be a finite number"),
-    ({"coefficients": [1.0]}, "coefficients:1:1: must be a mapping of coefficient names"),
+    ({"coefficients": {"t3": 0}}, "coefficients: t3: timing coefficient 't3' must be above 0"),
+    ({"coefficients": {"zz": 1.0}}, "coefficients: zz: no behaviour names coefficient 'zz'"),
+    ({"coefficients": {"r3": "big"}}, "coefficients: r3: must be a finite number, got 'big'"),
+    ({"coefficients": {"r3": float("nan")}}, "coefficients: r3: must be a finite number"),
+    ({"coefficients": [1.0]}, "coefficients: must be a mapping of coefficient names"),
     ({"overrides": "seed=3"}, "overrides:1:1: give a list of 'KEY=VALUE' texts"),
     ({"overrides": ["seed=1", "ladder.spacing=wide"]},
      "overrides:2:16: ladder.spacing: must be a number, got 'wide'"),
