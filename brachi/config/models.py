@@ -458,6 +458,20 @@ class LearningSpec(Strict):
 class ContinuousSpec(Strict):
     """Continuous locomotion along the ladder (`brachi replay`)."""
 
+    gait: Literal["hang", "swing"] = Field(
+        default="hang",
+        description="how one move follows another. hang: after a sensed catch the robot "
+        "hangs from both bars for release_delay, the rear hand lets go and the next move "
+        "starts there (its secondary swing, then locomotion: the paper's Figure 21). swing: "
+        "the next move starts at the sensed catch itself: its rear hand lets go release_delay "
+        "(times its release_timing coefficient) later and its tree plays from "
+        "secondary_from, so a later move runs catch to catch and learns its own release")
+    release_timing: Name | None = Field(
+        default=None,
+        description="gait swing: the coefficient (one of `coefficients`, dimensionless, 1: "
+        "release_delay as given) that scales a later move's release_delay, learned with its "
+        "other coefficients; the tree's coefficient of that name must drive nothing the "
+        "later moves play")
     secondary_from: Finite | None = Field(
         default=None, ge=0,
         description="s of tree time where the secondary swing starts: the latter part of the "
@@ -496,12 +510,32 @@ class ContinuousSpec(Strict):
         description="number of starts a later move's learning may take: from the move "
         "before's coefficients, then (when that ends without a held catch) from other "
         "learned moves', each with a fresh W")
+    initial: dict[Name, Finite] = Field(
+        default_factory=dict,
+        description="values (dimensionless) that the first later move's learning starts "
+        "from, over move 0's learned coefficients (default: none, move 0's): a periodic "
+        "move's designed start, when it is not move 0's motion")
     indices: dict[Name, IndexSpec | Literal["same"]] = Field(
         default_factory=dict,
         description="the indices the moves after the first are learned to, each a new index "
         "or `same` (the one of that name in `indices`); default: `indices`. A move that starts "
         "swinging reaches the bar in another posture than the first move's target motion, and "
         "its jaw closes only if the hand arrives slow")
+
+    @model_validator(mode="after")
+    def _release_timing_learned(self) -> ContinuousSpec:
+        if self.release_timing is not None:
+            if self.gait != "swing":
+                raise ValueError("release_timing: a later move learns its release only in "
+                                 "the swing gait (gait: swing), where it starts at the catch")
+            if self.release_timing not in self.coefficients:
+                raise ValueError(f"release_timing: '{self.release_timing}' is not one of "
+                                 f"continuous.coefficients {list(self.coefficients)}")
+        for name in self.initial:
+            if name not in self.coefficients:
+                raise ValueError(f"initial.{name}: not one of continuous.coefficients "
+                                 f"{list(self.coefficients)}")
+        return self
 
 
 class Scenario(Strict):

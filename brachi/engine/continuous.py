@@ -27,9 +27,10 @@ from brachi.engine.moves import LocomotionResult, Move, MoveStart
 from brachi.engine.trial import TrialRunner
 from brachi.measure.tracking import Record, sample
 from brachi.sim.cog_model import cog_model
+from brachi.sim.energy import positive_power, robot_mass, running_sum
 from brachi.sim.grip import GripState
 from brachi.sim.robot import SIDES
-from brachi.sim.sensors import LINVEL, POS, columns, site_columns
+from brachi.sim.sensors import LINVEL, POS, XAXIS, columns, site_columns
 from brachi.sim.stepper import Stepper
 from brachi.sim.task import PREFIX, GripCheck
 
@@ -39,12 +40,13 @@ __all__ = ["ContinuousRunner", "LocomotionResult", "Move", "MoveColumns", "MoveS
 @dataclass(frozen=True)
 class MoveColumns:
     """Where the C engine's sensor and state rows hold what a move reads: every marker of
-    either side (site), each grip site's position and velocity and each wrist's force (by
-    side), and qpos in a state row."""
+    either side (site), each grip site's position, velocity and grip axis's x component and
+    each wrist's force (by side), and qpos in a state row."""
 
     site: np.ndarray
     grip: dict[str, np.ndarray]
     speed: dict[str, np.ndarray]
+    xaxis: dict[str, int]
     wrist: dict[str, np.ndarray]
     qpos: slice
 
@@ -55,6 +57,7 @@ class MoveColumns:
         return cls(site=site_columns(model, POS, sites),
                    grip={s: columns(model, f"{POS}grip_{s}") for s in SIDES},
                    speed={s: columns(model, f"{LINVEL}{s}") for s in SIDES},
+                   xaxis={s: int(columns(model, f"{XAXIS}{s}")[0]) for s in SIDES},
                    wrist={s: np.arange(force_adr[s], force_adr[s] + 3) for s in SIDES},
                    qpos=slice(qpos, qpos + model.nq))
 
@@ -71,6 +74,8 @@ class ContinuousRunner(TrialRunner):
         spec = scenario.continuous
         self.secondary_from = (spec.secondary_from if spec.secondary_from is not None
                                else 0.5 * self.locomotion_start)
+        if spec.release_timing is not None:
+            self._check_release_timing(spec.release_timing)
         self.blend = spec.blend
         self.all_sites = {n: self.model.site(f"{PREFIX}{n}").id for n in
                            sorted({*self.markers, *(mirrored(m) for m in self.markers)})}
@@ -83,6 +88,28 @@ class ContinuousRunner(TrialRunner):
         self.cog_mirror = cog_model(self.model, other, prefix=PREFIX)
         self._eq = np.array([i for side in sorted(self.grips.eq) for i in self.grips.eq[side]])
         self.move_cols = MoveColumns.of(self.model, list(self.all_sites), self.grips.force_adr)
+        self.damping = self.model.dof_damping[self.dof].copy()  # N m s/rad, by servo
+        self.mass = robot_mass(self.model, self.torso)
+
+    def _check_release_timing(self, name: str) -> None:
+        """The swing gait's release coefficient must time the release alone: no behaviour
+        of a coordinator the later moves play (from secondary_from on) may name it, but one
+        whose primitive is flat (every knot the same: Eqs. 1 and 2 leave it as it is)."""
+        windows = self.tree.windows()
+        for cname, coord in self.tree.coordinators.items():
+            if windows[cname][1] <= self.secondary_from:
+                continue
+            for bname, behaviour in coord.behaviours.items():
+                flat = all(k.angles == behaviour.knots[0].angles for k in behaviour.knots)
+                if not flat and (name == behaviour.timing or name in behaviour.amplitude):
+                    raise ValueError(
+                        f"continuous.release_timing: '{name}' is also a coefficient of "
+                        f"coordinators.{cname}.behaviours.{bname}, which the later moves play "
+                        f"(the tree from secondary_from {self.secondary_from:g} s on): give "
+                        "a coefficient that drives nothing there")
+        if name not in self.tree.coefficient_names():
+            raise ValueError(f"continuous.release_timing: no behaviour names coefficient "
+                             f"'{name}'")
 
     def move_desired(self, coeffs: dict[str, float], tau0: float, side: str) -> np.ndarray:
         """Set-points (steps x actuators) from tree time tau0 to the end, for free hand side."""
@@ -134,6 +161,7 @@ class ContinuousRunner(TrialRunner):
             last = stepper.run(schedule.limit, schedule)
         self.last_events = list(stepper.state.events)
         self.count_steps(stepper)
+        self.meter(schedule, start, last)
         self._measure_moves(schedule.log, schedule.sites[:last + 1], schedule.com[:last + 1],
                             list(self.all_sites), seed, schedule.base)
         frames, every = schedule.frames, schedule.frame_every
@@ -143,7 +171,39 @@ class ContinuousRunner(TrialRunner):
             duration=float(self.data.time),
             frames=np.array(frames) if frames else None,
             frame_times=np.arange(len(frames)) * every * self.dt if frames else None,
-            failure=stepper.failure, warnings=list(stepper.warnings), starts=schedule.starts)
+            failure=stepper.failure, warnings=list(stepper.warnings), starts=schedule.starts,
+            speed_limits={j: float(v) for j, v in zip(self.joints, self.speed_limits,
+                                                      strict=True)})
+
+    def metered(self, schedule: MoveSchedule, lo: int, hi: int,
+                work: float = 0.0, peak: np.ndarray | None = None) -> tuple[float, np.ndarray]:
+        """The servos' positive work (J, added on to `work`) and each joint's largest speed
+        (rad/s, beside `peak`) over the run's steps lo .. hi - 1 (`brachi.sim.energy`)."""
+        force, velocity = schedule.force[lo:hi], schedule.velocity[lo:hi]
+        work = running_sum(work, positive_power(force, velocity, self.damping) * self.dt)
+        speed = np.abs(velocity).max(axis=0) if hi > lo else np.zeros(len(self.joints))
+        return work, speed if peak is None or peak.size == 0 else np.maximum(peak, speed)
+
+    def meter(self, schedule: MoveSchedule, start: MoveStart | None, last: int) -> None:
+        """Each move's work and joint speeds from the move before's sensed catch (move 0 of a
+        run from rest: from rest; the first move of a run from a `MoveStart`: what it
+        carries, then on) to its own catch, or to the run's last step without one."""
+        axes, base = self.scenario.ladder.axes, schedule.base
+        for j, move in enumerate(schedule.log):
+            move.mass = self.mass
+            move.distance = float(axes[move.to_bar][0] - axes[move.from_bar][0])
+            if j > 0:
+                lo, carried = schedule.log[j - 1].catch_step - base, (0.0, None)
+                move.since = schedule.log[j - 1].catch_time
+            elif start is not None:
+                lo, carried, move.since = 0, (start.work, start.peak), start.since
+            else:
+                lo, carried = 0, (0.0, None)
+            hi = move.catch_step - base if move.catch_step is not None else last
+            work, peak = self.metered(schedule, lo, hi, *carried)
+            move.positive_work = work
+            move.peak_joint_speed = {n: float(v) for n, v in zip(self.joints, peak,
+                                                                 strict=True)}
 
     def snapshot(self, state: GripState, index: int, side: str, from_bar: int, step: int,
                  time: float, held: np.ndarray) -> MoveStart:

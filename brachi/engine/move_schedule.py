@@ -25,7 +25,15 @@ class MoveSchedule:
     move's table, blended from the frozen ones; frozen from the sensed catch on), when each
     hand lets go, when a move starts, misses or the run ends. Steps are counted from the run
     at rest (`base` + the loop's step), so a run from a `MoveStart` times everything as the
-    run it came from."""
+    run it came from.
+
+    `continuous.gait` says where a later move starts. hang: at the rear hand's release,
+    `continuous.release_delay` after the sensed catch (the robot hangs from both bars
+    meanwhile). swing: at the sensed catch itself; the move holds the frozen set-points
+    for its `lead` (release_delay times its `continuous.release_timing` coefficient), then
+    lets go with its free hand, the rear one, and plays its table: a later move runs from
+    catch to catch, and its trials (from a `MoveStart` taken at the catch) learn when it
+    lets go."""
 
     def __init__(self, runner: ContinuousRunner, stepper: Stepper, moves: int,
                  coeffs: list[dict[str, float]], frame_rate: float, base: int = 0) -> None:
@@ -33,9 +41,14 @@ class MoveSchedule:
         self.runner, self.stepper, self.moves, self.base = runner, stepper, moves, base
         self.data, self.state, self.coeffs = runner.data, stepper.state, coeffs
         self.sense = LoadSense(runner.model, runner.grips)
-        delay = scenario.continuous.release_delay
-        self.delay_steps = int(round((scenario.grip.release_delay if delay is None
-                                      else delay) / dt))
+        spec = scenario.continuous
+        self.swing, self.release_timing = spec.gait == "swing", spec.release_timing
+        self.delay = scenario.grip.release_delay if spec.release_delay is None \
+            else spec.release_delay
+        self.delay_steps = int(round(self.delay / dt))
+        self.lead = 0  # steps the move's frozen set-points hold before its table starts
+        self.meter: CatchMeter | None = None
+        self.meter_move: Move | None = None  # the move whose catch the meter measures
         self.hold_steps = int(round(scenario.trial.hold / dt))
         self.blend_steps = max(1, int(round(runner.blend / dt)))
         self.log: list[Move] = []
@@ -44,11 +57,19 @@ class MoveSchedule:
         self.rear_release: int | None = None
         self.fell, self.reason = False, ""
         self.ids = list(runner.all_sites.values())
-        per_move = runner.tree.end - runner.secondary_from + self.delay_steps * dt + 0.5
+        longest = self.delay * (scenario.learning.bounds[1] if self.release_timing else 1.0)
+        per_move = runner.tree.end - runner.secondary_from + max(self.delay_steps * dt,
+                                                                 longest) + 0.5
         self.limit = int(math.ceil(((runner.tree.end if base == 0 else 0.0)
                                     + moves * per_move + 1.0) / dt))
         self.sites = np.empty((self.limit + 1, len(self.ids), 3))
         self.com = np.empty((self.limit + 1, 3))
+        # each step's actuator forces and the actuated joints' velocities after it: what the
+        # servos' work and speeds are metered from (`ContinuousRunner.meter`)
+        nu = runner.model.nu
+        self.force = np.zeros((self.limit + 1, nu))
+        self.velocity = np.zeros((self.limit + 1, nu))
+        self.qvel, self.dof = self.data.qvel, runner.dof_index
         self.frame_every = int(round(1.0 / (frame_rate * dt))) if frame_rate > 0 else 0
         self.frames: list[np.ndarray] = []
 
@@ -61,21 +82,34 @@ class MoveSchedule:
         self.log.append(self.move)
         self.side, self.tau0, self.desired, self.start = runner.free, 0.0, desired, 0
         self.blend_from = desired[0].copy()
-        self.meter: CatchMeter | None = None
+        self.meter, self.lead = None, 0
 
     def begin(self, index: int, side: str, from_bar: int, step: int, t: float,
               held: np.ndarray) -> None:
-        """Move `index` from step `step` (s `t`): the secondary swing, blended from `held`."""
+        """Move `index` from step `step` (s `t`): the secondary swing, blended from `held`
+        (swing gait: after `held` for the move's lead, when its free hand lets go)."""
         runner = self.runner
         self.side, self.tau0 = side, runner.secondary_from
         values = self.coeffs[min(len(self.log), len(self.coeffs) - 1)]
         self.desired = runner.move_desired(values, self.tau0, side)
         self.start, self.blend_from, self.held = step, held, None
         self.sense.reset()
-        self.meter = None
-        self.move = Move(index, side, from_bar, from_bar + 1, release_time=t,
-                         locomotion_time=t + runner.locomotion_start - self.tau0)
+        if self.meter is not None and self.meter.done:
+            self.meter = None
+        self.lead = self.delay_steps_of(values) if self.swing else 0
+        release = t if not self.lead else (step + self.lead) * runner.dt
+        locomotion = release + runner.locomotion_start - self.tau0 \
+            if runner.locomotion_start >= self.tau0 else release  # (no secondary swing)
+        self.move = Move(index, side, from_bar, from_bar + 1, release_time=release,
+                         locomotion_time=locomotion)
         self.log.append(self.move)
+
+    def delay_steps_of(self, values: dict[str, float]) -> int:
+        """Steps from a sensed catch to the rear hand's release for a move with these
+        coefficients: release_delay, times its release_timing coefficient (swing gait)."""
+        if self.release_timing is None:
+            return self.delay_steps
+        return int(round(self.delay * values[self.release_timing] / self.runner.dt))
 
     def record(self, i: int) -> None:
         data = self.data
@@ -86,21 +120,20 @@ class MoveSchedule:
 
     def controls(self, i: int) -> np.ndarray:
         runner, move, side = self.runner, self.move, self.side
-        k = self.base + i - self.start  # steps into this move's set-point table
-        locomotion = k >= int(round((runner.locomotion_start - self.tau0) / runner.dt))
-        if move.index == 0 and locomotion and \
-                self.state.holding[side] == runner.scenario.ladder.start:
-            self.stepper.open(side)
+        k = self.base + i - self.start - self.lead  # steps into this move's set-point table
+        locomotion = k >= max(0, int(round((runner.locomotion_start - self.tau0) / runner.dt)))
+        if locomotion and self.state.holding[side] not in (NO_BAR, move.to_bar):
+            self.stepper.open(side)  # the free hand lets go (move 0's, or the swing gait's)
         self.stepper.check.armed = {side: move.to_bar} if locomotion and self.held is None \
             else {}
         if self.held is not None:
             return self.held
         if locomotion:
             self._approach(side, move)
-        w = min(1.0, k / self.blend_steps) if move.index > 0 else 1.0
+        w = max(0.0, min(1.0, k / self.blend_steps)) if move.index > 0 else 1.0
         w = w * w * (3 - 2 * w)  # smoothstep from the held set-points
         desired = self.desired
-        return (1 - w) * self.blend_from + w * desired[min(k, len(desired) - 1)]
+        return (1 - w) * self.blend_from + w * desired[min(max(k, 0), len(desired) - 1)]
 
     def _approach(self, side: str, move: Move) -> None:
         """The free grip site's least distance to the bar it reaches for, and its speed."""
@@ -111,28 +144,35 @@ class MoveSchedule:
         if move.closest_approach is None or gap < move.closest_approach:
             move.closest_approach = gap
             move.approach_speed = grips.speed(self.runner.model, self.data, side)
+            move.approach_misalignment = grips.misalignment(self.data, side)
 
     def after_step(self, i: int, caught: str | None) -> None:
         runner, move, side, stepper = self.runner, self.move, self.side, self.stepper
+        self.force[i] = self.data.actuator_force
+        self.velocity[i] = self.qvel[self.dof]
         a = self.base + i  # the step since the run began at rest
         t = (a + 1) * runner.dt
-        if caught == side and self.meter is None:  # the jaw closed: what the catch does
-            self.meter = CatchMeter(runner.model, runner.grips, side)
+        if caught == side and (self.meter is None or self.meter.done):  # the jaw closed
+            self.meter, self.meter_move = CatchMeter(runner.model, runner.grips, side), move
         elif self.meter is not None and not self.meter.done:
-            self.meter.step(self.data)
-            move.catch_work, move.catch_peak_force = self.meter.work, self.meter.peak_force
+            self.meter.step(self.data)  # (in the swing gait, maybe into the next move)
+            self.meter_move.catch_work = self.meter.work
+            self.meter_move.catch_peak_force = self.meter.peak_force
         if self.held is None and self.state.holding[side] == move.to_bar and \
                 self.sense(self.data, side):  # the catching arm's sensor: it carries the body
-            move.catch_time, move.caught = t, True
+            move.catch_time, move.caught, move.catch_step = t, True, a + 1
             self.held = self.data.ctrl.copy()
             if move.index == 0:
                 runner.lanes[side] = float(self.data.site_xpos[runner.all_sites[
                     f"hand_{side}"]][0])
-            self.rear_release = a + 1 + self.delay_steps
+            if self.swing:
+                self._catch_to_catch(i, t)
+            else:
+                self.rear_release = a + 1 + self.delay_steps
         if stepper.none_held:
             self.fell, self.reason, stepper.stop = True, f"fell at t={t:.2f} s", i + 1
         elif self.held is None and \
-                self.tau0 + (a - self.start) * runner.dt > runner.tree.end + 0.1:
+                self.tau0 + (a - self.start - self.lead) * runner.dt > runner.tree.end + 0.1:
             self.reason = f"move {move.index} missed bar {move.to_bar}"
             stepper.stop = i + 1
         elif a + 1 == self.rear_release:
@@ -157,16 +197,16 @@ class MoveSchedule:
         return max(min(ends), i + 1)
 
     def _locomotion_steps(self) -> int:
-        """Steps into a move's set-point table where its locomotion starts (`controls`)."""
+        """Steps from a move's start to where its locomotion starts (`controls`)."""
         runner = self.runner
-        return int(round((runner.locomotion_start - self.tau0) / runner.dt))
+        return max(0, int(round((runner.locomotion_start - self.tau0) / runner.dt))) + self.lead
 
     def _miss_step(self, i: int) -> int:
         """The first step from i whose after_step finds the bar missed, by the same sums."""
         runner = self.runner
         limit, dt = runner.tree.end + 0.1, runner.dt
-        k = max(i, int((limit - self.tau0) / dt) + self.start - self.base - 2)
-        while not self.tau0 + (self.base + k - self.start) * dt > limit:
+        k = max(i, int((limit - self.tau0) / dt) + self.start + self.lead - self.base - 2)
+        while not self.tau0 + (self.base + k - self.start - self.lead) * dt > limit:
             k += 1
         return k
 
@@ -174,11 +214,11 @@ class MoveSchedule:
         """`controls` of steps a .. b - 1, none of which opens a grip or changes the arming."""
         if self.held is not None:
             return self.held
-        k = self.base + np.arange(a, b) - self.start
-        w = (np.minimum(1.0, k / self.blend_steps) if self.move.index > 0
+        k = self.base + np.arange(a, b) - self.start - self.lead
+        w = (np.clip(k / self.blend_steps, 0.0, 1.0) if self.move.index > 0
              else np.ones(len(k)))
         w = w * w * (3 - 2 * w)
-        desired = self.desired[np.minimum(k, len(self.desired) - 1)]
+        desired = self.desired[np.clip(k, 0, len(self.desired) - 1)]
         return (1 - w)[:, None] * self.blend_from + w[:, None] * desired
 
     def cut(self, a: int, sensors: np.ndarray) -> int:
@@ -192,6 +232,8 @@ class MoveSchedule:
         """`record` and `controls` of steps a + 1 .. b - 1 and `after_step` of a .. b - 1,
         from rollout's states and sensor data (row k - a: after and during step k)."""
         runner = self.runner
+        self.force[a:b] = sensors[:b - a, runner.cols.force]
+        self.velocity[a:b] = states[:b - a, runner.cols.qvel]
         if b - a > 1:
             before = sensors[:b - a - 1]  # what step k reads before it was computed in k - 1
             self.sites[a + 1:b] = before[:, runner.move_cols.site]
@@ -229,18 +271,47 @@ class MoveSchedule:
                 move.closest_approach = gap
                 move.approach_speed = float(np.linalg.norm(
                     rows[r, runner.move_cols.speed[self.side]]))
+                move.approach_misalignment = math.acos(min(1.0, abs(float(
+                    rows[r, runner.move_cols.xaxis[self.side]]))))
+
+    def _catch_to_catch(self, i: int, t: float) -> None:
+        """Swing gait, at a sensed catch: the next move's start is kept, and the next move
+        starts here (its free hand, the rear one, lets go after its lead); after the last
+        move the rear hand lets go release_delay (times this move's release_timing
+        coefficient) later, and the run hangs on a hold and ends."""
+        runner, move = self.runner, self.move
+        a = self.base + i + 1
+        start = runner.snapshot(self.state, move.index + 1, OTHER[self.side], move.to_bar, a,
+                                t, self.held)
+        start.since = move.catch_time  # (nothing metered since the catch yet)
+        start.work, start.peak = runner.metered(self, a - self.base, a - self.base)
+        self.starts.append(start)
+        if len(self.log) == self.moves:
+            values = self.coeffs[min(len(self.log) - 1, len(self.coeffs) - 1)]
+            self.rear_release = a + self.delay_steps_of(values)
+            return
+        self.begin(move.index + 1, OTHER[self.side], move.to_bar, a, t, self.held)
 
     def _next_move(self, i: int, t: float) -> None:
         """The rear hand lets go; the next move starts, or the run hangs on a hold and ends.
-        Either way the next move's start is kept."""
+        Either way the next move's start is kept (swing gait: the run's last hold, its start
+        kept at the catch)."""
         runner, move, stepper = self.runner, self.move, self.stepper
         self.rear_release = None
         other = OTHER[self.side]
         if self.state.holding[other] != NO_BAR:
             stepper.open(other)
+        if self.swing:
+            stepper.stop, self.reason = i + 1 + self.hold_steps, f"{self.moves} moves done"
+            return
         a = self.base + i + 1
-        self.starts.append(runner.snapshot(self.state, move.index + 1, other, move.to_bar, a,
-                                           t, self.held))
+        start = runner.snapshot(self.state, move.index + 1, other, move.to_bar, a, t,
+                                self.held)
+        # the servos' work and speeds since this move's catch, carried to the next move
+        lo = move.catch_step - self.base
+        start.since = move.catch_time
+        start.work, start.peak = runner.metered(self, lo, i + 1)
+        self.starts.append(start)
         if len(self.log) == self.moves:  # hang on from the last bar to show it holds
             stepper.stop, self.reason = i + 1 + self.hold_steps, f"{self.moves} moves done"
             return

@@ -49,6 +49,7 @@ from brachi.runs.records import move_verdict
 __all__ = ["MoveTrials", "MovesResult", "carried", "learn_moves", "move_scenario",
            "SAME_GEOMETRY"]
 
+PACE = ("catch_to_catch", "speed", "positive_work", "cost_of_transport", "peak_joint_speed")
 SAME_GEOMETRY = 1e-3  # m: moves whose gap and rise differ less are the same move
 SAME = "the same hand, gap and rise"  # why a move starts from a learned move's coefficients
 SIDE = {"l": "left", "r": "right"}
@@ -65,6 +66,7 @@ class MoveTrials:
         self.specs = dict(specs)
         self.flip = {n: mirror_flips(s) for n, s in specs.items()}
         self.after: dict[tuple, MoveStart] = {}  # coefficients -> where the next move starts
+        self.paces: dict[tuple, dict] = {}  # coefficients -> the held move's pace and energy
 
     def coefficients(self, values: dict[str, float] | None = None) -> dict[str, float]:
         return self.runner.coefficients(self.initial, values)
@@ -81,6 +83,7 @@ class MoveTrials:
                     and result.stop_reason.endswith("moves done"))
         if held:
             self.after[_key(coeffs)] = result.starts[-1]
+            self.paces[_key(coeffs)] = {n: getattr(move, n) for n in PACE}
         return TrialResult(
             coefficients=coeffs, caught=move.caught, held=held, catch_time=move.catch_time,
             release_time=move.locomotion_time, bar_to_bar=move.bar_to_bar,
@@ -95,6 +98,13 @@ class MoveTrials:
     def start_after(self, coefficients: dict[str, float]) -> MoveStart | None:
         """Where the next move starts after the held trial with these coefficients."""
         return self.after.get(_key(self.coefficients(coefficients)))
+
+
+def pace_of(held: dict[tuple, dict], coefficients: dict[str, float]) -> dict:
+    """A held trial's pace and energy (`PACE`: catch-to-catch time, s; speed along the
+    ladder, m/s; the servos' positive work, J; cost of transport, J/(kg m); each joint's
+    largest speed, rad/s) from `MoveTrials.paces`, by its full coefficients."""
+    return dict(held.get(_key(coefficients), dict.fromkeys(PACE)))
 
 
 def _key(coeffs: dict[str, float]) -> tuple:
@@ -155,8 +165,8 @@ def learn_moves(scenario: Scenario, tree: BehaviourTree, first: dict[str, float]
     trial), steps, n_trials, coefficients (learned), cost (each current trial's), catch_time,
     bar_to_bar (s), catch_trial and catch_cost (the trial that met the success rule, None when
     none did), within_tolerance (that trial had every index within its tolerance) and
-    outside_tolerance (the indices it had outside), notes, rail_events and trials.
-    `on_move(record)` after each move.
+    outside_tolerance (the indices it had outside), notes, rail_events and trials; and that
+    trial's pace and energy (`PACE`, `pace_of`). `on_move(record)` after each move.
     """
     ladder, spec = scenario.ladder, move_scenario(scenario)
     runner = ContinuousRunner(spec, tree)  # measures the move's indices
@@ -168,11 +178,14 @@ def learn_moves(scenario: Scenario, tree: BehaviourTree, first: dict[str, float]
         return out
     start, previous = warm.starts[0], dict(runner.coefficients(first))
     jacobian, first_all = None, dict(previous)
+    if scenario.continuous.initial:  # the periodic move's designed start
+        previous = first_all = {**previous, **scenario.continuous.initial}
     for k in range(1, scenario.continuous.moves):
         bar = ladder.start + k
         gap, rise = ladder.gap(bar + 1), ladder.rise(bar + 1)
         starts = _starts(out.moves, k, start.free_hand, gap, rise, previous, first_all)
         attempts: list[tuple[int, str, LearnResult]] = []
+        paces: dict[tuple, dict] = {}
         while len(attempts) < min(len(starts), scenario.continuous.attempts):
             origin, why, initial = starts[len(attempts)]
             trials = MoveTrials(runner, start, initial)
@@ -180,12 +193,15 @@ def learn_moves(scenario: Scenario, tree: BehaviourTree, first: dict[str, float]
                            max_trials=default_budget(spec), any_role=True,
                            jacobian=carried(jacobian, spec.learning.learner, why, attempts))
             attempts.append((origin, why, result))
+            paces.update(trials.paces)
             if result.success:
                 break
             if (held := best_held(result, why, len(starts) > len(attempts))) is not None:
                 starts.insert(len(attempts), (k, f"attempt {len(attempts)}'s {HELD}",
                                               {**initial, **held}))
         record = _record(k, start, bar, gap, rise, attempts)
+        if result.success:
+            record.update(pace_of(paces, trials.coefficients(result.coefficients)))
         out.moves.append(record)
         if on_move is not None:
             on_move(record)

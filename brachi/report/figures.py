@@ -334,6 +334,58 @@ def moves(run: Run) -> Figure:
     return fig
 
 
+def pace_totals(records: list[dict]) -> dict | None:
+    """Over the later moves learned or held (`success`) with a measured pace: moves, time
+    (s, the catch-to-catch times summed), distance (m along the ladder), speed (m/s),
+    positive work (J), cost of transport (J/(kg m)) and the catch-to-catch median, min and
+    max (s); None when there is none."""
+    done = [m for m in records if m.get("success") and m.get("catch_to_catch") is not None]
+    if not done:
+        return None
+    times = [m["catch_to_catch"] for m in done]
+    distance = sum(m["gap"] for m in done)
+    work = sum(m["positive_work"] for m in done)
+    # a move's work over its cost of transport is the robot's mass times its distance
+    mass_distance = sum(m["positive_work"] / m["cost_of_transport"] for m in done)
+    return {"moves": len(done), "time": sum(times), "distance": distance,
+            "speed": distance / sum(times), "positive_work": work,
+            "cost_of_transport": work / mass_distance, "median": float(np.median(times)),
+            "min": min(times), "max": max(times)}
+
+
+def pace(run: Run) -> Figure:
+    """Along the ladder, each later move (by the bar it caught; circles left-handed moves,
+    triangles right-handed): the time from the catch before to its own (s), its speed along
+    the ladder over that time (m/s), the servos' positive mechanical work over it (J: at each
+    step the positive part of each servo's torque on its joint, the actuator force less the
+    joint's damping (back-EMF and gear friction) times its speed, times that speed) and its
+    cost of transport (that work per kg of robot per m along the ladder). Dashed: the mean
+    over the moves (time and work summed, then divided)."""
+    records = [m for m in run.result["moves"] if m.get("success")
+               and m.get("catch_to_catch") is not None]
+    totals = pace_totals(records) or {}
+    fig = _figure(11, 6.0)
+    axes = _grid(fig, 4, ncols=2)
+    panels = (("catch_to_catch", "catch to catch (s)", totals.get("time", 0) / max(1, len(
+                  records))),
+              ("speed", "speed along the ladder (m/s)", totals.get("speed")),
+              ("positive_work", "positive work (J)", totals.get("positive_work", 0) / max(
+                  1, len(records))),
+              ("cost_of_transport", "cost of transport (J/(kg m))",
+               totals.get("cost_of_transport")))
+    for ax, (key, label, mean) in zip(axes, panels, strict=True):
+        for hand, marker in (("left", "o"), ("right", "^")):
+            mine = [m for m in records if m["free_hand"] == hand]
+            ax.plot([m["to_bar"] for m in mine], [m[key] for m in mine], marker, ms=6,
+                    color=GOOD if hand == "left" else FINAL, ls="", label=f"{hand} hand")
+        if mean is not None and records:
+            ax.axhline(mean, color="#555555", lw=0.8, ls="--")
+        ax.set(xlabel="bar caught", ylabel=label, title=label)
+        ax.set_ylim(bottom=0)
+    axes[0].legend(fontsize=7)
+    return fig
+
+
 @dataclass(frozen=True)
 class FigureSpec:
     name: str  # file stem under figures/
@@ -348,6 +400,8 @@ FIGURES: tuple[FigureSpec, ...] = (
     FigureSpec("coefficients", "Coefficients per learning step", "result", coefficients),
     FigureSpec("moves", "Moves learned one after another: trials and coefficients", "result",
                moves, applies=lambda run: bool(run.result.get("moves"))),
+    FigureSpec("pace", "Pace and energy along the ladder", "result", pace,
+               applies=lambda run: pace_totals(run.result.get("moves") or []) is not None),
     FigureSpec("trajectory", "Free-hand trajectory, first and final trial", "track",
                trajectory),
     FigureSpec("strobe", "Stroboscopic view of the final trial", "strobe", strobe),

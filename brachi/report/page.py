@@ -11,7 +11,7 @@ from pathlib import Path
 from typing import Any
 
 from brachi.report.drawing import draw_pngs
-from brachi.report.figures import FIGURES, FigureSpec
+from brachi.report.figures import FIGURES, FigureSpec, pace_totals
 from brachi.report.run import Run, read_run
 from brachi.runs.folder import RunFolder
 from brachi.runs.records import move_outcome
@@ -145,13 +145,30 @@ class _Page:
 
     def moves_table(self) -> tuple[list[str], list[list[str]]]:
         head = ["move", "bars", "hand", "gap (m)", "rise (m)", "outcome", "trials", "steps",
-                "started from", "rails", "bar to bar (s)"]
+                "started from", "rails", "bar to bar (s)", "catch to catch (s)",
+                "speed (m/s)", "positive work (J)", "cost of transport (J/(kg m))"]
         rows = [[str(m["move"]), f"{m['from_bar']} -> {m['to_bar']}", m["free_hand"],
                  f"{m['gap']:.3f}", f"{m['rise']:+.3f}", move_outcome(m),
                  str(m["n_trials"]), str(m["steps"]),
                  f"move {m['start_from']} ({m['start_why']})", str(m["rail_events"]),
-                 _num(m["bar_to_bar"], ".3f")] for m in self.run.result.get("moves", [])]
+                 _num(m["bar_to_bar"], ".3f"), _num(m.get("catch_to_catch"), ".3f"),
+                 _num(m.get("speed"), ".3f"), _num(m.get("positive_work"), ".1f"),
+                 _num(m.get("cost_of_transport"), ".2f")]
+                for m in self.run.result.get("moves", [])]
         return head, rows
+
+    def pace_rows(self) -> list[tuple[str, str]]:
+        """The later moves' pace and energy in total (`pace_totals`)."""
+        t = pace_totals(self.run.result.get("moves") or [])
+        if t is None:
+            return []
+        return [("later moves", f"{t['moves']}, {t['distance']:.2f} m in {t['time']:.2f} s "
+                 "(catch to catch, summed)"),
+                ("catch to catch", f"median {t['median']:.3f} s, {t['min']:.3f}-"
+                 f"{t['max']:.3f} s"),
+                ("speed along the ladder", f"{t['speed']:.3f} m/s"),
+                ("servos' positive work", f"{t['positive_work']:.1f} J"),
+                ("cost of transport", f"{t['cost_of_transport']:.2f} J/(kg m)")]
 
     def indices_table(self) -> tuple[list[str], list[list[str]]]:
         head = ["index", "kind", "of", "target p*", "tolerance"]
@@ -178,6 +195,8 @@ class _Page:
         if self.run.result.get("moves"):
             parts += ["<h2>Later moves</h2>", f"<p>{e(MOVES_TEXT)}</p>",
                       _html_table(*self.moves_table())]
+            if self.pace_rows():
+                parts += [f"<p>{e(PACE_TEXT)}</p>", _html_pairs(self.pace_rows())]
         if self.skipped:
             parts.append('<h2>Skipped figures</h2><ul class="skipped">')
             parts += [f"<li><b>{e(self.titles[n])}</b> ({e(n)}.png): {e(why)}</li>"
@@ -204,6 +223,8 @@ class _Page:
                   *_md_table(*self.indices_table()), ""]
         if self.run.result.get("moves"):
             lines += ["## Later moves", "", MOVES_TEXT, "", *_md_table(*self.moves_table()), ""]
+            if self.pace_rows():
+                lines += [PACE_TEXT, "", *_md_table(["", ""], self.pace_rows()), ""]
         if self.skipped:
             lines += ["## Skipped figures", ""]
             lines += [f"- **{self.titles[n]}** ({n}.png): {why}" for n, why in
@@ -216,10 +237,17 @@ class _Page:
 
 
 MOVES_TEXT = ("Each later move's trials start from the state the move before left the robot "
-              "in (the rear hand just let go); its learning ends at its success rule, a held "
+              "in (continuous.gait hang: the rear hand just let go; swing: at the sensed "
+              "catch); its learning ends at its success rule, a held "
               "catch (continuous.success). A move is learned when that catch has every index "
               "within its tolerance; 'caught and held' names the indices it had outside. Its "
               "notes are in result.json's moves.")
+
+PACE_TEXT = ("Pace and energy of the later moves' catches (the learned or held trial of "
+             "each): catch to catch, from the move before's sensed catch to its own; the "
+             "servos' positive mechanical work over that time; cost of transport, that work "
+             "per kg of robot per m along the ladder. `brachi replay` gives them with move 0 "
+             "and in total from rest (replay.json's `pace`).")
 
 _CSS = ("body{font-family:system-ui,sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;"
         "color:#222}table{border-collapse:collapse;margin:1em 0;font-size:0.9em}"
