@@ -97,7 +97,7 @@ continuous:
   moves: 30                 # bar 0 -> 1 as scenarios/overhand.yaml, then 1 -> 2, ..., 29 -> 30
   # a later move learns locomotion's amplitudes and timings (the paper's six, r1's secondary
   # swing being gone) and its release
-  coefficients: [r3, r4, r5, r6, t3, t4, t2]
+  coefficients: [r3, r4, r5, r6, t3, t2]
   # ... to where the hand and the centre of gravity arrive, to the hand arriving slowly (a jaw
   # closes below grip.max_speed, 0.5 m/s) and square enough to the bar (within
   # grip.max_misalignment, 0.6 rad)

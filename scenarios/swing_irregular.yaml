@@ -103,7 +103,7 @@ continuous:
   moves: 9                  # bar 0 -> 1 as scenarios/overhand.yaml, then 1 -> 2, ..., 8 -> 9
   # a later move learns locomotion's amplitudes and timings (the paper's six, r1's secondary
   # swing being gone) and its release
-  coefficients: [r3, r4, r5, r6, t3, t4, t2]
+  coefficients: [r3, r4, r5, r6, t3, t2]
   # ... to where the hand and the centre of gravity arrive, to the hand arriving slowly (a jaw
   # closes below grip.max_speed, 0.5 m/s) and square enough to the bar (within
   # grip.max_misalignment, 0.6 rad)
@@ -127,3 +127,7 @@ continuous:
   max_steps: 12             # a later move's budget: 73 trials (then up to 2 more attempts)
   # success: catch (the default): a move ends at its first held catch, which the output calls
   # learned only with every index within its tolerance (as scenarios/irregular.yaml)
+  backtrack: 3              # a move not learned from the move before's catch (held outside
+                            # tolerance) is tried again after that move is learned into
+                            # tolerance from its start: the 0.46 m gap with a rise after the
+                            # 0.34 m gap with a drop needs the body left further back

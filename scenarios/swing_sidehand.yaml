@@ -98,7 +98,7 @@ continuous:
   moves: 10                 # bar 0 -> 1 as scenarios/sidehand.yaml, then 1 -> 2, ..., 9 -> 10
   # a later move learns locomotion's amplitudes and timings (the paper's six, r1's secondary
   # swing being gone) and its release
-  coefficients: [r3, r4, r5, r6, t3, t4, t2]
+  coefficients: [r3, r4, r5, r6, t3, t2]
   # the periodic move's designed start: a later side-hand move turns the body about 2.1 rad
   # about the arm that just caught (from one side to the other), where move 0 turns 1.1 rad
   # from square and its coefficients (r4 1.41, t4 1.03) pass the bar 0.105 m off at 0.85 m/s.

@@ -510,11 +510,19 @@ class ContinuousSpec(Strict):
         description="number of starts a later move's learning may take: from the move "
         "before's coefficients, then (when that ends without a held catch) from other "
         "learned moves', each with a fresh W")
+    backtrack: Int = Field(
+        default=0, ge=0, le=8,
+        description="a later move not learned from where the move before's catch left the "
+        "robot is tried again from up to this many held catches of the move before, learned "
+        "again under catch_and_tolerance from where it started (those within every "
+        "tolerance first, then by cost); the first one the move is learned from replaces "
+        "the move before's catch (a safety rail; 0: none)")
     initial: dict[Name, Finite] = Field(
         default_factory=dict,
-        description="values (dimensionless) that the first later move's learning starts "
-        "from, over move 0's learned coefficients (default: none, move 0's): a periodic "
-        "move's designed start, when it is not move 0's motion")
+        description="coefficient values (dimensionless) the later moves start from, over move "
+        "0's learned coefficients (default: none, move 0's): a periodic move's designed "
+        "start, when it is not move 0's motion; a coefficient not in `coefficients` keeps "
+        "its value in every later move")
     indices: dict[Name, IndexSpec | Literal["same"]] = Field(
         default_factory=dict,
         description="the indices the moves after the first are learned to, each a new index "
@@ -531,10 +539,6 @@ class ContinuousSpec(Strict):
             if self.release_timing not in self.coefficients:
                 raise ValueError(f"release_timing: '{self.release_timing}' is not one of "
                                  f"continuous.coefficients {list(self.coefficients)}")
-        for name in self.initial:
-            if name not in self.coefficients:
-                raise ValueError(f"initial.{name}: not one of continuous.coefficients "
-                                 f"{list(self.coefficients)}")
         return self
 
 

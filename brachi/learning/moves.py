@@ -162,11 +162,12 @@ def learn_moves(scenario: Scenario, tree: BehaviourTree, first: dict[str, float]
 
     Each record: move, from_bar, to_bar, free_hand, gap and rise (m), success, message,
     start_from (the move whose coefficients it started from), reused (held at its first
-    trial), steps, n_trials, coefficients (learned), cost (each current trial's), catch_time,
-    bar_to_bar (s), catch_trial and catch_cost (the trial that met the success rule, None when
-    none did), within_tolerance (that trial had every index within its tolerance) and
-    outside_tolerance (the indices it had outside), notes, rail_events and trials; and that
-    trial's pace and energy (`PACE`, `pace_of`). `on_move(record)` after each move.
+    trial), steps, n_trials, coefficients (learned, with the values of continuous.initial that
+    no move learns), cost (each current trial's), catch_time, bar_to_bar (s), catch_trial and
+    catch_cost (the trial that met the success rule, None when none did), within_tolerance
+    (that trial had every index within its tolerance) and outside_tolerance (the indices it
+    had outside), notes, rail_events and trials; and that trial's pace and energy (`PACE`,
+    `pace_of`). `on_move(record)` after each move.
     """
     ladder, spec = scenario.ladder, move_scenario(scenario)
     runner = ContinuousRunner(spec, tree)  # measures the move's indices
@@ -179,42 +180,154 @@ def learn_moves(scenario: Scenario, tree: BehaviourTree, first: dict[str, float]
     start, previous = warm.starts[0], dict(runner.coefficients(first))
     jacobian, first_all = None, dict(previous)
     if scenario.continuous.initial:  # the periodic move's designed start
+        unknown = sorted(set(scenario.continuous.initial) - set(tree.coefficient_names()))
+        if unknown:
+            raise ValueError(f"continuous.initial: no behaviour names coefficient "
+                             f"'{unknown[0]}'")
         previous = first_all = {**previous, **scenario.continuous.initial}
+    fixed = {n: v for n, v in scenario.continuous.initial.items()
+             if n not in spec.learning.coefficients}  # designed values no move learns
+    done: list[_Learned] = []
     for k in range(1, scenario.continuous.moves):
-        bar = ladder.start + k
-        gap, rise = ladder.gap(bar + 1), ladder.rise(bar + 1)
-        starts = _starts(out.moves, k, start.free_hand, gap, rise, previous, first_all)
-        attempts: list[tuple[int, str, LearnResult]] = []
-        paces: dict[tuple, dict] = {}
-        while len(attempts) < min(len(starts), scenario.continuous.attempts):
-            origin, why, initial = starts[len(attempts)]
-            trials = MoveTrials(runner, start, initial)
-            result = learn(spec, tree, None, on_trial, runner=trials,
-                           max_trials=default_budget(spec), any_role=True,
-                           jacobian=carried(jacobian, spec.learning.learner, why, attempts))
-            attempts.append((origin, why, result))
-            paces.update(trials.paces)
-            if result.success:
+        move = _learn_move(spec, tree, runner, out.moves, k, start, previous, first_all,
+                           jacobian, on_trial)
+        tried = 0
+        while not move.result.success and tried < scenario.continuous.backtrack and done:
+            # the move before is learned into tolerance again from where it started, and
+            # this move again from where that catch (or another held one) left the robot
+            tried += 1
+            again = _backtrack(spec, tree, runner, out.moves, done[-1], first_all, on_trial,
+                               tried)
+            if again is None:
                 break
-            if (held := best_held(result, why, len(starts) > len(attempts))) is not None:
-                starts.insert(len(attempts), (k, f"attempt {len(attempts)}'s {HELD}",
-                                              {**initial, **held}))
-        record = _record(k, start, bar, gap, rise, attempts)
+            relearned, coefficients, index = again
+            retry = _learn_move(spec, tree, runner, out.moves[:-1] + [relearned.record], k,
+                                relearned.trials.after[_key(coefficients)], coefficients,
+                                first_all, jacobian, on_trial)
+            note = (f"backtrack {tried}: move {k} was not learned from this move's catch "
+                    f"(trial {out.moves[-1]['catch_trial']}); from its trial {index} of "
+                    f"{relearned.record['n_trials']} (learned again into tolerance from its "
+                    f"start): {'learned' if retry.result.success else 'not learned either'}")
+            if retry.result.success:
+                relearned.record["notes"] = [*out.moves[-1]["notes"], note]
+                relearned.record["rail_events"] = len(relearned.record["notes"])
+                out.moves[-1], done[-1], move = relearned.record, relearned, retry
+            else:
+                out.moves[-1]["notes"].append(note)
+                out.moves[-1]["rail_events"] += 1
+        record, result, trials = move.record, move.result, move.trials
+        record["coefficients"].update(fixed)  # what a replay of the move must take too
         if result.success:
-            record.update(pace_of(paces, trials.coefficients(result.coefficients)))
+            record.update(pace_of(move.paces, trials.coefficients(result.coefficients)))
         out.moves.append(record)
+        done.append(move)
         if on_move is not None:
             on_move(record)
         after = trials.start_after(result.coefficients) if result.success else None
         if after is None:
-            before = f"; before it, {out.outcome()}" if out.caught else ""
-            out.message = f"move {k} not learned: {result.message}{before}"
+            before_text = f"; before it, {out.outcome()}" if out.caught else ""
+            out.message = f"move {k} not learned: {result.message}{before_text}"
             return out
         start, previous = after, trials.coefficients(result.coefficients)
         if result.jacobian is not None:
             jacobian = result.jacobian
     out.message = out.outcome()
     return out
+
+
+@dataclass
+class _Learned:
+    """One later move's learning: where it started, its attempts and their trials, its
+    record, and where every held trial left the robot (`trials.after`, all attempts')."""
+
+    k: int
+    start: MoveStart
+    previous: dict[str, float]
+    attempts: list[tuple[int, str, LearnResult]]
+    result: LearnResult
+    trials: MoveTrials
+    record: dict
+    paces: dict[tuple, dict]
+    relearned: _Learned | None = None  # learned again into tolerance (`_backtrack`)
+
+
+def _learn_move(spec: Scenario, tree: BehaviourTree, runner: ContinuousRunner,
+                done: list[dict], k: int, start: MoveStart, previous: dict[str, float],
+                first_all: dict[str, float], jacobian: np.ndarray | None,
+                on_trial: OnTrial | None, attempts: list | None = None) -> _Learned:
+    """Move k's attempts from `start` (see `learn_moves`); `attempts` already made go on."""
+    ladder = spec.ladder
+    bar = ladder.start + k
+    gap, rise = ladder.gap(bar + 1), ladder.rise(bar + 1)
+    starts = _starts(done, k, start.free_hand, gap, rise, previous, first_all)
+    attempts = list(attempts or [])
+    made = len(attempts)
+    paces: dict[tuple, dict] = {}
+    after: dict[tuple, MoveStart] = {}
+    while len(attempts) - made < min(len(starts), spec.continuous.attempts):
+        origin, why, initial = starts[len(attempts) - made]
+        trials = MoveTrials(runner, start, initial)
+        result = learn(spec, tree, None, on_trial, runner=trials,
+                       max_trials=default_budget(spec), any_role=True,
+                       jacobian=carried(jacobian, spec.learning.learner, why,
+                                        attempts[made:]))
+        attempts.append((origin, why, result))
+        paces.update(trials.paces)
+        after.update(trials.after)
+        if result.success:
+            break
+        if (held := best_held(result, why, len(starts) > len(attempts) - made)) is not None:
+            starts.insert(len(attempts) - made, (k, f"attempt {len(attempts)}'s {HELD}",
+                                                 {**initial, **held}))
+    trials.after = after  # every attempt's held trials' starts
+    return _Learned(k, start, previous, attempts, result, trials,
+                    _record(k, start, bar, gap, rise, attempts), paces)
+
+
+def _backtrack(spec: Scenario, tree: BehaviourTree, runner: ContinuousRunner,
+               records: list[dict], before: _Learned, first_all: dict[str, float],
+               on_trial: OnTrial | None, tried: int
+               ) -> tuple[_Learned, dict[str, float], int] | None:
+    """`continuous.backtrack`: the move before learned again under catch_and_tolerance from
+    where it started (once: at `tried` 1), and the held catch of that learning the move
+    after is tried from: the `tried`-th, those with every index within its tolerance first,
+    then by cost. (that learning, with a record of all its attempts that takes that catch;
+    the catch's coefficients; its trial index); None when there is no such catch."""
+    if tried == 1:
+        strict = spec.model_copy(update={
+            "continuous": spec.continuous.model_copy(update={"success": "catch_and_tolerance"}),
+            "learning": spec.learning.model_copy(update={"success": "catch_and_tolerance"})})
+        caught = before.trials.coefficients(before.result.coefficients)
+        again = _learn_move(strict, tree, runner, records[:-1], before.k, before.start,
+                            caught, first_all, None, on_trial, attempts=before.attempts)
+        again.paces = {**before.paces, **again.paces}
+        again.trials.after = {**before.trials.after, **again.trials.after}
+        before.relearned = again
+    again = before.relearned
+    if again is None:
+        return None
+    record = again.record
+    held = sorted((t for t in record["trials"][len(before.record["trials"]):] if t["held"]
+                   and _key(t["coefficients"]) in again.trials.after),
+                  key=lambda t: (not all(t["within_tolerance"].values()), t["cost"]))
+    if tried > len(held):
+        return None
+    trial = held[tried - 1]
+    _take_catch(record, trial["index"], {n: trial["coefficients"][n]
+                                          for n in spec.learning.coefficients})
+    record["coefficients"].update({n: v for n, v in spec.continuous.initial.items()
+                                   if n not in spec.learning.coefficients})
+    record.update(pace_of(again.paces, trial["coefficients"]), success=True)
+    return again, dict(trial["coefficients"]), trial["index"]
+
+
+def _take_catch(record: dict, index: int, coefficients: dict[str, float]) -> None:
+    """A move's record with its catch taken from its trial `index` instead."""
+    trial = record["trials"][index]
+    outside = [n for n, ok in trial["within_tolerance"].items() if not ok]
+    record.update(coefficients=coefficients, catch_trial=index, catch_cost=trial["cost"],
+                  catch_time=trial.get("catch_time"), bar_to_bar=trial.get("bar_to_bar"),
+                  within_tolerance=not outside, outside_tolerance=outside)
 
 
 def best_held(result: LearnResult, why: str, others: bool = True) -> dict[str, float] | None:
