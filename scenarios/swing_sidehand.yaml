@@ -79,7 +79,7 @@ learning:
   alpha: 0.05
   max_steps: 5
   success: catch_and_tolerance  # a held catch with every index within its tolerance
-  bounds: [0.25, 3.5]       # the later moves turn the body with r4 up to 2.5-2.9 (move 0: 1.41)
+  bounds: [0.25, 3.5]       # room above the later moves' designed r4, 2.12 (move 0: 1.41)
 
 # Continuous locomotion in the swing gait (docs/design.md, "The swing gait"): a later move
 # starts at the sensed catch before it (the catching arm's wrist sensor reads the body's load)
@@ -102,10 +102,11 @@ continuous:
   # the periodic move's designed start: a later side-hand move turns the body about 2.1 rad
   # about the arm that just caught (from one side to the other), where move 0 turns 1.1 rad
   # from square and its coefficients (r4 1.41, t4 1.03) pass the bar 0.105 m off at 0.85 m/s.
-  # Found offline: 400 random trials of move 1 from move 0's learned catch (r3 0.5-1.5, r4
-  # 1.8-2.5, t4 0.6-1.0, r5 0.5-2.0, r6 1.2-2.5, t3 0.7-1.3, the release 0.25-2), 33 held;
-  # these values are about the middle of the held ones, rounded (docs/design.md)
-  initial: {r3: 0.9, r4: 2.2, t4: 0.68, r5: 1.2, r6: 1.5, t3: 0.95}
+  # Found offline: 400 random trials of move 1 from move 0's learned catch (uniform in r3
+  # 0.5-1.5, r4 1.8-2.5, t4 0.6-1.0, r5 0.5-2.0, r6 1.2-2.5, t3 0.7-1.3, the release 0.25-2,
+  # seed 0), 33 held; these are the held ones' medians. t4, which no move learns (a 0.05 step
+  # of it moves the hand 0.12 m), stays there in every later move (docs/design.md)
+  initial: {r3: 1.0, r4: 2.12, t4: 0.70, r5: 0.85, r6: 1.57, t3: 0.99}
   # ... to where the hand and the centre of gravity arrive, to the hand arriving slowly (a jaw
   # closes below grip.max_speed, 0.5 m/s) and square enough to the bar (within
   # grip.max_misalignment, 0.6 rad)

@@ -46,4 +46,4 @@ def test_side_hand_swings_ten_bars_every_later_move_within_tolerance(tmp_path: P
     assert replay["moves_completed"] == 10 and not replay["fell"]
     assert max(m["catch_to_catch"] for m in replay["moves"][1:]) <= 2.0
     # the designed start's t4, learned by no move, is every move's
-    assert {m["coefficients"]["t4"] for m in moves} == {0.68}
+    assert {m["coefficients"]["t4"] for m in moves} == {0.70}
