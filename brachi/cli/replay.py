@@ -52,9 +52,14 @@ def replay(
     console = Console()
     console.print(_moves_table(done.doc))
     speed = done.doc.get("mean_speed_y")
+    pace = done.doc.get("pace") or {}
+    later = pace.get("periodic")
     console.print(f"moves completed {done.result.moves_completed} of {done.moves}, "
                   f"fell: {'yes' if done.result.fell else 'no'} ({done.result.stop_reason}); "
                   + (f"mean speed along the ladder {speed:.3f} m/s; " if speed else "")
+                  + (f"later moves catch to catch {pace['catch_to_catch']['median']:.3f} s "
+                     f"(median), cost of transport {later['cost_of_transport']:.2f} J/(kg m); "
+                     if later else "")
                   + f"{done.out}", soft_wrap=True)
     if done.media:
         console.print("wrote " + ", ".join(done.media))
