@@ -5,7 +5,11 @@ force/torque sensor reads the body's load (not the simulator's contact state), t
 freezes its set-points, lets the rear hand go `continuous.release_delay` later, and starts the next
 move: the latter half of the preliminary swing serves as the secondary swing (the tree from
 `continuous.secondary_from` on), then locomotion, with left and right joints swapped. Each
-move blends from the frozen set-points into the tree's over `continuous.blend` seconds.
+move blends from the frozen set-points into the tree's over `continuous.blend` seconds. In the
+swing gait (`continuous.gait: swing`) the next move starts at the sensed catch itself, holds
+the frozen set-points for its release delay (times its `continuous.release_timing`
+coefficient), then lets go with the rear hand and plays its tree (`MoveSchedule`). Each move's
+servo work and joint speeds are metered from the move before's catch to its own (`meter`).
 """
 
 from __future__ import annotations

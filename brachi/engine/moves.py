@@ -153,10 +153,12 @@ class LocomotionResult:
 
 @dataclass
 class MoveStart:
-    """Where a move starts: the rear hand has just let go of the bar behind. The simulator's
-    whole integration state, the grips' anchors and state, and the set-points frozen at the
-    catch (the next move blends from them). Running a move from it gives, bit for bit, what
-    the run it was taken from did next."""
+    """Where a move starts: the rear hand has just let go of the bar behind (gait hang), or
+    the catch before was just sensed, both hands holding (gait swing). The simulator's whole
+    integration state, the grips' anchors and state, the set-points frozen at the catch (the
+    next move blends from them), and what the servos did since that catch (`since`, `work`,
+    `peak`: the next move's catch-to-catch metering goes on from them). Running a move from it
+    gives, bit for bit, what the run it was taken from did next."""
 
     index: int  # the move that starts here
     free_hand: str  # 'l'/'r': the hand that moves next

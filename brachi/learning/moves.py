@@ -3,7 +3,9 @@
 `brachi learn` on a scenario with `continuous.moves` > 1 learns move 0 (bar start to
 start + 1, from rest) as any scenario's first move. Then for k = 1, 2, ...: move k's trials all
 start from the simulator state that move k - 1's learned trial reached when its rear hand let
-go (`brachi.engine.continuous.MoveStart`: swinging from the bar just caught). A trial runs the
+go (`brachi.engine.continuous.MoveStart`: swinging from the bar just caught), or in the swing
+gait (`continuous.gait: swing`) when its catch was sensed: there move k's trials learn its
+release too. A trial runs the
 secondary swing and locomotion with the arms' roles swapped, to bar k + 1, and ends
 `trial.hold` after its own rear hand let go. Its performance is the move's indices in the
 first move's frame (a right-handed move is measured on the mirrored markers, x-signed indices
