@@ -189,6 +189,20 @@ class LearningSpec(Strict):
 class ContinuousSpec(Strict):
     """Continuous locomotion along the ladder (`brachi replay`)."""
 
+    gait: Literal["hang", "swing"] = Field(
+        default="hang",
+        description="how one move follows another. hang: after a sensed catch the robot "
+        "hangs from both bars for release_delay, the rear hand lets go and the next move "
+        "starts there (its secondary swing, then locomotion: the paper's Figure 21). swing: "
+        "the next move starts at the sensed catch itself: its rear hand lets go release_delay "
+        "(times its release_timing coefficient) later and its tree plays from "
+        "secondary_from, so a later move runs catch to catch and learns its own release")
+    release_timing: Name | None = Field(
+        default=None,
+        description="gait swing: the coefficient (one of `coefficients`, dimensionless, 1: "
+        "release_delay as given) that scales a later move's release_delay, learned with its "
+        "other coefficients; the tree's coefficient of that name must drive nothing the "
+        "later moves play")
     secondary_from: Finite | None = Field(
         default=None, ge=0,
         description="s of tree time where the secondary swing starts: the latter part of the "
@@ -227,12 +241,36 @@ class ContinuousSpec(Strict):
         description="number of starts a later move's learning may take: from the move "
         "before's coefficients, then (when that ends without a held catch) from other "
         "learned moves', each with a fresh W")
+    backtrack: Int = Field(
+        default=0, ge=0, le=8,
+        description="a later move not learned from where the move before's catch left the "
+        "robot is tried again from up to this many held catches of the move before, learned "
+        "again under catch_and_tolerance from where it started (those within every "
+        "tolerance first, then by cost); the first one the move is learned from replaces "
+        "the move before's catch (a safety rail; 0: none)")
+    initial: dict[Name, Finite] = Field(
+        default_factory=dict,
+        description="coefficient values (dimensionless) the later moves start from, over move "
+        "0's learned coefficients (default: none, move 0's): a periodic move's designed "
+        "start, when it is not move 0's motion; a coefficient not in `coefficients` keeps "
+        "its value in every later move")
     indices: dict[Name, IndexSpec | Literal["same"]] = Field(
         default_factory=dict,
         description="the indices the moves after the first are learned to, each a new index "
         "or `same` (the one of that name in `indices`); default: `indices`. A move that starts "
         "swinging reaches the bar in another posture than the first move's target motion, and "
         "its jaw closes only if the hand arrives slow")
+
+    @model_validator(mode="after")
+    def _release_timing_learned(self) -> ContinuousSpec:
+        if self.release_timing is not None:
+            if self.gait != "swing":
+                raise ValueError("release_timing: a later move learns its release only in "
+                                 "the swing gait (gait: swing), where it starts at the catch")
+            if self.release_timing not in self.coefficients:
+                raise ValueError(f"release_timing: '{self.release_timing}' is not one of "
+                                 f"continuous.coefficients {list(self.coefficients)}")
+        return self
 
 
 class Scenario(Strict):

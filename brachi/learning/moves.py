@@ -3,7 +3,9 @@
 `brachi learn` on a scenario with `continuous.moves` > 1 learns move 0 (bar start to
 start + 1, from rest) as any scenario's first move. Then for k = 1, 2, ...: move k's trials all
 start from the simulator state that move k - 1's learned trial reached when its rear hand let
-go (`brachi.engine.continuous.MoveStart`: swinging from the bar just caught). A trial runs the
+go (`brachi.engine.continuous.MoveStart`: swinging from the bar just caught), or in the swing
+gait (`continuous.gait: swing`) when its catch was sensed: there move k's trials learn its
+release too. A trial runs the
 secondary swing and locomotion with the arms' roles swapped, to bar k + 1, and ends
 `trial.hold` after its own rear hand let go. Its performance is the move's indices in the
 first move's frame (a right-handed move is measured on the mirrored markers, x-signed indices
@@ -32,7 +34,6 @@ catch.
 
 from __future__ import annotations
 
-import json
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -40,12 +41,10 @@ from typing import Protocol
 
 import numpy as np
 
-from brachi.config.errors import ConfigError
-from brachi.config.errors import Problem as ConfigProblem
 from brachi.config.models import BehaviourTree, Scenario
 from brachi.engine.continuous import ContinuousRunner, MoveStart
-from brachi.engine.mirror import mirror_flips
-from brachi.engine.trial import TrialResult
+from brachi.learning.backtrack import backtracked
+from brachi.learning.move_trials import PACE, MoveTrials, move_scenario
 from brachi.learning.session import (
     LearnResult,
     OnTrial,
@@ -55,77 +54,15 @@ from brachi.learning.session import (
     trial_seed,
 )
 from brachi.learning.verdicts import move_verdict
-from brachi.measure import indices
 from brachi.runs.records import MoveRecord, fields_of, fingerprint
 
-__all__ = ["MoveTrials", "MovesResult", "carried", "learn_moves", "move_scenario",
-           "SAME_GEOMETRY"]
+__all__ = ["PACE", "MoveLog", "MoveTrials", "MovesResult", "carried", "learn_moves",
+           "move_scenario", "plan_for", "SAME_GEOMETRY"]
 
 SAME_GEOMETRY = 1e-3  # m: moves whose gap and rise differ less are the same move
 SAME = "the same hand, gap and rise"  # why a move starts from a learned move's coefficients
 SIDE = {"l": "left", "r": "right"}
 HELD = "best held catch, outside tolerance"  # why a retry starts from an attempt's own trial
-
-
-class MoveTrials:
-    """Trials of one move from its `MoveStart`, shaped like `TrialRunner` for `learn`."""
-
-    def __init__(self, runner: ContinuousRunner, start: MoveStart,
-                 initial: dict[str, float]) -> None:
-        self.runner, self.start, self.initial = runner, start, dict(initial)
-        specs = runner.scenario.indices
-        self.specs = dict(specs)
-        self.flip = {n: mirror_flips(s) for n, s in specs.items()}
-        self.after: dict[tuple, MoveStart] = {}  # coefficients -> where the next move starts
-
-    def coefficients(self, values: dict[str, float] | None = None) -> dict[str, float]:
-        return self.runner.coefficients(self.initial, values)
-
-    def run(self, values: dict[str, float] | None = None, seed: int = 0,
-            keep: bool = False) -> TrialResult:
-        coeffs = self.coefficients(values)
-        result = self.runner.run_moves(1, plan=[coeffs], start=self.start, seed=seed)
-        move = result.moves[0]
-        sign = -1.0 if move.free_hand != self.runner.free else 1.0
-        perf = {n: move.performance.get(n, math.nan) * (sign if self.flip[n] else 1.0)
-                for n in self.specs}
-        held = bool(move.caught and not result.fell and result.failure is None
-                    and result.stop_reason.endswith("moves done"))
-        if held:
-            self.after[_key(coeffs)] = result.starts[-1]
-        return TrialResult(
-            coefficients=coeffs, caught=move.caught, held=held, catch_time=move.catch_time,
-            release_time=move.locomotion_time, bar_to_bar=move.bar_to_bar,
-            performance=perf, errors=indices.errors(self.specs, perf),
-            within_tolerance=indices.within_tolerance(self.specs, perf),
-            cost=indices.cost(self.specs, perf), peak_torque={},
-            closest_approach=move.closest_approach, approach_speed=move.approach_speed,
-            catch_work=move.catch_work, catch_peak_force=move.catch_peak_force,
-            failure=result.failure or (result.stop_reason if result.fell else None),
-            warnings=list(result.warnings))
-
-    def start_after(self, coefficients: dict[str, float]) -> MoveStart | None:
-        """Where the next move starts after the held trial with these coefficients."""
-        return self.after.get(_key(self.coefficients(coefficients)))
-
-
-def _key(coeffs: dict[str, float]) -> tuple:
-    return tuple(sorted(coeffs.items()))
-
-
-def move_scenario(scenario: Scenario) -> Scenario:
-    """The scenario as a later move's learning sees it: `continuous`'s learner, coefficients,
-    steps and success rule in place of `learning`'s, and `continuous.indices` (when given) in
-    place of `indices`."""
-    spec, learning = scenario.continuous, scenario.learning
-    later = {n: scenario.indices[n] if s == "same" else s for n, s in spec.indices.items()}
-    return scenario.model_copy(update={"indices": later or scenario.indices,
-                                       "learning": learning.model_copy(update={
-        "learner": spec.learner or learning.learner,
-        "coefficients": list(spec.coefficients or learning.coefficients),
-        "max_steps": spec.max_steps or learning.max_steps,
-        "max_change": spec.max_change or learning.max_change,
-        "success": spec.success})})
 
 
 @dataclass
@@ -165,14 +102,15 @@ def learn_moves(scenario: Scenario, tree: BehaviourTree, first: dict[str, float]
 
     Each record: move, from_bar, to_bar, free_hand, gap and rise (m), success, message,
     start_from (the move whose coefficients it started from), reused (held at its first
-    trial), steps, n_trials, coefficients (learned), cost (each current trial's), catch_time,
-    bar_to_bar (s), catch_trial and catch_cost (the trial that met the success rule, None when
-    none did), within_tolerance (that trial had every index within its tolerance) and
-    outside_tolerance (the indices it had outside), notes, rail_events and trials.
+    trial), steps, n_trials, coefficients (learned, with the values of continuous.initial that
+    no move learns), cost (each current trial's), catch_time, bar_to_bar (s), catch_trial and
+    catch_cost (the trial that met the success rule, None when none did), within_tolerance
+    (that trial had every index within its tolerance) and outside_tolerance (the indices it
+    had outside), notes, rail_events and trials; and that trial's pace and energy (`PACE`).
     `on_move(record)` after each move. log: where each attempt's trials go as they come
     (`MoveLog`); resume: the trials a killed run recorded (`brachi.runs.trials.MovesLog`'s
-    lines, with their move and attempt), fed back to each attempt's learner and checked as
-    a first move's are; a move whose held catch was recorded is run again at it once, to
+    lines, with their move and attempt), fed back to each attempt's learner and checked as a
+    first move's are; a recorded held catch that a move goes on from is run again once, to
     start the next move from the very state it left (a ConfigError if it is not the same).
     """
     ladder, spec = scenario.ladder, move_scenario(scenario)
@@ -183,29 +121,44 @@ def learn_moves(scenario: Scenario, tree: BehaviourTree, first: dict[str, float]
         out.message = (f"move 0's learned coefficients do not catch bar {ladder.start + 1} in "
                        f"continuous locomotion ({warm.stop_reason}): no later move to learn")
         return out
-    session = _Session(spec, tree, runner, on_trial, log, resume, fingerprint(scenario, tree))
+    session = MoveSession(spec, tree, runner, on_trial, log, resume, fingerprint(scenario, tree))
     start, previous = warm.starts[0], dict(runner.coefficients(first))
+    previous, fixed = _designed_start(scenario, tree, spec, previous)
     jacobian, first_all = None, dict(previous)
+    done: list[Learned] = []
     for k in range(1, scenario.continuous.moves):
-        bar = ladder.start + k
-        gap, rise = ladder.gap(bar + 1), ladder.rise(bar + 1)
-        starts = _starts(out.moves, k, start.free_hand, gap, rise, previous, first_all)
-        trials, attempts = session.move(k, start, starts, jacobian)
-        record = _record(k, start, bar, gap, rise, attempts)
+        move = session.learn_move(out.moves, k, start, previous, first_all, jacobian)
+        move = backtracked(session, out.moves, done, move, first_all, jacobian)
+        record, result, trials = move.record, move.result, move.trials
+        record["coefficients"].update(fixed)  # what a replay of the move must take too
+        if result.success:
+            record.update(trials.pace(result.coefficients))
         out.moves.append(record)
+        done.append(move)
         if on_move is not None:
             on_move(record)
-        result = attempts[-1][2]
-        after = session.start_after(k, trials, result) if result.success else None
+        after = trials.start_after(result.coefficients) if result.success else None
         if after is None:
-            before = f"; before it, {out.outcome()}" if out.caught else ""
-            out.message = f"move {k} not learned: {result.message}{before}"
+            before_text = f"; before it, {out.outcome()}" if out.caught else ""
+            out.message = f"move {k} not learned: {result.message}{before_text}"
             return out
         start, previous = after, trials.coefficients(result.coefficients)
         if result.jacobian is not None:
             jacobian = result.jacobian
     out.message = out.outcome()
     return out
+
+
+def _designed_start(scenario: Scenario, tree: BehaviourTree, spec: Scenario,
+                    previous: dict[str, float]) -> tuple[dict[str, float], dict[str, float]]:
+    """`continuous.initial` over move 0's coefficients: where the later moves start (the
+    periodic move's designed start), and its values no later move learns."""
+    initial = scenario.continuous.initial
+    unknown = sorted(set(initial) - set(tree.coefficient_names()))
+    if unknown:
+        raise ValueError(f"continuous.initial: no behaviour names coefficient '{unknown[0]}'")
+    fixed = {n: v for n, v in initial.items() if n not in spec.learning.coefficients}
+    return {**previous, **initial}, fixed
 
 
 class MoveLog(Protocol):
@@ -215,60 +168,82 @@ class MoveLog(Protocol):
     def attempt(self, move: int, attempt: int) -> TrialLog: ...
 
 
-class _Session:
-    """The later moves' learning as it goes: each move's attempts (`move`), the recorded
-    trials fed back to them, and where each held catch leaves the robot (`start_after`)."""
+@dataclass
+class Learned:
+    """One later move's learning: where it started, its attempts and their trials, its
+    record, and where every held trial left the robot (`trials.after`, all attempts')."""
+
+    k: int
+    start: MoveStart
+    previous: dict[str, float]
+    attempts: list[tuple[int, str, LearnResult]]
+    result: LearnResult
+    trials: MoveTrials
+    record: dict
+    relearned: Learned | None = None  # learned again into tolerance (`backtracked`)
+
+
+class MoveSession:
+    """The later moves' learning as it goes: each move's attempts (`learn_move`), numbered
+    per move across its learnings (a backtrack's too) for the log, and the recorded trials
+    fed back to them."""
 
     def __init__(self, spec: Scenario, tree: BehaviourTree, runner: ContinuousRunner,
                  on_trial: OnTrial | None, log: MoveLog | None, resume: Sequence[dict],
                  stamp: str) -> None:
         self.spec, self.tree, self.runner, self.on_trial = spec, tree, runner, on_trial
         self.log, self.stamp = log, stamp
+        self.made: dict[int, int] = {}  # move -> attempts made (logged) so far
         self.recorded: dict[tuple[int, int], list[dict]] = {}
         for entry in resume:  # each attempt's records as its learn() wrote them
             self.recorded.setdefault((entry["move"], entry["attempt"]), []).append(
                 {k: v for k, v in entry.items() if k not in ("move", "attempt")})
 
-    def move(self, k: int, start: MoveStart, starts: list[tuple[int, str, dict[str, float]]],
-             jacobian: np.ndarray | None
-             ) -> tuple[MoveTrials, list[tuple[int, str, LearnResult]]]:
-        """Move k's attempts, from each start in turn until one meets the success rule (up
-        to continuous.attempts); the last attempt's trials and every attempt's result."""
-        spec = self.spec
-        attempts: list[tuple[int, str, LearnResult]] = []
-        while len(attempts) < min(len(starts), spec.continuous.attempts):
-            origin, why, initial = starts[len(attempts)]
-            n = len(attempts) + 1
+    def learn_move(self, done: list[dict], k: int, start: MoveStart,
+                   previous: dict[str, float], first_all: dict[str, float],
+                   jacobian: np.ndarray | None, attempts: list | None = None,
+                   spec: Scenario | None = None) -> Learned:
+        """Move k's attempts from `start`, from each start `_starts` offers in turn until
+        one meets the success rule (up to continuous.attempts); `attempts` already made go
+        on (a backtrack's learning again); `spec`: another success rule's."""
+        spec = spec or self.spec
+        ladder = spec.ladder
+        bar = ladder.start + k
+        gap, rise = ladder.gap(bar + 1), ladder.rise(bar + 1)
+        starts = _starts(done, k, start.free_hand, gap, rise, previous, first_all)
+        attempts = list(attempts or [])
+        made, kept = len(attempts), None
+        while len(attempts) - made < min(len(starts), spec.continuous.attempts):
+            origin, why, initial = starts[len(attempts) - made]
             trials = MoveTrials(self.runner, start, initial)
-            result = learn(spec, self.tree, self.log.attempt(k, n) if self.log else None,
-                           self.on_trial, runner=trials, max_trials=default_budget(spec),
-                           any_role=True, resume=self.recorded.get((k, n), ()),
-                           jacobian=carried(jacobian, spec.learning.learner, why, attempts),
-                           stamp=self.stamp)
+            result = self._attempt(spec, k, trials, carried(
+                jacobian, spec.learning.learner, why, attempts[made:]))
             attempts.append((origin, why, result))
+            if kept is not None:
+                trials.merge(kept)  # every attempt's held trials' starts
+            kept = trials
             if result.success:
                 break
-            if (held := best_held(result, why, len(starts) > len(attempts))) is not None:
-                starts.insert(len(attempts), (k, f"attempt {len(attempts)}'s {HELD}",
-                                              {**initial, **held}))
-        return trials, attempts
+            if (held := best_held(result, why, len(starts) > len(attempts) - made)) is not None:
+                starts.insert(len(attempts) - made, (k, f"attempt {len(attempts)}'s {HELD}",
+                                                     {**initial, **held}))
+        return Learned(k, start, previous, attempts, result, trials,
+                       _record(k, start, bar, gap, rise, attempts))
 
-    def start_after(self, k: int, trials: MoveTrials, result: LearnResult) -> MoveStart | None:
-        """Where move k's held catch left the robot. A catch fed back from the records was
-        not simulated: it is run again once here, and must give its record to the bit."""
-        after = trials.start_after(result.coefficients)
-        if after is not None or result.first_success is None:
-            return after
-        won = result.trials[result.first_success]
-        again = trials.run(dict(result.coefficients),
-                           seed=trial_seed(self.spec.seed, won["index"])).summary()
-        if json.dumps(again) != json.dumps({name: won[name] for name in again}):
-            raise ConfigError([ConfigProblem(
-                self.log.attempt(k, 1).name if self.log else "moves.jsonl", 1, 1, "",
-                f"move {k}'s recorded held catch (trial {won['index']}) is not what running "
-                "it again gives: the run was made by another brachi or on another machine's "
-                "physics")])
-        return trials.start_after(result.coefficients)
+    def _attempt(self, spec: Scenario, k: int, trials: MoveTrials,
+                 jacobian: np.ndarray | None) -> LearnResult:
+        """One attempt of move k's learning, logged as the move's next attempt, its
+        recorded trials (resuming) fed back and its recorded held ones kept to run again."""
+        n = self.made[k] = self.made.get(k, 0) + 1
+        recorded = self.recorded.get((k, n), [])
+        log = self.log.attempt(k, n) if self.log else None
+        for entry in recorded:
+            if entry["held"]:
+                trials.keep(entry, trial_seed(spec.seed, entry["index"]),
+                            log.name if log else "moves.jsonl")
+        return learn(spec, self.tree, log, self.on_trial, runner=trials,
+                     max_trials=default_budget(spec), any_role=True, resume=recorded,
+                     jacobian=jacobian, stamp=self.stamp)
 
 
 def best_held(result: LearnResult, why: str, others: bool = True) -> dict[str, float] | None:

@@ -168,6 +168,12 @@ class MoveRecord(Open):
     notes: list[str]
     rail_events: int = Field(ge=0)
     trials: list[TrialRecord]
+    # a held move's pace and energy (brachi.learning.move_trials.PACE; none when not held)
+    catch_to_catch: Number = None  # s
+    speed: Number = None  # m/s along the ladder
+    positive_work: Number = None  # J, the servos'
+    cost_of_transport: Number = None  # J/(kg m)
+    peak_joint_speed: dict[str, Number] | None = None  # rad/s, by joint
 
 
 class ResultFile(Open):
@@ -233,7 +239,7 @@ class LearnedMove(BaseModel):
     """A later move of learned.yaml: its bars, hand, outcome and coefficients (learned or
     not: `success` and `within_tolerance` say which)."""
 
-    model_config = ConfigDict(extra="allow", frozen=True, defer_build=True)
+    model_config = ConfigDict(extra="allow", frozen=True, strict=True, defer_build=True)
     move: Int = Field(ge=1)  # move 0 is the first's: `coefficients:`
     from_bar: Int = Field(ge=0)
     to_bar: Int = Field(ge=1)
@@ -251,7 +257,7 @@ class LearnedFile(BaseModel):
     ``coefficients:`` mapping (`brachi trial --coefficients`): a file without `moves` has no
     later move."""
 
-    model_config = ConfigDict(extra="allow", frozen=True, defer_build=True)
+    model_config = ConfigDict(extra="allow", frozen=True, strict=True, defer_build=True)
     scenario: str | None = None
     fingerprint: str | None = None  # the run's configuration, in a run folder's learned.yaml
     success: bool | None = None
