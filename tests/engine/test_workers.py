@@ -168,7 +168,7 @@ class WarmPool(TrialPool):
 @pytest.mark.slow
 def test_one_and_two_workers_give_the_same_run(tmp_path: Path,
                                                monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setattr("brachi.learning.session.TrialPool", WarmPool)  # where learn takes it
+    monkeypatch.setattr("brachi.learning.pool.TrialPool", WarmPool)  # where learn takes it
     scenario, tree = load_scenario(OVERHAND, ["tracker.noise=0.002"])
     docs, logs = [], []
     for workers in (1, 2):
