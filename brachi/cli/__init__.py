@@ -22,6 +22,7 @@ from brachi.cli import (
     compare,
     diff,
     examples,
+    ladder,
     learn,
     model,
     replay,
@@ -77,6 +78,7 @@ def _main(
 for _module in COMMANDS:
     _name = _module.__name__.rpartition(".")[2]
     app.command(epilog=f"Example: `{_module.EXAMPLE}`")(getattr(_module, _name))
+app.add_typer(ladder.app)  # brachi ladder random
 
 
 def main() -> None:

@@ -55,6 +55,10 @@ WorkersOption = Annotated[int | None, typer.Option(
     min=1, max=256, help="Trials run at once (this thread and worker threads), and the "
     "report's figures drawn at once; default: the cores. Results do not depend on it.",
     show_default=False)]
+LadderOption = Annotated[Path | None, typer.Option(
+    "--ladder", metavar="FILE", help="Learn on this file's `ladder:` (a ladder file, `brachi "
+    "ladder random`, or a scenario file) in place: every move from its start bar to its last "
+    "bar, with the scenario's `continuous` settings.", show_default=False)]
 ResumeOption = Annotated[Path | None, typer.Option(
     "--resume", metavar="RUN_DIR", help="Continue a killed run in RUN_DIR (with its "
     "config.json and trials.jsonl); no SCENARIO or other settings.", show_default=False)]
@@ -70,6 +74,7 @@ def learn(
     set_: SetOption = None,
     no_report: NoReportOption = False,
     workers: WorkersOption = None,
+    ladder: LadderOption = None,
     resume: ResumeOption = None,
 ) -> None:
     """Learn the scenario's coefficients with its learner (default: the paper's rule, newton).
@@ -81,7 +86,7 @@ def learn(
 
     job = LearnJob(scenario=scenario, overrides=tuple(set_ or ()), out=out, learner=learner,
                    max_trials=max_trials, max_steps=max_steps, seed=seed, workers=workers,
-                   report=not no_report, resume=resume)
+                   report=not no_report, ladder=ladder, resume=resume)
     progress = _TrialProgress()
     try:
         with config_errors(), interruptible(progress.resume_command):

@@ -13,13 +13,12 @@ from collections.abc import Sequence
 from dataclasses import replace
 from typing import Any
 
-from pydantic import BaseModel, ConfigDict
-
 from brachi.assets import scenario_file
 from brachi.config.checks import check_behaviour, check_runnable, check_scenario
 from brachi.config.errors import ConfigError, Problem
 from brachi.config.extends import Origin, merge, origins_of, parent_of
-from brachi.config.models import BehaviourTree, LadderSpec, Scenario
+from brachi.config.ladder_file import load_ladder, on_ladder
+from brachi.config.models import BehaviourTree, Scenario
 from brachi.config.overrides import SET, apply_overrides, regroup_overrides
 from brachi.config.tree import timing_names
 from brachi.config.validation import error_message, validate_model
@@ -191,12 +190,18 @@ def _missing(doc: Document, named: str) -> list[Problem]:
 
 def load_scenario(
     path: str | os.PathLike[str], overrides: Sequence[str] = (), replaceable: int = 0,
+    ladder: str | os.PathLike[str] | None = None,
 ) -> tuple[Scenario, BehaviourTree]:
     """A scenario file with ``--set`` overrides applied (the first ``replaceable`` of them
     may be given again, see `apply_overrides`), and the behaviour file it names (a path
     relative to the scenario file), both validated and cross-checked. A bare name that is
-    no file ("overhand") is the shipped scenario of that name (`brachi.assets`)."""
-    doc = apply_overrides(load_yaml(scenario_file(path)), overrides, replaceable=replaceable)
+    no file ("overhand") is the shipped scenario of that name (`brachi.assets`). `ladder`: a
+    ladder file whose ladder the scenario learns in place, every move
+    (`brachi.config.ladder_file.on_ladder`; the overrides apply after it)."""
+    doc = load_yaml(scenario_file(path))
+    if ladder is not None:
+        doc = on_ladder(doc, ladder)
+    doc = apply_overrides(doc, overrides, replaceable=replaceable)
     try:
         scenario = validate_model(Scenario, doc)
     except ConfigError as err:  # a broken behaviour path is one more of the file's errors
@@ -218,16 +223,3 @@ def load_scenario(
     raise_problems([*check_scenario(scenario, doc, tree), *problems])
     assert tree is not None
     return scenario, tree
-
-
-class _LadderFile(BaseModel):
-    """A file read for its `ladder:` alone (a scenario file, or one with only that key)."""
-
-    model_config = ConfigDict(extra="ignore", frozen=True)
-    ladder: LadderSpec
-
-
-def load_ladder(path: str | os.PathLike[str]) -> LadderSpec:
-    """The `ladder:` of a YAML file (a scenario file's, or a file with that key alone),
-    validated as a scenario's; ConfigError at its file:line:col otherwise."""
-    return validate_model(_LadderFile, load_yaml(path)).ladder

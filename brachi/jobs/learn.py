@@ -68,6 +68,7 @@ class LearnJob:
     seed: int | None = None
     workers: int | None = None
     report: bool = True
+    ladder: Path | None = None
     resume: Path | None = None
 
     def all_overrides(self) -> list[str]:
@@ -134,11 +135,11 @@ class _Setup:
 
 
 def _resume_setup(job: LearnJob) -> _Setup:
-    if job.scenario is not None or job.out is not None or job.overrides or any(
+    if job.scenario is not None or job.out is not None or job.overrides or job.ladder or any(
             v is not None for v in (job.learner, job.seed, job.max_steps, job.max_trials)):
         raise JobError("--resume:1:1: --resume RUN_DIR runs on as RUN_DIR/config.json says: "
-                       "give no SCENARIO, --out, --set, --seed, --max-steps, --learner or "
-                       "--max-trials")
+                       "give no SCENARIO, --ladder, --out, --set, --seed, --max-steps, "
+                       "--learner or --max-trials")
     if not Path(job.resume).is_dir():
         raise JobError(f"{job.resume}:1:1: not a folder: give the run folder of a `brachi "
                        "learn` that was cut short")
@@ -176,14 +177,14 @@ def _new_setup(job: LearnJob) -> _Setup:
     options = [(f"--{o.replace('_', '-')}", 1, True) for o in ("learner", "seed", "max_steps")
                if getattr(job, o) is not None]
     try:
-        spec, tree = load_scenario(job.scenario, overrides)
+        spec, tree = load_scenario(job.scenario, overrides, ladder=job.ladder)
     except ConfigError as err:
         raise regroup_overrides(err, [(SET, len(job.overrides), False), *options]) from None
     require_learners([spec.learning.learner])
     run_dir = fresh_folder(job.out, spec.name)
     RunFolder(run_dir).write_settings(Path(scenario_file(job.scenario)), overrides,
                                       learner=spec.learning.learner, max_trials=job.max_trials,
-                                      report=job.report)
+                                      report=job.report, ladder_file=job.ladder)
     return _Setup(run_dir, spec, tree, job.learner, job.max_trials, report=job.report)
 
 

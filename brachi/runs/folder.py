@@ -104,6 +104,7 @@ class RunSettings:
     learner: str | None = None  # None: the scenario's learning.learner
     max_trials: int | None = None  # None: the default budget
     report: bool = True  # the run ends with its report
+    ladder_file: str | None = None  # the ladder it learns in place (--ladder)
 
     def load(self, overrides: Sequence[str], path: Path) -> tuple[Scenario, BehaviourTree]:
         """The run's scenario and tree, plus `overrides`; a bad override of the run's own is
@@ -112,9 +113,13 @@ class RunSettings:
             raise ConfigError([json_problem(str(path), "scenario_file", f"no such file "
                                             f"{self.scenario_file!r}: the scenario the run "
                                             "was started with is gone (moved?)")])
+        if self.ladder_file is not None and not os.path.isfile(self.ladder_file):
+            raise ConfigError([json_problem(str(path), "ladder_file", f"no such file "
+                                            f"{self.ladder_file!r}: the ladder the run was "
+                                            "started on is gone (moved?)")])
         try:
             return load_scenario(self.scenario_file, [*self.overrides, *overrides],
-                                 replaceable=len(self.overrides))
+                                 replaceable=len(self.overrides), ladder=self.ladder_file)
         except ConfigError as err:
             raise regroup_overrides(err, [(str(path), len(self.overrides), False),
                                           (SET, len(overrides), False)]) from None
@@ -138,13 +143,15 @@ class RunFolder:
 
     def write_settings(self, scenario_file: Path, overrides: Sequence[str],
                        learner: str | None = None, max_trials: int | None = None,
-                       report: bool = True) -> None:
+                       report: bool = True, ladder_file: Path | None = None) -> None:
         """config.json: the scenario file (absolute), every --set the run applied, the learner
-        and the trial budget when given, and whether the run ends with its report."""
+        and the trial budget when given, whether the run ends with its report, and the
+        ladder file (absolute) it learns in place on, when given."""
         self.path.mkdir(parents=True, exist_ok=True)
         doc = SettingsFile(scenario_file=str(Path(scenario_file).resolve()),
                            overrides=list(overrides), learner=learner, max_trials=max_trials,
-                           report=report)
+                           report=report, ladder_file=None if ladder_file is None else
+                           str(Path(ladder_file).resolve()))
         write_json(self / SETTINGS, doc.model_dump(exclude_none=True))
 
     def read_settings(self) -> RunSettings:
@@ -152,7 +159,7 @@ class RunFolder:
         path = self / SETTINGS
         doc = validate_json(SettingsFile, read_json(path), str(path))
         return RunSettings(doc.scenario_file, list(doc.overrides), doc.learner, doc.max_trials,
-                           doc.report)
+                           doc.report, doc.ladder_file)
 
     # ---------------------------------------------------------------- resolved_config.json
 

@@ -78,6 +78,7 @@ class SettingsFile(BaseModel):
     learner: str | None = None
     max_trials: int | None = Field(default=None, ge=1)
     report: bool = True  # whether the run ends with its report (false: --no-report)
+    ladder_file: str | None = None  # learned in place on this file's ladder (--ladder)
 
 
 class ResolvedFile(Open):
