@@ -21,6 +21,7 @@ from brachi.cli import (
     check,
     compare,
     diff,
+    envelope,
     examples,
     ladder,
     learn,
@@ -37,8 +38,8 @@ from brachi.cli.console import raise_interrupted
 
 __all__ = ["app", "main"]
 
-COMMANDS = (learn, trial, check, tree, model, sweep, replay, report, compare, schema, view, diff,
-            examples)
+COMMANDS = (learn, trial, check, tree, model, sweep, envelope, replay, report, compare, schema,
+            view, diff, examples)
 
 app = typer.Typer(
     name="brachi",

@@ -1,0 +1,147 @@
+"""`brachi envelope`: the first move over a grid of gaps and rises, and random ladders
+learned in place (`brachi.jobs.envelope`)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
+
+from brachi.cli.console import (
+    ScenarioArg,
+    SetOption,
+    config_errors,
+    interruptible,
+    stderr,
+    stdout,
+)
+from brachi.studies.envelope import GRID_GAPS, GRID_RISES
+
+EXAMPLE = "brachi envelope overhand --out runs/envelope-overhand"
+
+
+def _values(text: str, option: str) -> tuple[float, ...]:
+    try:
+        values = tuple(float(v) for v in text.split(",") if v.strip())
+    except ValueError:
+        raise typer.BadParameter(f"comma-separated numbers (m), got {text!r}",
+                                 param_hint=option) from None
+    return values
+
+
+def _span(text: str) -> tuple[float, float]:
+    low, sep, high = text.partition(":")
+    try:
+        if not sep:
+            raise ValueError
+        return float(low), float(high)
+    except ValueError:
+        raise typer.BadParameter(f"LOW:HIGH in m, got {text!r}",
+                                 param_hint="--ladder-gaps") from None
+
+
+def envelope(
+    scenario: ScenarioArg,
+    out: Annotated[Path | None, typer.Option("--out", "-o", show_default=False, help=(
+        "Output folder; default runs/envelope-NAME."))] = None,
+    gaps: Annotated[str, typer.Option(help="The grid's gaps, m, comma-separated.")] =
+    ",".join(f"{g:.2f}" for g in GRID_GAPS),
+    rises: Annotated[str, typer.Option(help="The grid's rises, m, comma-separated.")] =
+    ",".join(f"{r:+.2f}" for r in GRID_RISES),
+    seeds: Annotated[int, typer.Option(min=1, max=100, help="Learn runs a grid cell, each "
+                                       "with its own seed.")] = 1,
+    noise: Annotated[float | None, typer.Option(min=0, max=0.05, help="Tracker noise, m "
+                                                "(default the scenario's).",
+                                                show_default=False)] = None,
+    no_grid: Annotated[bool, typer.Option("--no-grid", help="Random ladders only.")] = False,
+    ladders: Annotated[int, typer.Option(min=0, max=1000, help="Random ladders learned in "
+                                         "place, every move, and replayed.")] = 0,
+    bars: Annotated[int, typer.Option(min=2, max=64, help="Bars of a random ladder.")] = 12,
+    ladder_gaps: Annotated[str, typer.Option(metavar="LOW:HIGH", help="m: a random ladder's "
+                                             "gaps.")] = "0.30:0.50",
+    rise: Annotated[float, typer.Option(help="m: a random ladder's rises within +-RISE.")]
+    = 0.08,
+    band: Annotated[float, typer.Option(help="m: every bar within +-BAND of bar 0.")] = 0.08,
+    seed: Annotated[int, typer.Option(min=0, help="First seed: of the grid's runs and of the "
+                                      "random ladders (seeds SEED .. SEED + LADDERS - 1).")] = 0,
+    learner: Annotated[str | None, typer.Option(help="Learner (default the scenario's).",
+                                                show_default=False)] = None,
+    set_: SetOption = None,
+    workers: Annotated[int | None, typer.Option(min=1, help="Processes; default the cores.",
+                                                show_default=False)] = None,
+    resume: Annotated[bool, typer.Option("--resume", help="Skip what OUT/envelope.jsonl "
+                                         "holds (the same settings).")] = False,
+) -> None:
+    """Learn the first move over a grid of (gap, rise) from rest, and random ladders in
+    place (every move, then a replay from rest): where in the envelope the scenario learns.
+
+    Writes envelope.jsonl (a line per cell or ladder), envelope.json (every row: learned or
+    not, trials, rails; and the summaries) and envelope.png. Exits 0 when every cell and
+    ladder learned, 1 otherwise.
+    """
+    from brachi.config import load_scenario
+    from brachi.jobs.envelope import envelope_job
+    from brachi.learning import require_learners
+    from brachi.studies.envelope import EnvelopeSpec
+
+    with config_errors():
+        base, _ = load_scenario(scenario, list(set_ or ()))
+        require_learners([learner or base.learning.learner])
+    spec = EnvelopeSpec(
+        scenario=str(scenario), overrides=tuple(set_ or ()),
+        gaps=() if no_grid else _values(gaps, "--gaps"),
+        rises=() if no_grid else _values(rises, "--rises"), seeds=seeds, noise=noise,
+        ladders=ladders, bars=bars, ladder_gaps=_span(ladder_gaps), rise=rise, band=band,
+        seed=seed, learner=learner)
+    if ladders:
+        with config_errors():
+            try:
+                spec.ladder(0)
+            except ValueError as err:
+                field, _, message = str(err).partition(": ")
+                raise typer.BadParameter(message, param_hint=f"--{field}") from None
+    out = out or Path("runs") / f"envelope-{base.name}"
+    progress = Progress("[progress.description]{task.description}", BarColumn(),
+                        MofNCompleteColumn(), TimeElapsedColumn(),
+                        console=stderr(piped_wrap=False))
+    task = progress.add_task(f"envelope of {base.name}", total=None)
+
+    def on_row(row: dict, done: int, total: int) -> None:
+        progress.update(task, completed=done, total=total)
+        if row["kind"] == "grid":
+            line = (f"{'ok' if row['success'] else '--'} gap {row['gap']:.3f} rise "
+                    f"{row['rise']:+.3f} seed {row['seed']}: {row['trials']} trials, rails "
+                    f"{row['rails']}")
+        else:
+            ok = sum(m["learned"] for m in row["moves"])
+            line = (f"{'ok' if row['learned'] else '--'} ladder {row['ladder']}: {ok}/"
+                    f"{len(row['moves'])} moves learned, {sum(m['trials'] for m in row['moves'])}"
+                    f" trials, replay {row['replay_moves']} moves"
+                    f"{', fell' if row['fell'] else ''}")
+        progress.console.print(line, markup=False)
+
+    resume_command = f"brachi envelope {scenario} --out {out} --resume (and the same options)"
+    with config_errors(), interruptible(lambda: resume_command), progress:
+        done = envelope_job(spec, out, workers=workers, resume=resume, on_row=on_row)
+    grid, lad = done.doc["grid"]["summary"], done.doc["ladders"]["summary"]
+    console = stdout()
+    if done.grid:
+        console.print(f"first move: {grid['learned']} of {grid['runs']} runs learned; trials "
+                      f"{_spread(grid['trials'])}; rails acted {grid['rails']} times in "
+                      f"{grid['runs_with_rails']} runs", soft_wrap=True)
+    if done.ladders:
+        console.print(f"random ladders: {lad['learned']} of {lad['ladders']} learned every "
+                      f"move, {lad['crossed']} crossed by the replay; {lad['moves_learned']} "
+                      f"of {lad['moves']} moves learned, trials a move {_spread(lad['trials'])}"
+                      f"; rails acted {lad['rails']} times", soft_wrap=True)
+    console.print(f"wrote {done.out / 'envelope.json'} and {done.out / 'envelope.png'}",
+                  soft_wrap=True)
+    every = all(r["success"] for r in done.grid) and all(r["learned"] and r["crossed"]
+                                                          for r in done.ladders)
+    raise typer.Exit(0 if every else 1)
+
+
+def _spread(spread: dict | None) -> str:
+    return "-" if spread is None else f"median {spread['median']:g}, worst {spread['worst']:g}"
