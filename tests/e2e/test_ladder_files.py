@@ -3,7 +3,14 @@
 from __future__ import annotations
 
 import json
+import os
+import signal
+import subprocess
+import sys
+import time
 from pathlib import Path
+
+import pytest
 
 from brachi.config import load_ladder, load_scenario
 from brachi.config.random_ladder import random_ladder
@@ -77,3 +84,41 @@ def test_a_ladder_run_records_its_ladder_and_resumes_on_it(invoke, tmp_path: Pat
     ladder.write_text("ladder:\n  bars: [{y: 0, z: 2}, {y: 0.45, z: 2}]\n")
     changed = invoke("learn", "--resume", run)  # another ladder: not this run's
     assert changed.exit_code == 2 and "resolved_config.json" in changed.stderr
+
+
+def _envelope_rows(out: Path) -> list[dict]:
+    doc = json.loads((out / "envelope.json").read_text())
+    return [{k: v for k, v in row.items() if k != "wall_s"}
+            for row in [*doc["grid"]["cells"], *doc["ladders"]["ladders"]]]
+
+
+@pytest.mark.slow
+def test_an_envelope_study_stopped_resumes_to_the_same_rows(tmp_path: Path) -> None:
+    env = {**os.environ, "MUJOCO_GL": "disable", "PYTHONPATH": str(ROOT)}
+    command = [sys.executable, "-m", "brachi", "envelope", str(IRREGULAR), "--gaps",
+               "0.36,0.40,0.44", "--rises", "0", "--ladders", "1", "--bars", "3",
+               "--workers", "1"]
+    whole = subprocess.run([*command, "--out", str(tmp_path / "whole")], env=env,
+                           capture_output=True, text=True, timeout=600)
+    assert whole.returncode in (0, 1), whole.stderr
+    out = tmp_path / "cut"
+    proc = subprocess.Popen([*command, "--out", str(out)], env=env, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 300
+    while not (out / "envelope.jsonl").exists() or not (out / "envelope.jsonl").read_text():
+        assert proc.poll() is None and time.monotonic() < deadline, proc.communicate()
+        time.sleep(0.01)
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 128 + signal.SIGTERM, err
+    assert "--resume" in err and "Traceback" not in err
+    refused = subprocess.run(command + ["--out", str(out)], env=env, capture_output=True,
+                             text=True, timeout=120)
+    assert refused.returncode == 2 and "add --resume" in refused.stderr
+    other = subprocess.run([*command[:-2], "--workers", "1", "--seeds", "2", "--out", str(out),
+                            "--resume"], env=env, capture_output=True, text=True, timeout=120)
+    assert other.returncode == 2 and "other settings" in other.stderr
+    again = subprocess.run([*command, "--out", str(out), "--resume"], env=env,
+                           capture_output=True, text=True, timeout=600)
+    assert again.returncode in (0, 1), again.stderr
+    assert _envelope_rows(out) == _envelope_rows(tmp_path / "whole")
