@@ -42,37 +42,53 @@ def _span(text: str) -> tuple[float, float]:
                                  param_hint="--ladder-gaps") from None
 
 
+GAPS = ",".join(f"{g:.2f}" for g in GRID_GAPS)
+RISES = ",".join(f"{r:+.2f}" for r in GRID_RISES)
+OutOption = Annotated[Path | None, typer.Option(
+    "--out", "-o", show_default=False, help="Output folder; default runs/envelope-NAME.")]
+GapsOption = Annotated[str, typer.Option(help="The grid's gaps, m, comma-separated.")]
+RisesOption = Annotated[str, typer.Option(help="The grid's rises, m, comma-separated.")]
+SeedsOption = Annotated[int, typer.Option(min=1, max=100, help="Learn runs a grid cell, each "
+                                          "with its own seed.")]
+NoiseOption = Annotated[float | None, typer.Option(
+    min=0, max=0.05, help="Tracker noise, m (default the scenario's).", show_default=False)]
+NoGridOption = Annotated[bool, typer.Option("--no-grid", help="Random ladders only.")]
+LaddersOption = Annotated[int, typer.Option(min=0, max=1000, help="Random ladders learned in "
+                                            "place, every move, and replayed.")]
+BarsOption = Annotated[int, typer.Option(min=2, max=64, help="Bars of a random ladder.")]
+LadderGapsOption = Annotated[str, typer.Option(metavar="LOW:HIGH",
+                                               help="m: a random ladder's gaps.")]
+RiseOption = Annotated[float, typer.Option(help="m: a random ladder's rises within +-RISE.")]
+BandOption = Annotated[float, typer.Option(help="m: every bar within +-BAND of bar 0.")]
+FirstSeedOption = Annotated[int, typer.Option(
+    min=0, help="First seed: of the grid's runs and of the random ladders (seeds SEED .. "
+    "SEED + LADDERS - 1).")]
+LearnerOption = Annotated[str | None, typer.Option(help="Learner (default the scenario's).",
+                                                   show_default=False)]
+WorkersOption = Annotated[int | None, typer.Option(min=1, help="Processes; default the cores.",
+                                                   show_default=False)]
+ResumeOption = Annotated[bool, typer.Option("--resume", help="Skip what OUT/envelope.jsonl "
+                                            "holds (the same settings).")]
+
+
 def envelope(
     scenario: ScenarioArg,
-    out: Annotated[Path | None, typer.Option("--out", "-o", show_default=False, help=(
-        "Output folder; default runs/envelope-NAME."))] = None,
-    gaps: Annotated[str, typer.Option(help="The grid's gaps, m, comma-separated.")] =
-    ",".join(f"{g:.2f}" for g in GRID_GAPS),
-    rises: Annotated[str, typer.Option(help="The grid's rises, m, comma-separated.")] =
-    ",".join(f"{r:+.2f}" for r in GRID_RISES),
-    seeds: Annotated[int, typer.Option(min=1, max=100, help="Learn runs a grid cell, each "
-                                       "with its own seed.")] = 1,
-    noise: Annotated[float | None, typer.Option(min=0, max=0.05, help="Tracker noise, m "
-                                                "(default the scenario's).",
-                                                show_default=False)] = None,
-    no_grid: Annotated[bool, typer.Option("--no-grid", help="Random ladders only.")] = False,
-    ladders: Annotated[int, typer.Option(min=0, max=1000, help="Random ladders learned in "
-                                         "place, every move, and replayed.")] = 0,
-    bars: Annotated[int, typer.Option(min=2, max=64, help="Bars of a random ladder.")] = 12,
-    ladder_gaps: Annotated[str, typer.Option(metavar="LOW:HIGH", help="m: a random ladder's "
-                                             "gaps.")] = "0.30:0.50",
-    rise: Annotated[float, typer.Option(help="m: a random ladder's rises within +-RISE.")]
-    = 0.08,
-    band: Annotated[float, typer.Option(help="m: every bar within +-BAND of bar 0.")] = 0.08,
-    seed: Annotated[int, typer.Option(min=0, help="First seed: of the grid's runs and of the "
-                                      "random ladders (seeds SEED .. SEED + LADDERS - 1).")] = 0,
-    learner: Annotated[str | None, typer.Option(help="Learner (default the scenario's).",
-                                                show_default=False)] = None,
+    out: OutOption = None,
+    gaps: GapsOption = GAPS,
+    rises: RisesOption = RISES,
+    seeds: SeedsOption = 1,
+    noise: NoiseOption = None,
+    no_grid: NoGridOption = False,
+    ladders: LaddersOption = 0,
+    bars: BarsOption = 12,
+    ladder_gaps: LadderGapsOption = "0.30:0.50",
+    rise: RiseOption = 0.08,
+    band: BandOption = 0.08,
+    seed: FirstSeedOption = 0,
+    learner: LearnerOption = None,
     set_: SetOption = None,
-    workers: Annotated[int | None, typer.Option(min=1, help="Processes; default the cores.",
-                                                show_default=False)] = None,
-    resume: Annotated[bool, typer.Option("--resume", help="Skip what OUT/envelope.jsonl "
-                                         "holds (the same settings).")] = False,
+    workers: WorkersOption = None,
+    resume: ResumeOption = False,
 ) -> None:
     """Learn the first move over a grid of (gap, rise) from rest, and random ladders in
     place (every move, then a replay from rest): where in the envelope the scenario learns.
@@ -96,12 +112,11 @@ def envelope(
         ladders=ladders, bars=bars, ladder_gaps=_span(ladder_gaps), rise=rise, band=band,
         seed=seed, learner=learner)
     if ladders:
-        with config_errors():
-            try:
-                spec.ladder(0)
-            except ValueError as err:
-                field, _, message = str(err).partition(": ")
-                raise typer.BadParameter(message, param_hint=f"--{field}") from None
+        try:
+            spec.ladder(0)
+        except ValueError as err:
+            field, _, message = str(err).partition(": ")
+            raise typer.BadParameter(message, param_hint=f"--{field}") from None
     out = out or Path("runs") / f"envelope-{base.name}"
     progress = Progress("[progress.description]{task.description}", BarColumn(),
                         MofNCompleteColumn(), TimeElapsedColumn(),
@@ -110,21 +125,29 @@ def envelope(
 
     def on_row(row: dict, done: int, total: int) -> None:
         progress.update(task, completed=done, total=total)
-        if row["kind"] == "grid":
-            line = (f"{'ok' if row['success'] else '--'} gap {row['gap']:.3f} rise "
-                    f"{row['rise']:+.3f} seed {row['seed']}: {row['trials']} trials, rails "
-                    f"{row['rails']}")
-        else:
-            ok = sum(m["learned"] for m in row["moves"])
-            line = (f"{'ok' if row['learned'] else '--'} ladder {row['ladder']}: {ok}/"
-                    f"{len(row['moves'])} moves learned, {sum(m['trials'] for m in row['moves'])}"
-                    f" trials, replay {row['replay_moves']} moves"
-                    f"{', fell' if row['fell'] else ''}")
-        progress.console.print(line, markup=False)
+        progress.console.print(_row_line(row), markup=False)
 
     resume_command = f"brachi envelope {scenario} --out {out} --resume (and the same options)"
     with config_errors(), interruptible(lambda: resume_command), progress:
         done = envelope_job(spec, out, workers=workers, resume=resume, on_row=on_row)
+    _summary(done)
+    every = all(r["success"] for r in done.grid) and all(r["learned"] and r["crossed"]
+                                                          for r in done.ladders)
+    raise typer.Exit(0 if every else 1)
+
+
+def _row_line(row: dict) -> str:
+    if row["kind"] == "grid":
+        return (f"{'ok' if row['success'] else '--'} gap {row['gap']:.3f} rise "
+                f"{row['rise']:+.3f} seed {row['seed']}: {row['trials']} trials, rails "
+                f"{row['rails']}")
+    ok = sum(m["learned"] for m in row["moves"])
+    return (f"{'ok' if row['learned'] else '--'} ladder {row['ladder']}: {ok}/"
+            f"{len(row['moves'])} moves learned, {sum(m['trials'] for m in row['moves'])} "
+            f"trials, replay {row['replay_moves']} moves{', fell' if row['fell'] else ''}")
+
+
+def _summary(done) -> None:
     grid, lad = done.doc["grid"]["summary"], done.doc["ladders"]["summary"]
     console = stdout()
     if done.grid:
@@ -138,9 +161,6 @@ def envelope(
                       f"; rails acted {lad['rails']} times", soft_wrap=True)
     console.print(f"wrote {done.out / 'envelope.json'} and {done.out / 'envelope.png'}",
                   soft_wrap=True)
-    every = all(r["success"] for r in done.grid) and all(r["learned"] and r["crossed"]
-                                                          for r in done.ladders)
-    raise typer.Exit(0 if every else 1)
 
 
 def _spread(spread: dict | None) -> str:
