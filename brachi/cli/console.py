@@ -25,7 +25,7 @@ if TYPE_CHECKING:
 
 __all__ = ["Interrupted", "ScenarioArg", "SetOption", "catch_state", "catch_word",
            "config_errors", "fail", "file_system_says", "interruptible", "num",
-           "raise_interrupted", "say_report", "stderr", "stdout", "trial_line"]
+           "raise_interrupted", "say_report", "span", "stderr", "stdout", "trial_line"]
 
 ScenarioArg = Annotated[
     Path, typer.Argument(metavar="SCENARIO", help="Scenario YAML file.", show_default=False)
@@ -40,6 +40,18 @@ SetOption = Annotated[
         show_default=False,
     ),
 ]
+
+
+def span(text: str, option: str) -> tuple[float, float]:
+    """An option's LOW:HIGH (m) as two numbers; a usage error naming `option` otherwise."""
+    low, sep, high = text.partition(":")
+    try:
+        if not sep:
+            raise ValueError
+        return float(low), float(high)
+    except ValueError:
+        raise typer.BadParameter(f"LOW:HIGH in m (0.30:0.50), got {text!r}",
+                                 param_hint=option) from None
 
 
 def stdout(piped_wrap: bool = True) -> Console:

@@ -14,6 +14,7 @@ from brachi.cli.console import (
     SetOption,
     config_errors,
     interruptible,
+    span,
     stderr,
     stdout,
 )
@@ -29,17 +30,6 @@ def _values(text: str, option: str) -> tuple[float, ...]:
         raise typer.BadParameter(f"comma-separated numbers (m), got {text!r}",
                                  param_hint=option) from None
     return values
-
-
-def _span(text: str) -> tuple[float, float]:
-    low, sep, high = text.partition(":")
-    try:
-        if not sep:
-            raise ValueError
-        return float(low), float(high)
-    except ValueError:
-        raise typer.BadParameter(f"LOW:HIGH in m, got {text!r}",
-                                 param_hint="--ladder-gaps") from None
 
 
 GAPS = ",".join(f"{g:.2f}" for g in GRID_GAPS)
@@ -109,8 +99,8 @@ def envelope(
         scenario=str(scenario), overrides=tuple(set_ or ()),
         gaps=() if no_grid else _values(gaps, "--gaps"),
         rises=() if no_grid else _values(rises, "--rises"), seeds=seeds, noise=noise,
-        ladders=ladders, bars=bars, ladder_gaps=_span(ladder_gaps), rise=rise, band=band,
-        seed=seed, learner=learner)
+        ladders=ladders, bars=bars, ladder_gaps=span(ladder_gaps, "--ladder-gaps"), rise=rise,
+        band=band, seed=seed, learner=learner)
     if ladders:
         try:
             spec.ladder(0)

@@ -7,23 +7,13 @@ from typing import Annotated
 
 import typer
 
-from brachi.cli.console import config_errors, fail
+from brachi.cli.console import config_errors, fail, span
 
 EXAMPLE = ("brachi ladder random --seed 3 --bars 12 --out ladder.yaml && "
            "brachi learn irregular --ladder ladder.yaml")
 
 app = typer.Typer(name="ladder", help="Ladder files: make one to learn or cross.",
                   no_args_is_help=True, rich_markup_mode="markdown")
-
-
-def _span(text: str) -> tuple[float, float]:
-    low, sep, high = text.partition(":")
-    try:
-        if not sep:
-            raise ValueError
-        return float(low), float(high)
-    except ValueError:
-        raise typer.BadParameter(f"LOW:HIGH in m (0.30:0.50), got {text!r}") from None
 
 
 @app.command(epilog=f"Example: `{EXAMPLE}`")
@@ -50,7 +40,7 @@ def random(
     from brachi.config.random_ladder import ladder_yaml, random_ladder
     from brachi.runs.atomic import write_atomic
 
-    low_high = _span(gaps)
+    low_high = span(gaps, "--gaps")
     try:
         ladder = random_ladder(seed, bars, low_high, rise, band, height)
     except ValueError as err:
