@@ -16,22 +16,26 @@ from __future__ import annotations
 import argparse
 import json
 import shlex
-import statistics
+import shutil
 import subprocess
 import sys
-from collections.abc import Callable
+import time
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from importlib.metadata import version
 from pathlib import Path
 
+import results_tables as tables
+
 ROOT = Path(__file__).resolve().parents[1]
+DOCS = ROOT / "docs"
 
 
 @dataclass(frozen=True)
 class Section:
     """A part of docs/results.md: its title, the commands that make its folders (run in the
-    runs folder, `{runs}` its path), the files whose presence means they ran, and how its
-    table is made from them."""
+    project's folder, `{runs}` the runs folder), the files whose presence means they ran, how
+    its table is made from them, and the figures copied from the runs folder into docs/."""
 
     key: str
     title: str
@@ -39,132 +43,167 @@ class Section:
     commands: tuple[str, ...]
     made: tuple[str, ...]
     table: Callable[[Path], list[str]]
+    figures: tuple[tuple[str, str], ...] = ()
 
 
-def _cell(value: object, digits: int = 3) -> str:
-    if value is None:
-        return "-"
-    if isinstance(value, float):
-        return f"{value:.{digits}g}" if abs(value) < 1e4 else f"{value:.0f}"
-    return str(value)
+def _learn_replay(names: Iterable[str], scenario: Callable[[str], str] = str
+                  ) -> tuple[str, ...]:
+    return tuple(c for n in names for c in (
+        f"brachi learn {scenario(n)} --out {{runs}}/{n} --no-report",
+        f"brachi replay {{runs}}/{n} --no-video"))
 
 
-def _rows(header: list[str], rows: list[list[object]]) -> list[str]:
-    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    lines += ["| " + " | ".join(_cell(v) for v in row) + " |" for row in rows]
-    return lines
-
-
-def _result(folder: Path) -> dict:
-    return json.loads((folder / "result.json").read_text(encoding="utf-8"))
-
-
-def first_moves(runs: Path) -> list[str]:
-    rows = []
-    for name in ("overhand", "sidehand"):
-        doc = _result(runs / name)
-        trials = doc["trials"]
-        current = [t["cost"] for t in trials if t["role"] == "current"]
-        last = trials[-1]
-        rows.append([name, doc["learner"], trials[0]["closest_approach"],
-                     "yes" if doc["success"] else "no", doc["n_trials"], doc["steps"],
-                     " -> ".join(f"{c:.3g}" for c in current), doc["rail_events"],
-                     last["bar_to_bar"], last["approach_speed"], last["catch_work"],
-                     last["catch_peak_force"]])
-    return _rows(["scenario", "learner", "untuned miss (m)", "learned", "trials", "steps",
-                  "cost at each step", "rail events", "bar to bar (s)",
-                  "catch speed (m/s)", "catch work (J)", "peak wrist force (N)"], rows)
-
-
-CONTINUOUS = ("continuous", "irregular", "long", "sidehand_continuous")
-
-
-def along_a_ladder(runs: Path) -> list[str]:
-    rows = []
-    for name in CONTINUOUS:
-        doc = _result(runs / name)
-        moves = doc.get("moves") or []
-        trials = [m["n_trials"] for m in moves]
-        replay = json.loads((runs / name / "replay" / "replay.json").read_text())
-        rows.append([name, len(moves), sum(m["success"] for m in moves),
-                     sum(bool(m["within_tolerance"]) for m in moves),
-                     statistics.median(trials) if trials else None, sum(trials),
-                     sum(m["rail_events"] for m in moves),
-                     f"{replay['moves_completed']} of {len(replay['moves'])}",
-                     "yes" if replay["fell"] else "no", replay.get("mean_speed_y")])
-    return _rows(["scenario", "later moves", "caught and held", "learned (in tolerance)",
-                  "trials per later move (median)", "trials (total)", "rail events",
-                  "replay: moves caught", "fell", "mean speed (m/s)"], rows)
-
-
-def speed(runs: Path) -> list[str]:
-    doc = json.loads((runs / "bench.json").read_text())
-    keys = [("engine_ratio", "a trial (C engine) against a bare mj_step loop"),
-            ("gym_ratio", "the Gymnasium environment at 50 Hz against the bare loop"),
-            ("threads_speedup", "a learning step's trials on the threads against one"),
-            ("learn_default_s", "`brachi learn overhand --no-report`, s wall"),
-            ("learn_workers1_s", "the same with `--workers 1`, s wall")]
-    return _rows(["figure", "what", "value"],
-                 [[f"`{k}`", what, doc.get(k)] for k, what in keys if k in doc])
-
+HANG = {"continuous": "continuous", "irregular": "irregular", "long": "long",
+        "sidehand_continuous": "sidehand_continuous",
+        "irregular_tolerance": "irregular, `continuous.success=catch_and_tolerance`, "
+                               "`continuous.attempts=4`"}
+TOLERANCE = ("brachi learn irregular --set continuous.success=catch_and_tolerance "
+             "--set continuous.attempts=4 --out {runs}/irregular_tolerance --no-report")
+OTHER_LADDER = ("brachi replay {runs}/irregular --ladder scenarios/ladders/irregular-b.yaml "
+                "--out {runs}/irregular/replay-b --no-video")
+SWING = {"swing": "swing", "swing_irregular": "swing_irregular",
+         "swing_sidehand": "swing_sidehand"}
+COMPARE = ("brachi compare scenarios/overhand.yaml --learners newton,jacobian,cma,bo --seeds 3 "
+           "--noise on --out {runs}/compare")
+SWEEP = ("brachi sweep scenarios/sweeps/overhand-robustness.yaml --out {runs}/robustness "
+         "--workers 2")
 
 SECTIONS = [
     Section("first-moves", "first moves",
             "The first move from rest, bar 0 to bar 1 of a level ladder 0.40 m apart, as the "
             "shipped files learn it: how far the untuned motion (every coefficient 1) misses, "
-            "the cost (the errors over their tolerances) at each step's current point, the "
-            "safety rails that acted, and what the physics did at the catch.",
-            tuple(f"brachi learn {n} --out {{runs}}/{n} --no-report" for n in
-                  ("overhand", "sidehand")),
-            ("overhand/result.json", "sidehand/result.json"), first_moves),
+            "the cost (the errors over their tolerances, [learners.md](learners.md)) and the "
+            "free hand's closest approach to the bar's axis at each step's current point, the "
+            "safety rails that acted, and what the physics did at the catches.",
+            tuple(f"brachi learn {n} --out {{runs}}/{n} --no-report" for n in tables.FIRST_MOVES),
+            tuple(f"{n}/result.json" for n in tables.FIRST_MOVES), tables.first_moves),
     Section("ladders", "along a ladder",
-            "The shipped scenarios that learn moves one after another, each from where the one "
-            "before left the robot, then `brachi replay` from rest in one simulation.",
-            tuple(c for n in CONTINUOUS for c in (
-                f"brachi learn {n} --out {{runs}}/{n} --no-report",
-                f"brachi replay {{runs}}/{n} --no-video")),
-            tuple(f"{n}/replay/replay.json" for n in CONTINUOUS), along_a_ladder),
+            "The shipped scenarios of the hang gait (`continuous.gait: hang`, the paper's) that "
+            "learn moves one after another, each from where the one before left the robot, "
+            "then `brachi replay` from rest in one simulation; and the irregular ladder learned "
+            "into tolerance, and its moves replayed on another ladder "
+            "([design.md](design.md#continuous-locomotion)).",
+            _learn_replay(list(HANG)[:4]) + (TOLERANCE, "brachi replay {runs}/irregular_tolerance "
+                                             "--no-video", OTHER_LADDER),
+            (*(f"{n}/replay/replay.json" for n in HANG), "irregular/replay-b/replay.json"),
+            tables.ladders(HANG, {"irregular/replay-b/replay.json": "irregular's moves on "
+                                  "`scenarios/ladders/irregular-b.yaml`"})),
+    Section("swing", "the swing gait",
+            "The shipped scenarios of the swing gait (`continuous.gait: swing`): a move starts "
+            "at the catch before it, both hands holding "
+            "([design.md](design.md#the-swing-gait)). Against the hang gait's rows above "
+            "(long.yaml has the same 31-bar ladder as swing.yaml, irregular.yaml that of "
+            "swing_irregular.yaml).",
+            _learn_replay(SWING), tuple(f"{n}/replay/replay.json" for n in SWING),
+            tables.ladders(SWING)),
+    Section("compare", "learners compared",
+            "The paper's rule, the learner that keeps its W, and two baselines on the first "
+            "over-hand move, over seeds with 2 mm of tracker noise "
+            "([learners.md](learners.md#comparing-learners) says what each column counts). "
+            "The cost against trial, the run's `compare.png`:",
+            (COMPARE,), ("compare/compare.json",), tables.compare,
+            (("compare/compare.png", "compare-overhand-noise.png"),)),
+    Section("robustness", "the robustness sweep",
+            "`scenarios/sweeps/overhand-robustness.yaml`: bar spacing -15 %, -8 %, 0, +8 %, "
+            "+15 % against robot mass x0.9, x1, x1.1 and tracker noise off and 2 mm, the "
+            "paper's rule and `jacobian`, 3 seeds: 180 learn runs, each within the 25 trials of "
+            "the paper's 5 steps. Issue 13's set: spacing -15/-8/+8/+15 %, mass x0.9/x1.1, "
+            "2 mm noise over 3 seeds (9 cells; a noise-free cell counted once, its repeats "
+            "being the same run); the grid: all 90 cells of a learner "
+            "([commands.md](commands.md#robustness-sweeps)).",
+            (SWEEP,), ("robustness/sweep.json",), tables.robustness,
+            (("robustness/success_map.png", "overhand-robustness-success-map.png"),)),
     Section("speed", "speed",
-            "How fast, from one run of the benchmark on this project's 2-core machine "
-            "(docs/speed.md says what each figure measures).",
+            "How fast, from one run of the benchmark on this project's 2-core machine, shared "
+            "with other jobs ([speed.md](speed.md) says what each figure measures and how "
+            "much it moves from run to run).",
             ("python benchmarks/bench.py --json {runs}/bench.json",),
-            ("bench.json",), speed),
+            ("bench.json",), tables.speed),
 ]
 
 
+def _versions() -> str:
+    return ", ".join(f"{name} {version(dist)}" for name, dist in
+                     (("brachi", "brachi"), ("MuJoCo", "mujoco"), ("dm_control", "dm-control")))
+
+
+def _log(runs: Path) -> dict:
+    path = runs / "commands.json"
+    return json.loads(path.read_text(encoding="utf-8")) if path.exists() else {}
+
+
+def _output(args: list[str]) -> Path:
+    """Where a command writes: its --out or --json, else (brachi replay) RUN_DIR/replay."""
+    for flag in ("--out", "--json"):
+        if flag in args:
+            return ROOT / args[args.index(flag) + 1]
+    return ROOT / args[2] / "replay"
+
+
 def _run(section: Section, runs: Path) -> None:
+    """Run the section's commands whose output is not there yet, in turn; commands.json in
+    the runs folder keeps each one's wall time and the versions it ran with."""
     for command in section.commands:
         text = command.format(runs=runs)
-        print(f"$ {text}", file=sys.stderr, flush=True)
         args = shlex.split(text)
+        if _output(args).exists():
+            print(f"(there already) {text}", file=sys.stderr, flush=True)
+            continue
+        print(f"$ {text}", file=sys.stderr, flush=True)
         if args[0] == "brachi":
             args = [sys.executable, "-m", "brachi", *args[1:]]
         elif args[0] == "python":
             args = [sys.executable, *args[1:]]
+        start = time.perf_counter()
         subprocess.run(args, cwd=ROOT, check=False)
+        seconds = time.perf_counter() - start
+        print(f"({seconds:.0f} s)", file=sys.stderr, flush=True)
+        log = _log(runs)
+        log[command] = {"seconds": round(seconds, 1), "versions": _versions()}
+        (runs / "commands.json").write_text(json.dumps(log, indent=1) + "\n", encoding="utf-8")
 
 
-def _stamp(section: Section) -> str:
-    commands = "; ".join(f"`{c.format(runs='runs/results')}`" for c in section.commands)
-    versions = ", ".join(f"{name} {version(dist)}" for name, dist in
-                         (("brachi", "brachi"), ("MuJoCo", "mujoco"),
-                          ("dm_control", "dm-control")))
-    return f"Made by {commands} ({versions}), then `python tools/results.py`."
+def _took(seconds: float) -> str:
+    return f"{seconds:.0f} s" if seconds < 120 else f"{seconds / 60:.0f} min"
+
+
+def _stamp(section: Section, runs: Path) -> str:
+    log = _log(runs)
+    made = []
+    for command in section.commands:
+        took = f" ({_took(log[command]['seconds'])})" if command in log else ""
+        made.append(f"`{command.format(runs='runs/results')}`{took}")
+    versions = {log[c]["versions"] for c in section.commands if c in log} or {_versions()}
+    return (f"Made by {'; '.join(made)}, on {' / '.join(sorted(versions))}, then "
+            f"`python tools/results.py`; the times are wall times on this machine.")
+
+
+def _section(section: Section, runs: Path) -> list[str]:
+    lines = [f"## {section.title[0].upper()}{section.title[1:]}", "", section.about, ""]
+    if not all((runs / f).exists() for f in section.made):
+        missing = [f for f in section.made if not (runs / f).exists()]
+        return lines + [f"(not measured: no {', '.join(missing)} in the runs folder)", "",
+                        _stamp(section, runs), ""]
+    lines += section.table(runs)
+    for source, name in section.figures:
+        if (runs / source).exists():
+            shutil.copyfile(runs / source, DOCS / name)
+            if f"({name})" not in "\n".join(lines):
+                lines += ["", f"![{section.title}]({name})"]
+    return lines + ["", _stamp(section, runs), ""]
 
 
 def write(runs: Path, sections: list[Section], out: Path) -> None:
     lines = ["# Measured results", "",
              "Every table here is made by `python tools/results.py` from the run folders its "
-             "commands write (into `runs/results`); run it again to measure anew. What each "
-             "figure means: [design.md](design.md), [commands.md](commands.md), "
+             "commands write (into `runs/results`); delete a section's folders and run it "
+             "again to measure that section anew (`--only SECTION`). What each figure means: "
+             "[design.md](design.md), [commands.md](commands.md), [learners.md](learners.md), "
              "[speed.md](speed.md).", ""]
+    lines += [f"- [{s.title[0].upper()}{s.title[1:]}](#{s.title.replace(' ', '-')})"
+              for s in sections] + [""]
     for section in sections:
-        lines += [f"## {section.title[0].upper()}{section.title[1:]}", "", section.about, ""]
-        if all((runs / f).exists() for f in section.made):
-            lines += section.table(runs)
-        else:
-            lines.append("(not measured: its commands have not run)")
-        lines += ["", _stamp(section), ""]
+        lines += _section(section, runs)
     out.write_text("\n".join(lines), encoding="utf-8")
     print(f"wrote {out}", file=sys.stderr)
 
@@ -176,7 +215,7 @@ def main(argv: list[str] | None = None) -> None:
                         choices=[s.key for s in SECTIONS], help="these sections alone")
     parser.add_argument("--write-only", action="store_true",
                         help="run nothing: the tables from the folders already there")
-    parser.add_argument("--out", type=Path, default=ROOT / "docs" / "results.md")
+    parser.add_argument("--out", type=Path, default=DOCS / "results.md")
     args = parser.parse_args(argv)
     args.runs.mkdir(parents=True, exist_ok=True)
     chosen = [s for s in SECTIONS if not args.only or s.key in args.only]
