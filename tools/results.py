@@ -43,7 +43,7 @@ class Section:
     commands: tuple[str, ...]
     made: tuple[str, ...]
     table: Callable[[Path], list[str]]
-    figures: tuple[tuple[str, str], ...] = ()
+    figures: tuple[tuple[str, str, str], ...] = ()  # (in the runs folder, in docs/, caption)
 
 
 def _learn_replay(names: Iterable[str], scenario: Callable[[str], str] = str
@@ -99,10 +99,10 @@ SECTIONS = [
     Section("compare", "learners compared",
             "The paper's rule, the learner that keeps its W, and two baselines on the first "
             "over-hand move, over seeds with 2 mm of tracker noise "
-            "([learners.md](learners.md#comparing-learners) says what each column counts). "
-            "The cost against trial, the run's `compare.png`:",
+            "([learners.md](learners.md#comparing-learners) says what each column counts).",
             (COMPARE,), ("compare/compare.json",), tables.compare,
-            (("compare/compare.png", "compare-overhand-noise.png"),)),
+            (("compare/compare.png", "compare-overhand-noise.png",
+              "The cost against trial, a colour per learner (the run's `compare.png`):"),)),
     Section("robustness", "the robustness sweep",
             "`scenarios/sweeps/overhand-robustness.yaml`: bar spacing -15 %, -8 %, 0, +8 %, "
             "+15 % against robot mass x0.9, x1, x1.1 and tracker noise off and 2 mm, the "
@@ -112,7 +112,7 @@ SECTIONS = [
             "being the same run); the grid: all 90 cells of a learner "
             "([commands.md](commands.md#robustness-sweeps)).",
             (SWEEP,), ("robustness/sweep.json",), tables.robustness,
-            (("robustness/success_map.png", "overhand-robustness-success-map.png"),)),
+            (("robustness/success_map.png", "overhand-robustness-success-map.png", ""),)),
     Section("speed", "speed",
             "How fast, from one run of the benchmark on this project's 2-core machine, shared "
             "with other jobs ([speed.md](speed.md) says what each figure measures and how "
@@ -185,11 +185,11 @@ def _section(section: Section, runs: Path) -> list[str]:
         return lines + [f"(not measured: no {', '.join(missing)} in the runs folder)", "",
                         _stamp(section, runs), ""]
     lines += section.table(runs)
-    for source, name in section.figures:
+    for source, name, caption in section.figures:
         if (runs / source).exists():
             shutil.copyfile(runs / source, DOCS / name)
             if f"({name})" not in "\n".join(lines):
-                lines += ["", f"![{section.title}]({name})"]
+                lines += ["", caption, "", f"![{section.title}]({name})"]
     return lines + ["", _stamp(section, runs), ""]
 
 

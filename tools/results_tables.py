@@ -55,7 +55,7 @@ def _first_move(doc: dict) -> list[object]:
     return [doc["learner"], trials[0]["closest_approach"] * 1000, doc["success"], doc["steps"],
             doc["n_trials"], " -> ".join(cell(t["cost"]) for t in current),
             " -> ".join(f"{t['closest_approach'] * 1000:.1f}" for t in current),
-            doc["rail_events"], last["bar_to_bar"], last["approach_speed"],
+            doc["rail_events"], f"{last['bar_to_bar']:.3f}", last["approach_speed"],
             f"{len(caught)} of {len(trials)}", span(t["catch_work"] for t in caught),
             span(t["catch_peak_force"] for t in caught), f"{peak:.2f} ({joint})",
             ", ".join(f"{k} {v:.3f}" for k, v in doc["coefficients"].items())]
@@ -179,7 +179,7 @@ def _the_set(doc: dict, learner: str) -> list[tuple[str, dict]]:
     once: its repeats are the same run), the default task with 2 mm noise on every repeat."""
     spacings = [s for s in doc["axes"]["ladder.spacing"] if s != 0.40]
     masses = [m for m in doc["axes"]["robot.mass_scale"] if m != 1.0]
-    found = [(f"spacing {s}", _cells(doc, learner, ladder_spacing=s, robot_mass_scale=1.0,
+    found = [(f"spacing {s} m", _cells(doc, learner, ladder_spacing=s, robot_mass_scale=1.0,
                                      tracker_noise=0.0)[0]) for s in spacings]
     found += [(f"mass x{m}", _cells(doc, learner, ladder_spacing=0.40, robot_mass_scale=m,
                                     tracker_noise=0.0)[0]) for m in masses]
@@ -195,14 +195,20 @@ def robustness(runs: Path) -> list[str]:
         cells = _the_set(doc, learner)
         grid = [c for c in doc["cells"] if c["learner"] == learner]
         wins = [c for c in grid if c["success"]]
+        fails = [c for c in grid if not c["success"]]
+        where = {s: sum(c["overrides"]["ladder.spacing"] == s for c in fails)
+                 for s in doc["axes"]["ladder.spacing"]}
         body.append([f"`{learner}`", f"{sum(c['success'] for _, c in cells)} of {len(cells)}",
                      "; ".join(f"{name}: {c['trials'] if c['success'] else 'fails'}"
                                for name, c in cells),
                      f"{len(wins)} of {len(grid)}",
                      statistics.median(c["trials"] for c in wins) if wins else None,
-                     sum(c["trials"] == 25 for c in wins)])
+                     sum(c["trials"] == 25 for c in wins),
+                     ", ".join(f"{s} m: {n}" for s, n in where.items() if n) or "none",
+                     sum(c["overrides"]["tracker.noise"] > 0 for c in fails)])
     return rows(["learner", "the set", "its cells: trials to success", "the grid",
-                 "median trials (successes)", "successes at trial 25"], body) + [
+                 "median trials (successes)", "successes at trial 25",
+                 "the grid's failures, by spacing", "of them with noise"], body) + [
         "", "The success map (`success_map.png`): a row per learner, each cell's success rate "
         "and median trials to success.", "",
         "![success map of the over-hand robustness sweep](overhand-robustness-success-map.png)"]
