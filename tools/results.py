@@ -65,6 +65,23 @@ SWING = {"swing": "swing", "swing_irregular": "swing_irregular",
          "swing_sidehand": "swing_sidehand"}
 COMPARE = ("brachi compare scenarios/overhand.yaml --learners newton,jacobian,cma,bo --seeds 3 "
            "--noise on --out {runs}/compare")
+LEARNERS = ("newton", "jacobian", "broyden", "affine", "damped", "fdls", "cma", "bo")
+TASKS = {"every-learner": ("the shipped task", ""),
+         "spacing-0.34": ("spacing -15 %", "ladder.spacing=0.34"),
+         "spacing-0.368": ("spacing -8 %", "ladder.spacing=0.368"),
+         "spacing-0.432": ("spacing +8 %", "ladder.spacing=0.432"),
+         "spacing-0.46": ("spacing +15 %", "ladder.spacing=0.46"),
+         "mass-0.9": ("mass x0.9", "robot.mass_scale=0.9"),
+         "mass-1.1": ("mass x1.1", "robot.mass_scale=1.1")}
+
+
+def _task(name: str, change: str) -> str:
+    if not change:
+        return f"brachi compare scenarios/overhand.yaml --seeds 10 --noise on --out {{runs}}/{name}"
+    return (f"brachi compare scenarios/overhand.yaml --seeds 10 --noise on --learners "
+            f"{','.join(LEARNERS[:6])} --set {change} --out {{runs}}/{name}")
+
+
 SWEEP = ("brachi sweep scenarios/sweeps/overhand-robustness.yaml --out {runs}/robustness "
          "--workers 2")
 
@@ -100,9 +117,18 @@ SECTIONS = [
             "The paper's rule, the learner that keeps its W, and two baselines on the first "
             "over-hand move, over seeds with 2 mm of tracker noise "
             "([learners.md](learners.md#comparing-learners) says what each column counts).",
-            (COMPARE,), ("compare/compare.json",), tables.compare,
-            (("compare/compare.png", "compare-overhand-noise.png",
-              "The cost against trial, a colour per learner (the run's `compare.png`):"),)),
+            (COMPARE,), ("compare/compare.json",), tables.compare),
+    Section("tasks", "learners over the robustness set",
+            "Every learner on the shipped over-hand task, and the model-based learners with "
+            "`fdls` on the tasks of issue 13's robustness set, 10 seeds each, 2 mm of tracker "
+            "noise, a budget of 60 trials. Each cell: the success rate, and the median trials "
+            "to a held catch with every index in tolerance, of any role (a probe's too).",
+            tuple(_task(name, change) for name, (_, change) in TASKS.items()),
+            tuple(f"{name}/compare.json" for name in TASKS),
+            tables.tasks({name: label for name, (label, _) in TASKS.items()}, LEARNERS),
+            (("every-learner/compare.png", "compare-overhand-noise.png",
+              "The cost against trial on the shipped task, a colour per learner (the run's "
+              "`compare.png`):"),)),
     Section("robustness", "the robustness sweep",
             "`scenarios/sweeps/overhand-robustness.yaml`: bar spacing -15 %, -8 %, 0, +8 %, "
             "+15 % against robot mass x0.9, x1, x1.1 and tracker noise off and 2 mm, the "

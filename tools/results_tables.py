@@ -152,7 +152,11 @@ def _over(value: object, budget: int) -> object:
 
 
 def compare(runs: Path) -> list[str]:
-    doc = read(runs / "compare" / "compare.json")
+    return compare_table(read(runs / "compare" / "compare.json"))
+
+
+def compare_table(doc: dict) -> list[str]:
+    """`brachi compare`'s table, from its compare.json."""
     budget = doc["budget"]
     body = []
     for entry in doc["learners"].values():
@@ -167,6 +171,28 @@ def compare(runs: Path) -> list[str]:
         ["learner", "noise", "success", "median trials", "worst trials",
          "median trials to tolerance", "own success", "own median", "own worst",
          "misses after the first catch", "median wall s"], body)
+
+
+def _entry(doc: dict, learner: str) -> str:
+    entry = doc["learners"].get(learner)
+    if entry is None:
+        return "-"
+    trials = _over(entry["trials_to_tolerance"], doc["budget"])
+    return f"{entry['success_rate']:.0%}, {cell(trials)}"
+
+
+def tasks(variants: dict[str, str], learners: tuple[str, ...]) -> Callable[[Path], list[str]]:
+    """A row per task (folder: label) of `brachi compare` runs, a column per learner: the
+    success rate and the median trials to a held catch with every index in tolerance."""
+
+    def table(runs: Path) -> list[str]:
+        docs = {label: read(runs / name / "compare.json") for name, label in variants.items()}
+        first, doc = next(iter(docs.items()))
+        return [f"On {first}:", "", *compare_table(doc), "", "On each task:", "", *rows(
+            ["task", *(f"`{n}`" for n in learners)],
+            [[label, *(_entry(doc, n) for n in learners)] for label, doc in docs.items()])]
+
+    return table
 
 
 def _cells(doc: dict, learner: str, **fixed: float) -> list[dict]:
