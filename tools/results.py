@@ -141,8 +141,8 @@ SECTIONS = [
             (("robustness/success_map.png", "overhand-robustness-success-map.png", ""),)),
     Section("speed", "speed",
             "How fast, from one run of the benchmark on this project's 2-core machine, shared "
-            "with other jobs ([speed.md](speed.md) says what each figure measures and how "
-            "much it moves from run to run).",
+            "with other jobs ([speed.md](speed.md) says what each figure measures and why it "
+            "moves from run to run).",
             ("python benchmarks/bench.py --json {runs}/bench.json",),
             ("bench.json",), tables.speed),
 ]
@@ -200,8 +200,9 @@ def _stamp(section: Section, runs: Path) -> str:
         took = f" ({_took(log[command]['seconds'])})" if command in log else ""
         made.append(f"`{command.format(runs='runs/results')}`{took}")
     versions = {log[c]["versions"] for c in section.commands if c in log} or {_versions()}
+    timed = any(c in log for c in section.commands)
     return (f"Made by {'; '.join(made)}, on {' / '.join(sorted(versions))}, then "
-            f"`python tools/results.py`; the times are wall times on this machine.")
+            f"`python tools/results.py`{'; the times are wall times on this machine' * timed}.")
 
 
 def _section(section: Section, runs: Path) -> list[str]:
