@@ -65,7 +65,7 @@ def first_moves(runs: Path) -> list[str]:
     labels = ["learner", "untuned trial: closest approach (mm)", "learned", "steps", "trials",
               "cost at each step's current point",
               "closest approach at each step's current point (mm)", "rail events",
-              "bar to bar of the learned trial (s)", "its catch speed (m/s)",
+              "bar to bar of the learned trial (s)", "its speed at the closest approach (m/s)",
               "trials caught", "catch work of the caught trials (J)",
               "their peak wrist force (N)", "peak joint speed over the trials (rad/s)",
               "learned coefficients"]

@@ -13,7 +13,8 @@ EXAMPLE = ("brachi ladder random --seed 3 --bars 12 --out ladder.yaml && "
            "brachi learn irregular --ladder ladder.yaml")
 
 app = typer.Typer(name="ladder", help="Ladder files: make one to learn or cross.",
-                  no_args_is_help=True, rich_markup_mode="markdown")
+                  epilog=f"Example: `{EXAMPLE}`", no_args_is_help=True,
+                  rich_markup_mode="markdown")
 
 
 @app.command(epilog=f"Example: `{EXAMPLE}`")

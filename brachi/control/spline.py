@@ -108,7 +108,7 @@ class Primitive:
 
 
 # The spline's numbers are SciPy's `CubicSpline(bc_type="clamped")` and `PPoly` to the bit
-# (tests/control/test_spline.py compares them), computed here because importing
+# (tests/unit/test_scipy_equal.py compares them), computed here because importing
 # scipy.interpolate costs half a second of every command's start.
 
 

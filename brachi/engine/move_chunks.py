@@ -87,7 +87,8 @@ class ChunkedMoves:
                 for k in range(a + 1 + (-(a + 1)) % every, b, every):
                     self.frames.append(states[k - a - 1, runner.move_cols.qpos].copy())
             start = max(a + 1, self.start + self.locomotion_steps() - self.base)
-            if self.held is None and start < b:
+            if self.held is None and start < b and \
+                    self.state.holding[self.side] != self.move.to_bar:  # up to the catch only
                 approach_over(runner, self.side, self.move, before[start - a - 1:])
         if self._sensing():
             self.sense.load = self._sensed(sensors[:b - a])[-1]
@@ -104,7 +105,8 @@ class ChunkedMoves:
 
 def approach_at(runner: ContinuousRunner, data, side: str, move: Move) -> None:
     """Into `move`: the free grip site's least distance to the bar it reaches for so far, its
-    speed and its axis's misalignment there, with this step's."""
+    speed and its axis's misalignment there, with this step's (a step before the jaw closes
+    on that bar: at a catch, the speed it closed at)."""
     grips = runner.grips
     site = data.site_xpos[grips.site[side]]
     y, z = grips.bars[move.to_bar]

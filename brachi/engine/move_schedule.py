@@ -127,7 +127,7 @@ class MoveSchedule(ChunkedMoves):
             else {}
         if self.held is not None:
             return self.held
-        if locomotion:
+        if locomotion and self.state.holding[side] != move.to_bar:  # up to the catch only
             approach_at(runner, self.data, side, move)
         w = max(0.0, min(1.0, k / self.blend_steps)) if move.index > 0 else 1.0
         w = w * w * (3 - 2 * w)  # smoothstep from the held set-points
