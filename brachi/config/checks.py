@@ -121,12 +121,28 @@ def check_scenario(
     follows (or ``cog``/``com`` for a single ``of``); given the behaviour tree, every
     coefficient named is named by some behaviour, timing coefficients stay above 0 and the
     ladder has the bars the moves need."""
-    problems = _marker_problems(scenario, doc)
+    problems = [*_marker_problems(scenario, doc), *_targets_problems(scenario, doc)]
     if tree is None:
         return problems
     return [*problems, *_timing_problems(scenario, doc, tree),
             *_coefficient_problems(scenario, doc, tree), *_ladder_problems(scenario, doc),
             *_continuous_problems(scenario, doc, tree)]
+
+
+def _targets_problems(scenario: Scenario, doc: Document) -> list[Problem]:
+    """Each `targets.change` (and `continuous.targets.change`) table changes an index the
+    move it is for is learned to."""
+    later = list(scenario.continuous.indices) or list(scenario.indices)
+    problems = []
+    for section, table, names, where in (
+            ("targets", scenario.targets, list(scenario.indices), "indices"),
+            ("continuous.targets", scenario.continuous.targets, later, "continuous.indices")):
+        for name in table.change if table is not None else ():
+            if name not in names:
+                problems.append(doc.problem(
+                    f"{section}.change.{name}", f"no index '{name}' in `{where}` to change "
+                    "the target of" + hint(name, names), key=True))
+    return problems
 
 
 def _marker_problems(scenario: Scenario, doc: Document) -> list[Problem]:

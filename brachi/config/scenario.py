@@ -9,10 +9,11 @@ from pydantic import Field, model_validator
 
 from brachi.config.ladder import LadderSpec
 from brachi.config.learners import LEARNERS
+from brachi.config.targets import TargetsSpec
 from brachi.config.types import Finite, Int, Name, Strict
 
 __all__ = ["ContinuousSpec", "GripSpec", "IndexSpec", "Learner", "LearningSpec", "RobotSpec",
-           "Scenario", "TrackerSpec", "TrialSpec"]
+           "Scenario", "TargetsSpec", "TrackerSpec", "TrialSpec"]
 
 
 class RobotSpec(Strict):
@@ -260,6 +261,10 @@ class ContinuousSpec(Strict):
         "or `same` (the one of that name in `indices`); default: `indices`. A move that starts "
         "swinging reaches the bar in another posture than the first move's target motion, and "
         "its jaw closes only if the hand arrives slow")
+    targets: TargetsSpec | None = Field(
+        default=None, description="the later moves' targets over each move's gap and rise "
+        "(tables of the later-move indices' change from their `target`); none: the same "
+        "targets at every geometry")
 
     @model_validator(mode="after")
     def _release_timing_learned(self) -> ContinuousSpec:
@@ -305,6 +310,10 @@ class Scenario(Strict):
         "of the performance vector p"
     )
     learning: LearningSpec = Field(description="what is learned and how")
+    targets: TargetsSpec | None = Field(
+        default=None, description="the first move's targets over its gap and rise (tables of "
+        "each index's change from its `target`, docs/design.md); none: the same targets at "
+        "every geometry")
     continuous: ContinuousSpec = Field(default_factory=ContinuousSpec,
                                        description="continuous locomotion (`brachi replay`)")
 

@@ -28,6 +28,7 @@ from brachi.engine.approach import approach_performance, tracked_steps, trial_pe
 from brachi.engine.result import TrialResult
 from brachi.engine.schedule import NEAR_TIE, TrialSchedule
 from brachi.measure import indices
+from brachi.measure.targets import first_move
 from brachi.sim.chunks import ChunkStepper, Rollouts
 from brachi.sim.cog_model import cog_model
 from brachi.sim.grip import NO_BAR, Grips, GripState
@@ -88,6 +89,7 @@ class TrialRunner:
         if engine not in ENGINES:
             raise ValueError(f"engine must be one of {', '.join(ENGINES)}, got {engine!r}")
         self.engine = engine
+        scenario = first_move(scenario)  # the targets of its first move's gap and rise
         self.scenario = scenario
         self.tree = tree
         self.task = Brachiation(scenario) if task is None else task

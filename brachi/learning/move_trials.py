@@ -37,9 +37,9 @@ class MoveTrials:
     """Trials of one move from its `MoveStart`, shaped like `TrialRunner` for `learn`."""
 
     def __init__(self, runner: ContinuousRunner, start: MoveStart,
-                 initial: dict[str, float]) -> None:
+                 initial: dict[str, float], specs: dict | None = None) -> None:
         self.runner, self.start, self.initial = runner, start, dict(initial)
-        specs = runner.scenario.indices
+        specs = runner.scenario.indices if specs is None else specs  # with the move's p*
         self.specs = dict(specs)
         self.flip = {n: mirror_flips(s) for n, s in specs.items()}
         self.after: dict[tuple, MoveStart] = {}  # coefficients -> where the next move starts
@@ -115,11 +115,13 @@ class MoveTrials:
 
 def move_scenario(scenario: Scenario) -> Scenario:
     """The scenario as a later move's learning sees it: `continuous`'s learner, coefficients,
-    steps and success rule in place of `learning`'s, and `continuous.indices` (when given) in
-    place of `indices`."""
+    steps and success rule in place of `learning`'s, `continuous.indices` (when given) in
+    place of `indices`, and `continuous.targets` in place of `targets` (resolved for each
+    move's gap and rise by `MoveSession.learn_move`)."""
     spec, learning = scenario.continuous, scenario.learning
     later = {n: scenario.indices[n] if s == "same" else s for n, s in spec.indices.items()}
     return scenario.model_copy(update={"indices": later or scenario.indices,
+                                       "targets": spec.targets,
                                        "learning": learning.model_copy(update={
         "learner": spec.learner or learning.learner,
         "coefficients": list(spec.coefficients or learning.coefficients),

@@ -54,6 +54,7 @@ from brachi.learning.session import (
     trial_seed,
 )
 from brachi.learning.verdicts import move_verdict
+from brachi.measure.targets import at_geometry, resolved
 from brachi.runs.records import MoveRecord, fields_of, fingerprint
 
 __all__ = ["PACE", "MoveLog", "MoveTrials", "MovesResult", "carried", "learn_moves",
@@ -210,13 +211,14 @@ class MoveSession:
         ladder = spec.ladder
         bar = ladder.start + k
         gap, rise = ladder.gap(bar + 1), ladder.rise(bar + 1)
+        here = at_geometry(spec, gap, rise)  # the move's targets p*
         starts = _starts(done, k, start.free_hand, gap, rise, previous, first_all)
         attempts = list(attempts or [])
         made, kept = len(attempts), None
         while len(attempts) - made < min(len(starts), spec.continuous.attempts):
             origin, why, initial = starts[len(attempts) - made]
-            trials = MoveTrials(self.runner, start, initial)
-            result = self._attempt(spec, k, trials, carried(
+            trials = MoveTrials(self.runner, start, initial, here.indices)
+            result = self._attempt(here, k, trials, carried(
                 jacobian, spec.learning.learner, why, attempts[made:]))
             attempts.append((origin, why, result))
             if kept is not None:
@@ -228,7 +230,7 @@ class MoveSession:
                 starts.insert(len(attempts) - made, (k, f"attempt {len(attempts)}'s {HELD}",
                                                      {**initial, **held}))
         return Learned(k, start, previous, attempts, result, trials,
-                       _record(k, start, bar, gap, rise, attempts))
+                       _record(k, start, bar, gap, rise, attempts, resolved(here)))
 
     def _attempt(self, spec: Scenario, k: int, trials: MoveTrials,
                  jacobian: np.ndarray | None) -> LearnResult:
@@ -296,9 +298,11 @@ def _starts(done: list[dict], k: int, side: str, gap: float, rise: float,
 
 
 def _record(k: int, start: MoveStart, bar: int, gap: float, rise: float,
-            attempts: list[tuple[int, str, LearnResult]]) -> dict:
-    """A later move's record: its attempts' trials in one list (indices running on), their
-    notes, and a note for each attempt after the first (a safety rail)."""
+            attempts: list[tuple[int, str, LearnResult]],
+            targets: dict[str, float] | None = None) -> dict:
+    """A later move's record: its targets p* (resolved for its gap and rise), its attempts'
+    trials in one list (indices running on), their notes, and a note for each attempt after
+    the first (a safety rail)."""
     trials: list[dict] = []
     notes: list[str] = []
     for n, (origin, why, result) in enumerate(attempts, start=1):
@@ -317,7 +321,8 @@ def _record(k: int, start: MoveStart, bar: int, gap: float, rise: float,
     outside = [] if won is None else [n for n, ok in won["within_tolerance"].items() if not ok]
     return fields_of(MoveRecord, {
         "move": k, "from_bar": bar, "to_bar": bar + 1, "free_hand": SIDE[start.free_hand],
-        "gap": gap, "rise": rise, "success": result.success, "message": result.message,
+        "gap": gap, "rise": rise, "targets": targets, "success": result.success,
+        "message": result.message,
         "start_from": origin, "start_why": why, "attempts": len(attempts),
         "reused": bool(result.success and len(trials) == 1),
         "learner": result.learner, "steps": sum(a[2].steps for a in attempts),

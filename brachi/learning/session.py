@@ -28,6 +28,7 @@ from brachi.engine.trial import TrialResult, TrialRunner
 from brachi.learning import make_learner, pool
 from brachi.learning.base import Point, Problem
 from brachi.learning.loop import drive
+from brachi.measure.targets import first_move, resolved
 from brachi.runs.records import (
     LearnedFile,
     LearnedMove,
@@ -113,6 +114,8 @@ def learn(scenario: Scenario, tree: BehaviourTree, log: TrialLog | None = None,
     fingerprint every record carries (`brachi.runs.records.fingerprint`; default the
     scenario's and the tree's): a recorded trial of another is refused.
     """
+    stamp = stamp or fingerprint(scenario, tree)  # of the scenario as written, its tables too
+    scenario = first_move(scenario)  # p* for its move's gap and rise (brachi.measure.targets)
     spec = scenario.learning
     name = learner or spec.learner
     names = list(spec.coefficients)
@@ -123,7 +126,6 @@ def learn(scenario: Scenario, tree: BehaviourTree, log: TrialLog | None = None,
     agent = make_learner(name, problem)
     budget = default_budget(scenario) if max_trials is None else max_trials
     t_start = time.perf_counter()
-    stamp = stamp or fingerprint(scenario, tree)
     trials = _Trials(scenario, tree, names, list(resume or ()), log, on_trial, stamp)
     trials.start(runner, workers)
     try:
@@ -305,6 +307,7 @@ def result_record(scenario: Scenario, result: LearnResult, meta: dict | None = N
         "first_success": result.first_success, "coefficients": result.coefficients,
         "caught": bool(best.get("caught", False)), "held": bool(best.get("held", False)),
         "bar_to_bar": best.get("bar_to_bar"), "seed": scenario.seed,
+        "targets": resolved(first_move(scenario)),
         **({"meta": meta} if meta is not None else {}),
         "wall_time": result.wall_time, "trials": result.trials,
         **({"moves": list(moves)} if moves is not None else {})})

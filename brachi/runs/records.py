@@ -149,6 +149,7 @@ class MoveRecord(Open):
     free_hand: Literal["left", "right"]
     gap: float
     rise: float
+    targets: dict[str, float] | None = None  # the move's p*, for its gap and rise
     success: bool
     message: str
     start_from: int = Field(ge=0)
@@ -196,6 +197,7 @@ class ResultFile(Open):
     held: bool
     bar_to_bar: Number
     seed: int = Field(ge=0)
+    targets: dict[str, float] | None = None  # the first move's p*, for its gap and rise
     meta: dict[str, Any] | None = None
     wall_time: Number
     trials: list[TrialRecord]

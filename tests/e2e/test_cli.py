@@ -134,7 +134,7 @@ def test_tree_names_the_locomotion_behaviours(invoke) -> None:
         assert name in result.stdout
     assert "window [4.88, 6.88) s" in result.stdout
     assert "hip_pitch -> hip_pitch_l, hip_pitch_r" in result.stdout
-    assert "learns (bold): r3, r4, r5, r6, t3, t4" in result.stdout
+    assert "learns (bold): r1, r3, r4, r5, r6, t3" in result.stdout
 
 
 def test_tree_of_a_behaviour_file(invoke) -> None:
@@ -219,7 +219,7 @@ def test_learn_one_step_writes_results(invoke,
     assert {"success", "steps", "n_trials", "coefficients", "trials"} <= set(doc)
     assert doc["seed"] == 7 and doc["steps"] == 1 and doc["n_trials"] == 1
     assert result.exit_code == (0 if doc["success"] else 1)
-    assert list(doc["coefficients"]) == ["r3", "r4", "r5", "r6", "t3", "t4"]
+    assert list(doc["coefficients"]) == ["r1", "r3", "r4", "r5", "r6", "t3"]
     for trial in doc["trials"]:
         keys = {"step", "coefficients", "performance", "error", "caught", "bar_to_bar",
                 "peak_torque"}

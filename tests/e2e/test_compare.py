@@ -178,5 +178,5 @@ def test_learn_takes_a_learner_and_a_trial_budget(invoke, tmp_path: Path) -> Non
     assert result.exit_code == 1, result.output  # the untuned controller misses
     doc = json.loads((tmp_path / "run" / "result.json").read_text())
     assert doc["learner"] == "broyden" and doc["n_trials"] == 3 and not doc["success"]
-    assert [t["role"] for t in doc["trials"]] == ["current", "probe r3", "probe r4"]
+    assert [t["role"] for t in doc["trials"]] == ["current", "probe r1", "probe r3"]
     assert doc["message"] == "no held catch within 3 trials"

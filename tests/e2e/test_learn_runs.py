@@ -78,9 +78,14 @@ def test_overhand_learns_when_the_task_changes(override: str, tmp_path: Path) ->
 
 @pytest.mark.slow
 def test_jacobian_learns_the_widest_spacing_of_the_robustness_set(tmp_path: Path) -> None:
-    """Spacing +15 % (0.46 m), noise off, within the sweep's 25 trials: the kick's timing t3
-    sits at its lower bound there, and the step is solved with it held at that bound."""
+    """Spacing +15 % (0.46 m), noise off, within the sweep's 25 trials, learning the paper's
+    six coefficients to the 0.40 m targets (as over-hand did before its targets followed the
+    geometry): the kick's timing t3 sits at its lower bound there, and the step is solved
+    with it held at that bound."""
     scenario, tree = load_scenario(OVERHAND, ["ladder.spacing=0.46"])
+    paper = scenario.learning.model_copy(update={"coefficients": ["r3", "r4", "r5", "r6", "t3",
+                                                                  "t4"]})
+    scenario = scenario.model_copy(update={"targets": None, "learning": paper})
     result = learn_run(tmp_path, scenario, tree, learner="jacobian")
     doc = json.loads((tmp_path / "result.json").read_text())
     assert result.n_trials <= 25 and doc["success"], doc["message"]

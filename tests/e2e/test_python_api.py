@@ -20,7 +20,7 @@ def test_a_learn_job_writes_every_file_of_its_run_folder(learned_run: Path) -> N
     for name in (SETTINGS, RESOLVED, TRIALS, RESULT, LEARNED):
         assert (learned_run / name).is_file(), name
     config = RunFolder(learned_run).read_settings()
-    assert config.scenario_file == str(OVERHAND) and config.learner == "newton"
+    assert config.scenario_file == str(OVERHAND) and config.learner == "damped"
     doc = RunFolder(learned_run).read_result()
     assert doc["success"] and doc["meta"]["config_file"] == RESOLVED
     assert not (learned_run / "report.html").exists()  # report=False

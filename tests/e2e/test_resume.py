@@ -80,7 +80,7 @@ def short_run(invoke, tmp_path_factory: pytest.TempPathFactory) -> Path:
 def test_config_json_records_the_learner_and_the_budget(short_run: Path) -> None:
     config = RunFolder(short_run).read_settings()
     assert config.scenario_file == str(OVERHAND) and config.overrides == []
-    assert config.learner == "newton" and config.max_trials == 2
+    assert config.learner == "damped" and config.max_trials == 2
 
 
 def test_resuming_a_finished_run_simulates_nothing(short_run: Path,
