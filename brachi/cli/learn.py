@@ -55,6 +55,10 @@ WorkersOption = Annotated[int | None, typer.Option(
     min=1, max=256, help="Trials run at once (this thread and worker threads), and the "
     "report's figures drawn at once; default: the cores. Results do not depend on it.",
     show_default=False)]
+SkillsOption = Annotated[list[Path] | None, typer.Option(
+    "--skills", metavar="RUN_DIR", help="Start each move from the prediction of the skills "
+    "RUN_DIR/skills.json holds (its learned moves), with their W; repeatable. The later moves "
+    "add their own as they are learned.", show_default=False)]
 ResumeOption = Annotated[Path | None, typer.Option(
     "--resume", metavar="RUN_DIR", help="Continue a killed run in RUN_DIR (with its "
     "config.json and trials.jsonl); no SCENARIO or other settings.", show_default=False)]
@@ -71,6 +75,7 @@ def learn(
     no_report: NoReportOption = False,
     workers: WorkersOption = None,
     resume: ResumeOption = None,
+    skills: SkillsOption = None,
 ) -> None:
     """Learn the scenario's coefficients with its learner (default: the paper's rule, newton).
 
@@ -81,7 +86,7 @@ def learn(
 
     job = LearnJob(scenario=scenario, overrides=tuple(set_ or ()), out=out, learner=learner,
                    max_trials=max_trials, max_steps=max_steps, seed=seed, workers=workers,
-                   report=not no_report, resume=resume)
+                   report=not no_report, resume=resume, skills=tuple(skills or ()))
     progress = _TrialProgress()
     try:
         with config_errors(), interruptible(progress.resume_command):

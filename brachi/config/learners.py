@@ -32,6 +32,10 @@ LEARNERS: dict[str, LearnerEntry] = {
     "jacobian": LearnerEntry(
         "the paper's first step, then one trial a step on the kept W (Broyden-updated); a "
         "fresh W when a step fails to lower the cost", "brachi.learning.jacobian:JacobianLearner"),
+    "warm": LearnerEntry(
+        "the skills' prediction (`--skills`), then one trial a step on the skill's W "
+        "(Broyden-updated); probing when its first trial is not caught or a step does not "
+        "lower the cost", "brachi.learning.warm:WarmLearner"),
     "affine": LearnerEntry(
         "least-squares fit of p = W r + c over all trials (a simplex of n + 1 first)",
         "brachi.learning.affine:AffineLearner", {"damped": False}),

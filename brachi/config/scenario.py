@@ -241,6 +241,12 @@ class ContinuousSpec(Strict):
         description="number of starts a later move's learning may take: from the move "
         "before's coefficients, then (when that ends without a held catch) from other "
         "learned moves', each with a fresh W")
+    skills: Literal["none", "own"] = Field(
+        default="none",
+        description="own: each later move starts from the prediction of the skills the moves "
+        "learned before it in this run give (`brachi.learning.skills`), with their W; none: "
+        "as the learner starts it. `brachi learn --skills RUN_DIR` adds other runs' skills "
+        "(and so implies own)")
     backtrack: Int = Field(
         default=0, ge=0, le=8,
         description="a later move not learned from where the move before's catch left the "

@@ -94,6 +94,14 @@ class ContinuousRunner(TrialRunner):
         self.move_cols = MoveColumns.of(self.model, list(self.all_sites), self.grips.force_adr)
         self.damping = self.model.dof_damping[self.dof].copy()  # N m s/rad, by servo
         self.mass = robot_mass(self.model, self.torso)
+        self._scratch: mujoco.MjData | None = None  # `scratch`: made on first use
+
+    def scratch(self) -> mujoco.MjData:
+        """An MjData of this runner's model to measure a state in, apart from the one it
+        steps (`brachi.engine.situation`)."""
+        if self._scratch is None:
+            self._scratch = mujoco.MjData(self.model)
+        return self._scratch
 
     def _check_release_timing(self, name: str) -> None:
         """The swing gait's release coefficient must time the release alone: no behaviour

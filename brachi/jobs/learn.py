@@ -26,6 +26,7 @@ from brachi.assets import scenario_file
 from brachi.config import BehaviourTree, ConfigError, Scenario, load_scenario
 from brachi.config.loader import SET, regroup_overrides
 from brachi.jobs.errors import JobError
+from brachi.jobs.skills import first_prediction, read_skill_book, write_skills
 from brachi.learning import require_learners
 from brachi.learning.moves import MovesResult, learn_moves
 from brachi.learning.session import (
@@ -35,6 +36,7 @@ from brachi.learning.session import (
     learned_record,
     result_record,
 )
+from brachi.learning.skills import Prediction, SkillBook
 from brachi.report.meta import run_meta
 from brachi.runs import RunFolder, clear_leftovers, fresh_folder, resume_run
 from brachi.runs.names import HTML_FILE, MD_FILE, RESULT
@@ -56,7 +58,9 @@ class LearnJob:
     learning.max_steps=. max_trials: the trial budget (default: the paper's rule's).
     workers: trials at once, and the report's figures drawn at once (default the cores;
     results do not depend on it). report: write report.html and report.md. resume: a
-    killed run's folder to continue, with no other setting.
+    killed run's folder to continue, with no other setting. skills: run folders whose
+    skills.json each move starts from (`brachi.learning.skills`; with them the later moves
+    add their own, as `continuous.skills: own`).
     """
 
     scenario: Path | str | None = None
@@ -69,6 +73,7 @@ class LearnJob:
     workers: int | None = None
     report: bool = True
     resume: Path | None = None
+    skills: Sequence[Path] = ()
 
     def all_overrides(self) -> list[str]:
         """--set, then --learner, --seed and --max-steps as the --set values that mean the same."""
@@ -107,6 +112,7 @@ class LearnJobResult:
     moves: MovesResult | None = None
     report: Report | None = None
     resumed: int = 0  # recorded trials fed back to the learner
+    prediction: Prediction | None = None  # the skills' the first move started from
 
     @property
     def success(self) -> bool:
@@ -131,14 +137,15 @@ class _Setup:
     recorded: list[dict] = field(default_factory=list)
     moves: list[dict] = field(default_factory=list)  # the later moves' recorded trials
     report: bool = True
+    skills: SkillBook | None = None  # the skills the moves start from (`--skills`, own)
 
 
 def _resume_setup(job: LearnJob) -> _Setup:
-    if job.scenario is not None or job.out is not None or job.overrides or any(
+    if job.scenario is not None or job.out is not None or job.overrides or job.skills or any(
             v is not None for v in (job.learner, job.seed, job.max_steps, job.max_trials)):
         raise JobError("--resume:1:1: --resume RUN_DIR runs on as RUN_DIR/config.json says: "
-                       "give no SCENARIO, --out, --set, --seed, --max-steps, --learner or "
-                       "--max-trials")
+                       "give no SCENARIO, --out, --set, --seed, --max-steps, --learner, "
+                       "--max-trials or --skills")
     if not Path(job.resume).is_dir():
         raise JobError(f"{job.resume}:1:1: not a folder: give the run folder of a `brachi "
                        "learn` that was cut short")
@@ -148,8 +155,9 @@ def _resume_setup(job: LearnJob) -> _Setup:
     report = settings.report and job.report
     check_finished(RunFolder(job.resume), resumed.trials, spec, report)
     require_learners([settings.learner or spec.learning.learner])
+    book = read_skill_book(settings.skills, spec.seed) if settings.skills else None
     return _Setup(Path(job.resume), spec, resumed.tree, settings.learner, settings.max_trials,
-                  resumed.trials, resumed.moves, report)
+                  resumed.trials, resumed.moves, report, book)
 
 
 def check_finished(folder: RunFolder, recorded: list[dict], scenario: Scenario,
@@ -180,11 +188,13 @@ def _new_setup(job: LearnJob) -> _Setup:
     except ConfigError as err:
         raise regroup_overrides(err, [(SET, len(job.overrides), False), *options]) from None
     require_learners([spec.learning.learner])
+    book = read_skill_book(job.skills, spec.seed) if job.skills else None  # checked first
     run_dir = fresh_folder(job.out, spec.name)
     RunFolder(run_dir).write_settings(Path(scenario_file(job.scenario)), overrides,
                                       learner=spec.learning.learner, max_trials=job.max_trials,
-                                      report=job.report)
-    return _Setup(run_dir, spec, tree, job.learner, job.max_trials, report=job.report)
+                                      report=job.report, skills=job.skills)
+    return _Setup(run_dir, spec, tree, job.learner, job.max_trials, report=job.report,
+                  skills=book)
 
 
 def learn_job(job: LearnJob, on_trial: OnTrial | None = None,
@@ -197,14 +207,23 @@ def learn_job(job: LearnJob, on_trial: OnTrial | None = None,
     spec, tree = setup.scenario, setup.tree
     if hooks.on_start is not None:
         hooks.on_start(setup.run_dir, spec, setup.max_trials, len(setup.recorded))
-    result = learn_run(setup.run_dir, spec, tree, run_meta(spec, tree), on_trial=on_trial,
-                       max_trials=setup.max_trials, learner=setup.learner,
-                       workers=job.workers or os.cpu_count() or 1, resume=setup.recorded)
+    book = setup.skills
+    if book is None and spec.continuous.skills == "own":
+        book = SkillBook(seed=spec.seed)  # the moves learned before each one
+    prediction = first_prediction(book, spec, tree) if book is not None else None
+    warm = {} if prediction is None else {"learner": "warm", "jacobian": prediction.W,
+                                          "initial": prediction.coefficients}
+    result = learn_run(setup.run_dir, spec, tree, run_meta(spec, tree), prediction,
+                       on_trial=on_trial, max_trials=setup.max_trials,
+                       workers=job.workers or os.cpu_count() or 1, resume=setup.recorded,
+                       **({"learner": setup.learner} | warm))
     if hooks.on_learned is not None:
         hooks.on_learned(result)
-    done = LearnJobResult(setup.run_dir, spec, tree, result, resumed=len(setup.recorded))
+    done = LearnJobResult(setup.run_dir, spec, tree, result, resumed=len(setup.recorded),
+                          prediction=prediction)
     if result.success and spec.continuous.moves > 1:
-        done.moves = _moves(done, hooks, setup.moves)
+        done.moves = _moves(done, hooks, setup.moves, book)
+    write_skills(setup.run_dir, spec)
     if setup.report:
         from brachi.jobs.report import learn_report  # matplotlib: 0.4 s a --no-report learn saves
 
@@ -215,19 +234,22 @@ def learn_job(job: LearnJob, on_trial: OnTrial | None = None,
 
 
 def learn_run(run_dir: Path, scenario: Scenario, tree: BehaviourTree,
-              meta: dict | None = None, **options: Any) -> LearnResult:
+              meta: dict | None = None, prediction: Prediction | None = None,
+              **options: Any) -> LearnResult:
     """Learn `scenario` into the run folder `run_dir`: resolved_config.json and trials.jsonl
-    as the trials come, then result.json (with `meta`, the run's metadata, when given) and
-    learned.yaml. `options`: those of `brachi.learning.session.learn` (on_trial, learner,
-    max_trials, workers, resume, ...)."""
+    as the trials come, then result.json (with `meta`, the run's metadata, and the skills'
+    `prediction` the first move started from, when given) and learned.yaml. `options`: those
+    of `brachi.learning.session.learn` (on_trial, learner, max_trials, workers, resume,
+    initial, jacobian, ...)."""
     folder = RunFolder(run_dir)
     result = learn(scenario, tree, folder.trial_log(scenario, tree), **options)
-    folder.write_result(result_record(scenario, result, meta))
+    folder.write_result(result_record(scenario, result, meta, prediction=prediction))
     folder.write_learned(learned_record(scenario, result))
     return result
 
 
-def _moves(done: LearnJobResult, hooks: LearnHooks, recorded: list[dict]) -> MovesResult:
+def _moves(done: LearnJobResult, hooks: LearnHooks, recorded: list[dict],
+           skills: SkillBook | None) -> MovesResult:
     """The moves after the first, learned one after another, their trials into moves.jsonl
     as they come (resuming, the `recorded` ones fed back first), then result.json and
     learned.yaml written again whole, with the moves."""
@@ -238,13 +260,15 @@ def _moves(done: LearnJobResult, hooks: LearnHooks, recorded: list[dict]) -> Mov
     log.start(recorded)
     try:
         moves = learn_moves(done.scenario, done.tree, done.result.coefficients,
-                            hooks.on_move_trial, hooks.on_move, log=log, resume=recorded)
+                            hooks.on_move_trial, hooks.on_move, log=log, resume=recorded,
+                            skills=skills)
     except BaseException:
         log.close(whole=False)  # a refused resume changes nothing; an interrupted run's lines
         raise
     log.close()
     meta = folder.read_result().get("meta")
-    folder.write_result(result_record(done.scenario, done.result, meta, moves.moves))
+    folder.write_result(result_record(done.scenario, done.result, meta, moves.moves,
+                                      done.prediction))
     folder.write_learned(learned_record(done.scenario, done.result, moves.moves))
     if hooks.on_moves is not None:
         hooks.on_moves(moves)

@@ -43,6 +43,7 @@ import numpy as np
 
 from brachi.config.models import BehaviourTree, Scenario
 from brachi.engine.continuous import ContinuousRunner, MoveStart
+from brachi.engine.situation import Situation, move_situation
 from brachi.learning.backtrack import backtracked
 from brachi.learning.move_trials import PACE, MoveTrials, move_scenario
 from brachi.learning.session import (
@@ -52,6 +53,13 @@ from brachi.learning.session import (
     default_budget,
     learn,
     trial_seed,
+)
+from brachi.learning.skills import (
+    Prediction,
+    SkillBook,
+    prediction_record,
+    skill_of,
+    within_bounds,
 )
 from brachi.learning.verdicts import move_verdict
 from brachi.runs.records import MoveRecord, fields_of, fingerprint
@@ -63,6 +71,7 @@ SAME_GEOMETRY = 1e-3  # m: moves whose gap and rise differ less are the same mov
 SAME = "the same hand, gap and rise"  # why a move starts from a learned move's coefficients
 SIDE = {"l": "left", "r": "right"}
 HELD = "best held catch, outside tolerance"  # why a retry starts from an attempt's own trial
+PREDICTED = "the skills' prediction"  # why a move's first attempt starts where it starts
 
 
 @dataclass
@@ -97,7 +106,8 @@ class MovesResult:
 def learn_moves(scenario: Scenario, tree: BehaviourTree, first: dict[str, float],
                 on_trial: OnTrial | None = None,
                 on_move: Callable[[dict], None] | None = None,
-                log: MoveLog | None = None, resume: Sequence[dict] = ()) -> MovesResult:
+                log: MoveLog | None = None, resume: Sequence[dict] = (),
+                skills: SkillBook | None = None) -> MovesResult:
     """Learn moves 1 .. continuous.moves - 1 after move 0 was learned with `first`.
 
     Each record: move, from_bar, to_bar, free_hand, gap and rise (m), success, message,
@@ -112,6 +122,8 @@ def learn_moves(scenario: Scenario, tree: BehaviourTree, first: dict[str, float]
     lines, with their move and attempt), fed back to each attempt's learner and checked as a
     first move's are; a recorded held catch that a move goes on from is run again once, to
     start the next move from the very state it left (a ConfigError if it is not the same).
+    skills: a model of skills (`brachi.learning.skills.SkillBook`): each move's first attempt
+    starts from its prediction, and each move learned is one skill more.
     """
     ladder, spec = scenario.ladder, move_scenario(scenario)
     runner = ContinuousRunner(spec, tree)  # measures the move's indices
@@ -121,7 +133,8 @@ def learn_moves(scenario: Scenario, tree: BehaviourTree, first: dict[str, float]
         out.message = (f"move 0's learned coefficients do not catch bar {ladder.start + 1} in "
                        f"continuous locomotion ({warm.stop_reason}): no later move to learn")
         return out
-    session = MoveSession(spec, tree, runner, on_trial, log, resume, fingerprint(scenario, tree))
+    session = MoveSession(spec, tree, runner, on_trial, log, resume, fingerprint(scenario, tree),
+                          skills)
     start, previous = warm.starts[0], dict(runner.coefficients(first))
     previous, fixed = _designed_start(scenario, tree, spec, previous)
     jacobian, first_all = None, dict(previous)
@@ -135,6 +148,7 @@ def learn_moves(scenario: Scenario, tree: BehaviourTree, first: dict[str, float]
             record.update(trials.pace(result.coefficients))
         out.moves.append(record)
         done.append(move)
+        session.learned(move)
         if on_move is not None:
             on_move(record)
         after = trials.start_after(result.coefficients) if result.success else None
@@ -190,9 +204,10 @@ class MoveSession:
 
     def __init__(self, spec: Scenario, tree: BehaviourTree, runner: ContinuousRunner,
                  on_trial: OnTrial | None, log: MoveLog | None, resume: Sequence[dict],
-                 stamp: str) -> None:
+                 stamp: str, skills: SkillBook | None = None) -> None:
         self.spec, self.tree, self.runner, self.on_trial = spec, tree, runner, on_trial
-        self.log, self.stamp = log, stamp
+        self.log, self.stamp, self.skills = log, stamp, skills
+        self.kind = ("later", list(spec.learning.coefficients), list(spec.indices))
         self.made: dict[int, int] = {}  # move -> attempts made (logged) so far
         self.recorded: dict[tuple[int, int], list[dict]] = {}
         for entry in resume:  # each attempt's records as its learn() wrote them
@@ -205,19 +220,28 @@ class MoveSession:
                    spec: Scenario | None = None) -> Learned:
         """Move k's attempts from `start`, from each start `_starts` offers in turn until
         one meets the success rule (up to continuous.attempts); `attempts` already made go
-        on (a backtrack's learning again); `spec`: another success rule's."""
+        on (a backtrack's learning again); `spec`: another success rule's. With skills, an
+        attempt from their prediction (`warm`, with its W) comes first, when it is no
+        flagged guess."""
         spec = spec or self.spec
         ladder = spec.ladder
         bar = ladder.start + k
         gap, rise = ladder.gap(bar + 1), ladder.rise(bar + 1)
+        situation = move_situation(self.runner, bar, start.free_hand, start.state)
         starts = _starts(done, k, start.free_hand, gap, rise, previous, first_all)
+        prediction = self._prediction(situation) if attempts is None else None
+        if prediction is not None:
+            starts.insert(0, (k, PREDICTED, {**previous, **prediction.coefficients}))
         attempts = list(attempts or [])
         made, kept = len(attempts), None
-        while len(attempts) - made < min(len(starts), spec.continuous.attempts):
+        allowed = spec.continuous.attempts + (prediction is not None)
+        while len(attempts) - made < min(len(starts), allowed):
             origin, why, initial = starts[len(attempts) - made]
             trials = MoveTrials(self.runner, start, initial)
-            result = self._attempt(spec, k, trials, carried(
-                jacobian, spec.learning.learner, why, attempts[made:]))
+            warm = why == PREDICTED
+            result = self._attempt(spec, k, trials, prediction.W if warm else carried(
+                jacobian, spec.learning.learner, why, attempts[made + (prediction is not None):]),
+                "warm" if warm else None)
             attempts.append((origin, why, result))
             if kept is not None:
                 trials.merge(kept)  # every attempt's held trials' starts
@@ -227,11 +251,31 @@ class MoveSession:
             if (held := best_held(result, why, len(starts) > len(attempts) - made)) is not None:
                 starts.insert(len(attempts) - made, (k, f"attempt {len(attempts)}'s {HELD}",
                                                      {**initial, **held}))
-        return Learned(k, start, previous, attempts, result, trials,
-                       _record(k, start, bar, gap, rise, attempts))
+        record = _record(k, start, bar, gap, rise, attempts, situation.record())
+        if prediction is not None:
+            record["prediction"] = prediction_record(prediction)
+        return Learned(k, start, previous, attempts, result, trials, record)
+
+    def _prediction(self, situation: Situation) -> Prediction | None:
+        """The skills' prediction for this situation, None without skills of this kind or
+        when it is flagged (too far from every skill to take)."""
+        if self.skills is None:
+            return None
+        prediction = self.skills.predict(*self.kind, situation)
+        if prediction is None or prediction.flagged:
+            return None
+        return within_bounds(prediction, self.spec, self.tree)
+
+    def learned(self, move: Learned) -> None:
+        """A move learned: one more skill for the moves after it (with skills)."""
+        record = move.record
+        if self.skills is not None and record["success"] and record["within_tolerance"]:
+            names, indices = self.kind[1], self.kind[2]
+            self.skills.add(skill_of(record, "later", names, indices,
+                                     f"this run: move {record['move']}"))
 
     def _attempt(self, spec: Scenario, k: int, trials: MoveTrials,
-                 jacobian: np.ndarray | None) -> LearnResult:
+                 jacobian: np.ndarray | None, learner: str | None = None) -> LearnResult:
         """One attempt of move k's learning, logged as the move's next attempt, its
         recorded trials (resuming) fed back and its recorded held ones kept to run again."""
         n = self.made[k] = self.made.get(k, 0) + 1
@@ -241,7 +285,7 @@ class MoveSession:
             if entry["held"]:
                 trials.keep(entry, trial_seed(spec.seed, entry["index"]),
                             log.name if log else "moves.jsonl")
-        return learn(spec, self.tree, log, self.on_trial, runner=trials,
+        return learn(spec, self.tree, log, self.on_trial, runner=trials, learner=learner,
                      max_trials=default_budget(spec), any_role=True, resume=recorded,
                      jacobian=jacobian, stamp=self.stamp)
 
@@ -296,7 +340,7 @@ def _starts(done: list[dict], k: int, side: str, gap: float, rise: float,
 
 
 def _record(k: int, start: MoveStart, bar: int, gap: float, rise: float,
-            attempts: list[tuple[int, str, LearnResult]]) -> dict:
+            attempts: list[tuple[int, str, LearnResult]], situation: dict) -> dict:
     """A later move's record: its attempts' trials in one list (indices running on), their
     notes, and a note for each attempt after the first (a safety rail)."""
     trials: list[dict] = []
@@ -327,7 +371,7 @@ def _record(k: int, start: MoveStart, bar: int, gap: float, rise: float,
         "catch_trial": None if won is None else won["index"],
         "catch_cost": None if won is None else won["cost"],
         "within_tolerance": won is not None and not outside, "outside_tolerance": outside,
-        "notes": notes, "rail_events": len(notes), "trials": trials,
+        "notes": notes, "rail_events": len(notes), "trials": trials, "situation": situation,
     })
 
 

@@ -24,10 +24,12 @@ from brachi.config.errors import Problem as ConfigProblem
 from brachi.config.models import BehaviourTree, Scenario
 from brachi.config.tree import timing_range
 from brachi.control import resolve_coefficients
+from brachi.engine.situation import Situation
 from brachi.engine.trial import TrialResult, TrialRunner
 from brachi.learning import make_learner, pool
 from brachi.learning.base import Point, Problem
 from brachi.learning.loop import drive
+from brachi.learning.skills import prediction_record
 from brachi.runs.records import (
     LearnedFile,
     LearnedMove,
@@ -96,7 +98,7 @@ def learn(scenario: Scenario, tree: BehaviourTree, log: TrialLog | None = None,
           workers: int = 1,
           resume: Sequence[dict] | None = None,
           jacobian: np.ndarray | None = None, any_role: bool = False,
-          stamp: str | None = None) -> LearnResult:
+          stamp: str | None = None, initial: dict[str, float] | None = None) -> LearnResult:
     """Learn the scenario's coefficients with `learner` (default: learning.learner).
 
     The run ends at the first held catch of a point the learner puts forward as its estimate
@@ -111,13 +113,14 @@ def learn(scenario: Scenario, tree: BehaviourTree, log: TrialLog | None = None,
     them and gets the new ones. jacobian: a W measured before (`Problem.jacobian`).
     any_role: the first held catch of any trial (a probe's too) ends the run. stamp: the
     fingerprint every record carries (`brachi.runs.records.fingerprint`; default the
-    scenario's and the tree's): a recorded trial of another is refused.
+    scenario's and the tree's): a recorded trial of another is refused. initial: values the
+    learned coefficients start from instead of the scenario's (a skills' prediction).
     """
     spec = scenario.learning
     name = learner or spec.learner
     names = list(spec.coefficients)
-    start = (runner.coefficients() if runner is not None
-             else resolve_coefficients(scenario, tree))
+    start = (runner.coefficients(initial) if runner is not None
+             else resolve_coefficients(scenario, tree, initial))
     problem = problem_of(scenario, np.array([start[n] for n in names], float), names,
                          jacobian, name, tree)
     agent = make_learner(name, problem)
@@ -125,6 +128,7 @@ def learn(scenario: Scenario, tree: BehaviourTree, log: TrialLog | None = None,
     t_start = time.perf_counter()
     stamp = stamp or fingerprint(scenario, tree)
     trials = _Trials(scenario, tree, names, list(resume or ()), log, on_trial, stamp)
+    trials.warm = name == "warm"
     trials.start(runner, workers)
     try:
         outcome = drive(agent, trials.evaluate, budget,
@@ -169,6 +173,7 @@ class _Trials:
                  recorded: list[dict], log: TrialLog | None, on_trial: OnTrial | None,
                  stamp: str) -> None:
         self.scenario, self.tree, self.names, self.stamp = scenario, tree, names, stamp
+        self.warm = False  # the learner starts from the skills' prediction
         self.recorded, self.sink, self.on_trial = recorded, log, on_trial
         self.trials: list[dict] = []
         self.last_current: TrialResult | None = None
@@ -233,7 +238,10 @@ class _Trials:
             self.last_current = res
         if self.on_trial is not None:
             self.on_trial(step, index, res)
-        held = res.success if self.scenario.learning.success == "catch_and_tolerance" else None
+        # which trials held, for a learner that keeps to them (catch_and_tolerance: damped's
+        # branches) or that starts from a prediction (warm)
+        told = self.scenario.learning.success == "catch_and_tolerance" or self.warm
+        held = res.success if told else None
         return (np.array(list(res.performance.values()), float), succeeded(self.scenario, res),
                 held)
 
@@ -293,9 +301,10 @@ def _check_recorded(entry: dict, index: int, step: int, role: str,
 
 
 def result_record(scenario: Scenario, result: LearnResult, meta: dict | None = None,
-                  moves: Sequence[dict] | None = None) -> dict:
+                  moves: Sequence[dict] | None = None, prediction: object = None) -> dict:
     """result.json's data (`brachi.runs.records.ResultFile`): the run's outcome, `meta` (run
-    metadata) as is, every trial, and the later moves' records when `moves` are given."""
+    metadata) as is, every trial, the later moves' records when `moves` are given, and the
+    skills' `prediction` the first move started from (`brachi.learning.skills.Prediction`)."""
     best = result.trials[-1] if result.trials else {}
     return fields_of(ResultFile, {
         "scenario": scenario.name, "fingerprint": result.fingerprint,
@@ -306,8 +315,17 @@ def result_record(scenario: Scenario, result: LearnResult, meta: dict | None = N
         "caught": bool(best.get("caught", False)), "held": bool(best.get("held", False)),
         "bar_to_bar": best.get("bar_to_bar"), "seed": scenario.seed,
         **({"meta": meta} if meta is not None else {}),
-        "wall_time": result.wall_time, "trials": result.trials,
+        "wall_time": result.wall_time, "situation": first_situation(scenario).record(),
+        **({"prediction": prediction_record(prediction)} if prediction is not None else {}),
+        "trials": result.trials,
         **({"moves": list(moves)} if moves is not None else {})})
+
+
+def first_situation(scenario: Scenario) -> Situation:
+    """The first move's situation: from rest (no swing state), to the target bar."""
+    ladder = scenario.ladder
+    (y0, z0), (y1, z1) = ladder.axes[ladder.start], ladder.axes[ladder.target]
+    return Situation(round(y1 - y0, 9), round(z1 - z0, 9), scenario.robot.free_hand)
 
 
 def learned_record(scenario: Scenario, result: LearnResult,

@@ -18,50 +18,22 @@ these: docs/design.md, "Skills that carry".
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, replace
 
 import numpy as np
 
-__all__ = ["FEATURES", "MAX_DISTANCE", "NEAR", "Prediction", "Situation", "Skill", "SkillModel",
-           "local_jacobian"]
+from brachi.config.models import BehaviourTree, Scenario
+from brachi.config.tree import timing_range
+from brachi.engine.situation import FEATURES, Situation
 
-FEATURES: dict[str, float] = {
-    "gap": 0.04,        # m along the ladder to the bar reached for
-    "rise": 0.03,       # m up to it
-    "cog_y": 0.05,      # m: the centre of gravity (tracker estimate) from the support bar, along y
-    "cog_z": 0.05,      # m: ... and up (negative: below)
-    "cog_vy": 0.15,     # m/s: its velocity (tracker)
-    "cog_vz": 0.15,     # m/s
-    "hip": 0.2,         # rad: the legs' hip pitch (joint encoders, both legs' mean)
-    "hip_v": 1.0,       # rad/s: its velocity
-}
-"""Feature name -> the scale (its unit's worth of "different") that distances and the Gaussian
-process's length scales are measured in."""
+__all__ = ["FEATURES", "MAX_DISTANCE", "NEAR", "Prediction", "Situation", "Skill", "SkillBook",
+           "SkillModel", "local_jacobian", "prediction_record", "skill_from_record", "skill_of",
+           "skill_record", "skills_of", "within_bounds"]
 
 MAX_DISTANCE = 3.0  # scales: a situation farther than this from every skill is flagged
 NEAR = 12  # the trials nearest the learned point that a skill's W is fitted to
-
-
-@dataclass(frozen=True)
-class Situation:
-    """What a move starts from: the bar it reaches for (gap, rise: m), the hand, and the
-    robot's state (`state`: FEATURES' other names -> value), all in the first move's frame
-    (a right-handed move mirrored)."""
-
-    gap: float
-    rise: float
-    hand: str
-    state: Mapping[str, float] = field(default_factory=dict)
-
-    def vector(self) -> np.ndarray:
-        """The features in FEATURES' order, each over its scale (0 for one not measured)."""
-        values = {"gap": self.gap, "rise": self.rise, **self.state}
-        return np.array([float(values.get(name, 0.0)) / scale
-                         for name, scale in FEATURES.items()])
-
-    def record(self) -> dict[str, object]:
-        return {"gap": self.gap, "rise": self.rise, "hand": self.hand, "state": dict(self.state)}
 
 
 @dataclass(frozen=True)
@@ -75,11 +47,12 @@ class Skill:
     indices: tuple[str, ...]
     W: np.ndarray
     source: str = ""
+    kind: str = "later"  # "first": a move from rest; "later": a move after a catch
 
     @property
-    def kind(self) -> tuple[tuple[str, ...], tuple[str, ...]]:
-        """What a model of skills shares: the coefficients learned and the indices."""
-        return tuple(self.coefficients), self.indices
+    def kind_key(self) -> tuple[str, tuple[str, ...], tuple[str, ...]]:
+        """What a model of skills shares: the kind, the coefficients learned, the indices."""
+        return self.kind, tuple(self.coefficients), self.indices
 
 
 @dataclass(frozen=True)
@@ -91,7 +64,7 @@ class Prediction:
 
     coefficients: dict[str, float]
     std: dict[str, float]
-    W: np.ndarray
+    W: np.ndarray | None  # None when no skill of the kind measured one
     distance: float
     nearest: str
     flagged: bool
@@ -104,7 +77,7 @@ class SkillModel:
     def __init__(self, skills: Sequence[Skill], seed: int = 0) -> None:
         if not skills:
             raise ValueError("a skill model needs at least one skill")
-        kinds = {s.kind for s in skills}
+        kinds = {s.kind_key for s in skills}
         if len(kinds) > 1:
             raise ValueError(f"skills of {len(kinds)} kinds (coefficients and indices) cannot "
                              "share one model")
@@ -118,12 +91,14 @@ class SkillModel:
         x = situation.vector()
         distances = np.linalg.norm(self.X - x, axis=1)
         k = int(np.argmin(distances))
+        measured = [j for j, s in enumerate(self.skills) if np.all(np.isfinite(s.W))]
+        w = min(measured, key=lambda j: distances[j]) if measured else k
         mean, std = self.gp.predict(x[None, :], return_std=True)
         mean, std = np.atleast_1d(mean[0]), np.atleast_1d(std[0])
         return Prediction(
             coefficients=dict(zip(self.names, (float(v) for v in mean), strict=True)),
             std=dict(zip(self.names, (float(v) for v in std), strict=True)),
-            W=self.skills[k].W.copy(), distance=float(distances[k]),
+            W=self.skills[w].W.copy() if measured else None, distance=float(distances[k]),
             nearest=self.skills[k].source, flagged=bool(distances[k] > MAX_DISTANCE))
 
 
@@ -131,6 +106,7 @@ def _fit(X: np.ndarray, Y: np.ndarray, seed: int):
     """The Gaussian process: a constant times an anisotropic RBF over the scaled features
     (length scales from 0.3 to 30 scales), plus white noise; targets normalised. One skill:
     a constant."""
+    from sklearn.exceptions import ConvergenceWarning
     from sklearn.gaussian_process import GaussianProcessRegressor  # 1 s of import: a run
     from sklearn.gaussian_process.kernels import RBF, ConstantKernel, WhiteKernel  # with skills
 
@@ -139,7 +115,9 @@ def _fit(X: np.ndarray, Y: np.ndarray, seed: int):
               + WhiteKernel(1e-3, (1e-8, 1e-1)))
     gp = GaussianProcessRegressor(kernel, normalize_y=True, n_restarts_optimizer=2,
                                   random_state=seed)
-    return gp.fit(X, Y)
+    with warnings.catch_warnings():  # a bound reached is a fit, not a failure, with few skills
+        warnings.simplefilter("ignore", ConvergenceWarning)
+        return gp.fit(X, Y)
 
 
 def local_jacobian(xs: np.ndarray, ps: np.ndarray, at: np.ndarray,
@@ -160,3 +138,136 @@ def local_jacobian(xs: np.ndarray, ps: np.ndarray, at: np.ndarray,
     theta, *_ = np.linalg.lstsq(A, ps[order], rcond=None)
     W = theta[:n].T
     return W if np.all(np.isfinite(W)) and not math.isnan(float(W.sum())) else None
+
+
+def skills_of(result: Mapping, first: tuple[list[str], list[str]],
+              later: tuple[list[str], list[str]] | None, source: str) -> list[Skill]:
+    """The skills a run's result.json (`result`) gives: its first move when it was learned,
+    and each later move learned (caught, held, every index within its tolerance). `first`
+    and `later`: (the coefficients learned, the indices) of the first and later moves; W of
+    each is fitted to its own trials (`local_jacobian`) and a move without enough of them
+    (a catch at its first trial) takes the nearest skill's of its kind instead."""
+    out = []
+    if result["success"]:
+        out.append(_skill("first", result["situation"], result["coefficients"],
+                          result["trials"], *first, f"{source}: move 0",
+                          result.get("prediction")))
+    for move in result.get("moves") or () if later is not None else ():
+        if move["success"] and move["within_tolerance"]:
+            out.append(_skill("later", move["situation"], move["coefficients"],
+                              move["trials"], *later, f"{source}: move {move['move']}",
+                              move.get("prediction")))
+    return _fill_jacobians(out)
+
+
+def _skill(kind: str, situation: Mapping, coefficients: Mapping, trials: Sequence[Mapping],
+           names: list[str], indices: list[str], source: str,
+           prediction: Mapping | None = None) -> Skill:
+    """A skill from a learned move's trials; W fitted to them, or (too few: a catch at a
+    prediction's first trial) the W that prediction carried."""
+    learned = {n: float(coefficients[n]) for n in names}
+    xs = np.array([[t["coefficients"][n] for n in names] for t in trials], float)
+    ps = np.array([[np.nan if t["performance"][i] is None else t["performance"][i]
+                    for i in indices] for t in trials], float)
+    W = local_jacobian(xs, ps, np.array(list(learned.values())))
+    if W is None and prediction is not None and prediction.get("W"):
+        W = np.array(prediction["W"], float)
+    return Skill(Situation(situation["gap"], situation["rise"], situation["hand"],
+                           dict(situation["state"])), learned, tuple(indices),
+                 np.full((len(indices), len(names)), np.nan) if W is None else W, source,
+                 kind)
+
+
+def _fill_jacobians(skills: list[Skill]) -> list[Skill]:
+    """Each skill whose own trials gave no W takes the nearest skill's of its kind that
+    has one (left without one when none has)."""
+    out = []
+    for skill in skills:
+        if np.all(np.isfinite(skill.W)):
+            out.append(skill)
+            continue
+        known = [s for s in skills if s.kind_key == skill.kind_key and np.all(np.isfinite(s.W))]
+        if known:
+            x = skill.situation.vector()
+            near = min(known, key=lambda s: float(np.linalg.norm(s.situation.vector() - x)))
+            skill = Skill(skill.situation, skill.coefficients, skill.indices, near.W.copy(),
+                          skill.source, skill.kind)
+        out.append(skill)
+    return out
+
+
+def skill_record(skill: Skill) -> dict:
+    """A skill as skills.json holds it (`brachi.runs.records.SkillRecord`; W null when none
+    was measured)."""
+    measured = bool(np.all(np.isfinite(skill.W)))
+    return {"kind": skill.kind, "situation": skill.situation.record(),
+            "coefficients": dict(skill.coefficients), "indices": list(skill.indices),
+            "W": [[float(v) for v in row] for row in skill.W] if measured else None,
+            "source": skill.source}
+
+
+def skill_from_record(record: Mapping) -> Skill:
+    """A skill of skills.json, read back (already checked against its record)."""
+    s = record["situation"]
+    shape = (len(record["indices"]), len(record["coefficients"]))
+    W = np.full(shape, np.nan) if record["W"] is None else np.array(record["W"], float)
+    return Skill(Situation(s["gap"], s["rise"], s["hand"], dict(s["state"])),
+                 dict(record["coefficients"]), tuple(record["indices"]), W,
+                 record["source"], record["kind"])
+
+
+class SkillBook:
+    """Skills of every kind: a model for each kind (`Skill.kind_key`), fitted on first use
+    and again after a skill of its kind is added (the moves learned so far in a run)."""
+
+    def __init__(self, skills: Sequence[Skill] = (), seed: int = 0) -> None:
+        self.skills, self.seed = list(skills), seed
+        self._models: dict[tuple, SkillModel] = {}
+
+    def add(self, skill: Skill) -> None:
+        """One skill more (a W its trials could not give taken from the nearest of its
+        kind)."""
+        self.skills = _fill_jacobians([*self.skills, skill])
+        self._models.pop(skill.kind_key, None)
+
+    def predict(self, kind: str, names: Sequence[str], indices: Sequence[str],
+                situation: Situation) -> Prediction | None:
+        """The prediction of the model of this kind (a move from rest or after a catch, these
+        coefficients learned, these indices), or None when no skill is of that kind."""
+        key = (kind, tuple(names), tuple(indices))
+        if key not in self._models:
+            mine = [s for s in self.skills if s.kind_key == key]
+            if not mine:
+                return None
+            self._models[key] = SkillModel(mine, self.seed)
+        return self._models[key].predict(situation)
+
+
+def skill_of(record: Mapping, kind: str, names: Sequence[str], indices: Sequence[str],
+             source: str) -> Skill:
+    """The skill of one learned move's record (result.json's, or a later move's): its
+    situation, its learned coefficients `names`, W from its trials on `indices`."""
+    return _skill(kind, record["situation"], record["coefficients"], record["trials"],
+                  list(names), list(indices), source, record.get("prediction"))
+
+
+def prediction_record(prediction: Prediction) -> dict:
+    """A prediction as a record keeps it: the coefficients predicted and their standard
+    deviations, the nearest skill and the distance to it (FEATURES' scales), flagged."""
+    return {"coefficients": dict(prediction.coefficients), "std": dict(prediction.std),
+            "nearest": prediction.nearest, "distance": prediction.distance,
+            "flagged": prediction.flagged,
+            "W": None if prediction.W is None else [[float(v) for v in row]
+                                                    for row in prediction.W]}
+
+
+def within_bounds(prediction: Prediction, scenario: Scenario,
+                  tree: BehaviourTree) -> Prediction:
+    """The prediction with each coefficient kept inside `learning.bounds` (and a timing
+    coefficient where Eq. 2 moves its onset), where a learner may start."""
+    low, high = scenario.learning.bounds
+    inside = {}
+    for name, value in prediction.coefficients.items():
+        lo, hi = timing_range(tree, name)
+        inside[name] = min(max(value, low, lo), high, hi)
+    return replace(prediction, coefficients=inside)

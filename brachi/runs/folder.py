@@ -58,6 +58,7 @@ from brachi.runs.names import (
     RESOLVED,
     RESULT,
     SETTINGS,
+    SKILLS,
     STATES,
     STATES_FILE,
     TRIALS,
@@ -68,6 +69,7 @@ from brachi.runs.records import (
     ResolvedFile,
     ResultFile,
     SettingsFile,
+    SkillsFile,
     StatesFile,
     config_doc,
 )
@@ -104,6 +106,7 @@ class RunSettings:
     learner: str | None = None  # None: the scenario's learning.learner
     max_trials: int | None = None  # None: the default budget
     report: bool = True  # the run ends with its report
+    skills: tuple[str, ...] = ()  # run folders whose skills the moves start from (`--skills`)
 
     def load(self, overrides: Sequence[str], path: Path) -> tuple[Scenario, BehaviourTree]:
         """The run's scenario and tree, plus `overrides`; a bad override of the run's own is
@@ -138,13 +141,14 @@ class RunFolder:
 
     def write_settings(self, scenario_file: Path, overrides: Sequence[str],
                        learner: str | None = None, max_trials: int | None = None,
-                       report: bool = True) -> None:
+                       report: bool = True, skills: Sequence[Path] = ()) -> None:
         """config.json: the scenario file (absolute), every --set the run applied, the learner
-        and the trial budget when given, and whether the run ends with its report."""
+        and the trial budget when given, whether the run ends with its report, and the run
+        folders whose skills it starts from (absolute)."""
         self.path.mkdir(parents=True, exist_ok=True)
         doc = SettingsFile(scenario_file=str(Path(scenario_file).resolve()),
                            overrides=list(overrides), learner=learner, max_trials=max_trials,
-                           report=report)
+                           report=report, skills=[str(Path(s).resolve()) for s in skills])
         write_json(self / SETTINGS, doc.model_dump(exclude_none=True))
 
     def read_settings(self) -> RunSettings:
@@ -152,7 +156,7 @@ class RunFolder:
         path = self / SETTINGS
         doc = validate_json(SettingsFile, read_json(path), str(path))
         return RunSettings(doc.scenario_file, list(doc.overrides), doc.learner, doc.max_trials,
-                           doc.report)
+                           doc.report, tuple(doc.skills))
 
     # ---------------------------------------------------------------- resolved_config.json
 
@@ -212,6 +216,29 @@ class RunFolder:
         """learned.yaml: `doc`, a `LearnedFile` record's data, whole."""
         LearnedFile.model_validate(doc)
         write_atomic(self / LEARNED, yaml.safe_dump(doc, sort_keys=False))
+
+    def write_skills(self, doc: dict[str, Any]) -> None:
+        """skills.json: `doc`, a `SkillsFile` record's data, whole."""
+        SkillsFile.model_validate(doc)
+        write_json(self / SKILLS, doc)
+
+    def read_skills(self) -> dict[str, Any]:
+        """skills.json as JSON data: ConfigError when it is missing or not one, or when a
+        skill's W is not a row per index and a column per coefficient (at its place)."""
+        path = self / SKILLS
+        if not path.is_file() and self.path.is_dir():
+            raise _not_found(path, "a run folder of brachi learn writes its skills.json at "
+                             "its end; this one has none (learned by an older brachi, or "
+                             "cut short: `brachi learn --resume` finishes it)")
+        validate_json(SkillsFile, data := read_json(path), str(path))
+        for i, skill in enumerate(data["skills"]):
+            rows, cols = len(skill["indices"]), len(skill["coefficients"])
+            W = skill["W"]
+            if W is not None and (len(W) != rows or any(len(row) != cols for row in W)):
+                raise ConfigError([json_problem(str(path), f"skills.{i}.W", f"must be "
+                                                f"{rows} rows (its indices) of {cols} "
+                                                "numbers (its coefficients)")])
+        return data
 
     def load(self, overrides: Sequence[str] = (), learned_file: Path | None = None) -> tuple[
             Scenario, BehaviourTree, dict[str, float], list[dict[str, Any]]]:

@@ -6,6 +6,7 @@ TRIALS = "trials.jsonl"
 MOVES = "moves.jsonl"  # the later moves' trials, a line each as it ends
 RESULT = "result.json"
 LEARNED = "learned.yaml"
+SKILLS = "skills.json"  # the skills the run's learned moves give
 STATES = "states"
 STATES_FILE = "states.json"
 FIGURE_DIR = "figures"

@@ -16,9 +16,10 @@ from pydantic import BaseModel, ConfigDict, Field
 from brachi.config.models import BehaviourTree, Finite, Int, Scenario
 
 __all__ = ["TRIAL_FIELDS", "LearnedFile", "LearnedMove", "MoveRecord", "MoveTrialRecord",
-           "ResolvedFile", "ResultFile", "SettingsFile", "StatesFile", "SweepRow", "TrialFields",
-           "TrialRecord", "canonical_json", "config_doc", "config_sha256", "fields_of",
-           "fingerprint", "other_run"]
+           "ResolvedFile", "ResultFile", "SettingsFile", "SituationRecord", "SkillRecord",
+           "SkillsFile", "StatesFile", "SweepRow", "TrialFields", "TrialRecord",
+           "canonical_json", "config_doc", "config_sha256", "fields_of", "fingerprint",
+           "other_run"]
 
 
 def config_doc(scenario: Scenario, tree: BehaviourTree) -> dict[str, Any]:
@@ -78,6 +79,7 @@ class SettingsFile(BaseModel):
     learner: str | None = None
     max_trials: int | None = Field(default=None, ge=1)
     report: bool = True  # whether the run ends with its report (false: --no-report)
+    skills: list[str] = []  # the run folders whose skills.json the run starts its moves from
 
 
 class ResolvedFile(Open):
@@ -138,6 +140,40 @@ TRIAL_FIELDS = tuple(TrialFields.model_fields)
 """The fields of a trial's record after its place (index, step, role), in record order."""
 
 
+class SituationRecord(BaseModel):
+    """A move's situation (`brachi.engine.situation.Situation`): the gap and rise it crossed
+    (m), its hand, and the swing's state at its start (the features' names -> values; none
+    from rest)."""
+
+    model_config = ConfigDict(extra="forbid", strict=True, frozen=True, defer_build=True)
+    gap: Finite
+    rise: Finite
+    hand: Literal["left", "right"]
+    state: dict[Literal["cog_y", "cog_z", "cog_vy", "cog_vz", "hip", "hip_v"], Finite]
+
+
+class SkillRecord(BaseModel):
+    """A skill of skills.json: a learned move's situation, its learned coefficients (by name,
+    in the order learned), the indices it was learned to, W (a row per index, a column per
+    coefficient: index units per unit of coefficient) and where it was learned."""
+
+    model_config = ConfigDict(extra="forbid", strict=True, frozen=True, defer_build=True)
+    kind: Literal["first", "later"]
+    situation: SituationRecord
+    coefficients: dict[str, Finite] = Field(min_length=1)
+    indices: list[str] = Field(min_length=1)
+    W: list[list[Finite]] | None  # none when the move's trials measured none
+    source: str
+
+
+class SkillsFile(BaseModel):
+    """skills.json: the skills a learn run's moves give (`brachi.learning.skills`)."""
+
+    model_config = ConfigDict(extra="forbid", strict=True, frozen=True, defer_build=True)
+    fingerprint: str
+    skills: list[SkillRecord]
+
+
 class MoveRecord(Open):
     """An entry of result.json's ``moves``: a later move, as `brachi.learning.moves` learned
     it (what the output, the report's table and its figure show)."""
@@ -168,6 +204,8 @@ class MoveRecord(Open):
     notes: list[str]
     rail_events: int = Field(ge=0)
     trials: list[TrialRecord]
+    situation: SituationRecord  # where the move started, as the robot measured it
+    prediction: dict[str, Any] | None = None  # the skills' (`brachi.learning.skills`), if any
     # a held move's pace and energy (brachi.learning.move_trials.PACE; none when not held)
     catch_to_catch: Number = None  # s
     speed: Number = None  # m/s along the ladder
@@ -197,6 +235,8 @@ class ResultFile(Open):
     seed: int = Field(ge=0)
     meta: dict[str, Any] | None = None
     wall_time: Number
+    situation: SituationRecord  # the first move's: from rest
+    prediction: dict[str, Any] | None = None  # the skills' for the first move, if any
     trials: list[TrialRecord]
     moves: list[MoveRecord] | None = None
 
