@@ -18,6 +18,7 @@ from pathlib import Path
 
 from brachi.report import figures
 from brachi.report.figures import FigureSpec
+from brachi.report.plotting import png_bytes
 from brachi.report.run import Run, read_run
 
 __all__ = ["draw_pngs", "learning_figures_meanwhile"]
@@ -30,7 +31,7 @@ def draw_pngs(run: Run, specs: Sequence[FigureSpec], workers: int | None = None)
     (default: the cores; 1 draws them here, one after another)."""
     workers = min(_workers(workers), len(specs))
     if workers < 2:
-        return [figures.png_bytes(spec.draw(run)) for spec in specs]
+        return [png_bytes(spec.draw(run)) for spec in specs]
     with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("fork"),
                              initializer=_adopt, initargs=(run, specs)) as pool:
         return list(pool.map(_draw, range(len(specs))))
@@ -60,7 +61,7 @@ def _workers(workers: int | None) -> int:
 
 def _learning_figures(folder: Path) -> dict[str, bytes]:
     run = read_run(folder, states=False)
-    return {spec.name: figures.png_bytes(spec.draw(run)) for spec in figures.FIGURES
+    return {spec.name: png_bytes(spec.draw(run)) for spec in figures.FIGURES
             if spec.needs == "result" and spec.applies(run)}
 
 
@@ -71,4 +72,4 @@ def _adopt(run: Run, specs: Sequence[FigureSpec]) -> None:
 
 def _draw(i: int) -> bytes:
     run, specs = _work
-    return figures.png_bytes(specs[i].draw(run))
+    return png_bytes(specs[i].draw(run))

@@ -6,54 +6,28 @@ with what each needs from the run folder. Lengths in m, angles in rad, torques i
 
 from __future__ import annotations
 
-import io
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
-from matplotlib import rc_context
-from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
-from matplotlib.patches import Circle, Patch
+from matplotlib.patches import Circle
 
 from brachi.config.models import LadderSpec
+from brachi.report.move_figures import moves, pace, pace_totals
+from brachi.report.plotting import (
+    BAD,
+    DPI,
+    FINAL,
+    FIRST,
+    GOOD,
+    OTHER_BAR,
+    TARGET_BAR,
+    figure,
+    grid,
+)
 from brachi.report.run import Run, TrialData
-
-FIRST, FINAL = "#8c8c8c", "#1f77b4"
-TARGET_BAR, OTHER_BAR = "#d95f0e", "#777777"
-GOOD, BAD, NEAR = "#2ca02c", "#d62728", "#ff7f0e"
-DPI = 110
-
-
-def _figure(width: float, height: float) -> Figure:
-    fig = Figure(figsize=(width, height), dpi=DPI, layout="constrained")
-    FigureCanvasAgg(fig)
-    return fig
-
-
-def png_bytes(fig: Figure) -> bytes:
-    """The figure as PNG, without a software tag (the same figure gives the same bytes)."""
-    # savefig with a layout engine draws the whole figure twice (once, output disabled, to
-    # lay it out); laid out here first and saved without the engine, it draws once, the
-    # same pixels. The rc keys off: with them on, no engine would mean tight or constrained.
-    engine = fig.get_layout_engine()
-    if engine is not None:
-        engine.execute(fig)
-        with rc_context({"figure.autolayout": False, "figure.constrained_layout.use": False}):
-            fig.set_layout_engine(None)
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=DPI, metadata={"Software": None})
-    return buf.getvalue()
-
-
-def _grid(fig: Figure, n: int, ncols: int = 3):
-    ncols = min(ncols, n)
-    nrows = math.ceil(n / ncols)
-    axes = fig.subplots(nrows, ncols, squeeze=False)
-    for ax in axes.flat[n:]:
-        ax.set_visible(False)
-    return list(axes.flat[:n])
 
 
 def _unit(spec: dict) -> str:
@@ -84,8 +58,8 @@ def errors(run: Run) -> Figure:
     """The paper's Figs. 15/18: e = p* - p of each index at every step, with its tolerance."""
     specs = run.scenario["indices"]
     steps = [t["step"] for t in run.current]
-    fig = _figure(11, 2.6 * math.ceil(len(specs) / 3) + 0.6)
-    for ax, (name, spec) in zip(_grid(fig, len(specs)), specs.items(), strict=True):
+    fig = figure(11, 2.6 * math.ceil(len(specs) / 3) + 0.6)
+    for ax, (name, spec) in zip(grid(fig, len(specs)), specs.items(), strict=True):
         scale = float(spec.get("scale", 1.0))
         tol = float(spec["tolerance"]) / scale
         e = np.array([t["error"][name] for t in run.current], float) / scale
@@ -108,7 +82,7 @@ def coefficients(run: Run) -> Figure:
     """The learned coefficients at every step."""
     names = run.scenario["learning"]["coefficients"]
     steps = [t["step"] for t in run.current]
-    fig = _figure(7, 3.6)
+    fig = figure(7, 3.6)
     ax = fig.subplots()
     for name in names:
         ax.plot(steps, [t["coefficients"][name] for t in run.current], marker="o", label=name)
@@ -146,7 +120,7 @@ def trajectory(run: Run) -> Figure:
     """The free hand from release to the trial's end: side view (yz) and top view (xy), for
     the first and the final trial, with the bars (the target bar in orange)."""
     hand = run.states["free_hand"]
-    fig = _figure(11, 4.6)
+    fig = figure(11, 4.6)
     side, top = fig.subplots(1, 2)
     for trial, colour in ((run.trials["first"], FIRST), (run.trials["final"], FINAL)):
         t = trial.arrays["track_time"]
@@ -181,7 +155,7 @@ def cog(run: Run) -> Figure:
     trial = run.trials["final"]
     t = trial.arrays["track_time"]
     est, true = trial.point("cog"), trial.point("com")
-    fig = _figure(11, 3.6)
+    fig = figure(11, 3.6)
     axes = fig.subplots(1, 3)
     for ax, k, name in ((axes[0], 1, "y"), (axes[1], 2, "z")):
         ax.plot(t, true[:, k], color="black", lw=1.4, label="true COM (simulator)")
@@ -203,9 +177,9 @@ def _joint_panels(run: Run, draw: Callable, title: str) -> Figure:
     trial = run.trials["final"]
     joints = [str(j) for j in trial.arrays["joints"]]
     chosen = [j for j in joints if j in run.states["learned_joints"]]
-    fig = _figure(11, 2.4 * math.ceil(len(chosen) / 3) + 0.6)
+    fig = figure(11, 2.4 * math.ceil(len(chosen) / 3) + 0.6)
     t = trial.arrays["time"]
-    axes = _grid(fig, len(chosen))
+    axes = grid(fig, len(chosen))
     for ax, joint in zip(axes, chosen, strict=True):
         draw(ax, t, trial, joints.index(joint))
         _events(ax, trial)
@@ -272,7 +246,7 @@ def strobe(run: Run) -> Figure:
     """The paper's Fig. 16: one stroboscopic picture of the final trial, seen from the side."""
     frames, times = run.strobe["frames"], run.strobe["times"]
     height, width = frames.shape[1:3]
-    fig = _figure(width / DPI * 1.25, height / DPI * 1.25 + 0.5)
+    fig = figure(width / DPI * 1.25, height / DPI * 1.25 + 0.5)
     ax = fig.subplots()
     ax.imshow(composite(frames, run.strobe["background"]))
     ax.set_axis_off()
@@ -286,103 +260,12 @@ def frames(run: Run) -> Figure:
     images, times = run.strobe["frames"], run.strobe["times"]
     ncols = min(4, len(images))
     nrows = math.ceil(len(images) / ncols)
-    fig = _figure(11, 11 / ncols * 0.75 * nrows + 0.5)
-    for ax, image, t in zip(_grid(fig, len(images), ncols), images, times, strict=True):
+    fig = figure(11, 11 / ncols * 0.75 * nrows + 0.5)
+    for ax, image, t in zip(grid(fig, len(images), ncols), images, times, strict=True):
         ax.imshow(image)
         ax.set_axis_off()
         ax.set_title(f"t = {t:.2f} s", fontsize=9)
     fig.suptitle(f"frames of the {_label(run.trials['final'], run)}")
-    return fig
-
-
-def moves(run: Run) -> Figure:
-    """Top left: trials each move took to a held catch (move 0 as the paper's rule learned
-    it; a later move starts from an earlier move's coefficients: one trial when they catch at
-    once), orange when that catch had an index outside its tolerance. The other panels:
-    each coefficient learned for the later moves against the gap to the bar caught (m),
-    coloured by the rise (m; a drop is negative), circles left-handed moves, triangles
-    right-handed."""
-    records = run.result["moves"]
-    names = list(records[0]["coefficients"]) if records else []
-    fig = _figure(11, 3.0 * math.ceil((len(names) + 1) / 3))
-    axes = _grid(fig, len(names) + 1)
-    trials = [run.result["n_trials"], *(m["n_trials"] for m in records)]
-    colours = [GOOD, *(BAD if not m["success"] else NEAR if m.get("within_tolerance") is False
-                       else GOOD for m in records)]
-    axes[0].bar(range(len(trials)), trials, color=colours)
-    axes[0].set(xlabel="move", ylabel="trials", title="trials per move")
-    axes[0].legend(handles=[Patch(color=c, label=t) for c, t in (
-        (GOOD, "learned"), (NEAR, "held outside tolerance"), (BAD, "not learned"))
-        if c in colours], fontsize=7)
-    rises = np.array([m["rise"] for m in records], float)
-    span = max(0.01, float(np.max(np.abs(rises)))) if rises.size else 0.01
-    for ax, name in zip(axes[1:], names, strict=True):
-        for hand, marker in (("left", "o"), ("right", "^")):
-            mine = [m for m in records if m["free_hand"] == hand and m["success"]]
-            if mine:
-                points = ax.scatter([m["gap"] for m in mine],
-                                    [m["coefficients"][name] for m in mine],
-                                    c=[m["rise"] for m in mine], cmap="coolwarm",
-                                    vmin=-span, vmax=span, marker=marker,
-                                    edgecolors="k", linewidths=0.4)
-        gaps = [m["gap"] for m in records]
-        ax.set_xlim(min(gaps) - 0.03, max(gaps) + 0.03)
-        ax.ticklabel_format(axis="x", useOffset=False)
-        ax.set(xlabel="gap (m)", ylabel=name, title=f"{name} per move")
-    if names and any(m["success"] for m in records):
-        fig.colorbar(points, ax=axes[1:], label="rise (m)", shrink=0.8)
-    return fig
-
-
-def pace_totals(records: list[dict]) -> dict | None:
-    """Over the later moves learned or held (`success`) with a measured pace: moves, time
-    (s, the catch-to-catch times summed), distance (m along the ladder), speed (m/s),
-    positive work (J), cost of transport (J/(kg m)) and the catch-to-catch median, min and
-    max (s); None when there is none."""
-    done = [m for m in records if m.get("success") and m.get("catch_to_catch") is not None]
-    if not done:
-        return None
-    times = [m["catch_to_catch"] for m in done]
-    distance = sum(m["gap"] for m in done)
-    work = sum(m["positive_work"] for m in done)
-    # a move's work over its cost of transport is the robot's mass times its distance
-    mass_distance = sum(m["positive_work"] / m["cost_of_transport"] for m in done)
-    return {"moves": len(done), "time": sum(times), "distance": distance,
-            "speed": distance / sum(times), "positive_work": work,
-            "cost_of_transport": work / mass_distance, "median": float(np.median(times)),
-            "min": min(times), "max": max(times)}
-
-
-def pace(run: Run) -> Figure:
-    """Along the ladder, each later move (by the bar it caught; circles left-handed moves,
-    triangles right-handed): the time from the catch before to its own (s), its speed along
-    the ladder over that time (m/s), the servos' positive mechanical work over it (J: at each
-    step the positive part of each servo's torque on its joint, the actuator force less the
-    joint's damping (back-EMF and gear friction) times its speed, times that speed) and its
-    cost of transport (that work per kg of robot per m along the ladder). Dashed: the mean
-    over the moves (time and work summed, then divided)."""
-    records = [m for m in run.result["moves"] if m.get("success")
-               and m.get("catch_to_catch") is not None]
-    totals = pace_totals(records) or {}
-    fig = _figure(11, 6.0)
-    axes = _grid(fig, 4, ncols=2)
-    panels = (("catch_to_catch", "catch to catch (s)", totals.get("time", 0) / max(1, len(
-                  records))),
-              ("speed", "speed along the ladder (m/s)", totals.get("speed")),
-              ("positive_work", "positive work (J)", totals.get("positive_work", 0) / max(
-                  1, len(records))),
-              ("cost_of_transport", "cost of transport (J/(kg m))",
-               totals.get("cost_of_transport")))
-    for ax, (key, label, mean) in zip(axes, panels, strict=True):
-        for hand, marker in (("left", "o"), ("right", "^")):
-            mine = [m for m in records if m["free_hand"] == hand]
-            ax.plot([m["to_bar"] for m in mine], [m[key] for m in mine], marker, ms=6,
-                    color=GOOD if hand == "left" else FINAL, ls="", label=f"{hand} hand")
-        if mean is not None and records:
-            ax.axhline(mean, color="#555555", lw=0.8, ls="--")
-        ax.set(xlabel="bar caught", ylabel=label, title=label)
-        ax.set_ylim(bottom=0)
-    axes[0].legend(fontsize=7)
     return fig
 
 

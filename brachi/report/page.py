@@ -12,7 +12,8 @@ from typing import Any
 
 from brachi.learning.verdicts import move_outcome
 from brachi.report.drawing import draw_pngs
-from brachi.report.figures import FIGURES, FigureSpec, pace_totals
+from brachi.report.figures import FIGURES, FigureSpec
+from brachi.report.move_figures import pace_totals
 from brachi.report.run import Run, read_run
 from brachi.runs import RunFolder
 

@@ -266,7 +266,7 @@ def plot_costs(doc: dict, path: Path) -> None:
     from matplotlib.figure import Figure
     from matplotlib.ticker import MaxNLocator
 
-    from brachi.report.figures import png_bytes
+    from brachi.report.plotting import png_bytes
 
     settings = doc["noise"]
     fig = Figure(figsize=(6.5 * len(settings), 4.2), dpi=110, layout="constrained")
