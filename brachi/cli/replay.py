@@ -33,6 +33,12 @@ def replay(
         show_default=False)] = None,
     video: Annotated[bool, typer.Option("--video/--no-video",
                                         help="Render replay.gif/mp4 and strobe.png.")] = True,
+    predict: Annotated[bool, typer.Option(
+        "--predict", help="Predict each move's coefficients at its start from the skills "
+        "(the run's skills.json), from what the robot measures there: no new trials.")] = False,
+    skills: Annotated[list[Path] | None, typer.Option(
+        "--skills", metavar="RUN_DIR", help="Predict from these runs' skills too (implies "
+        "--predict). Repeatable.", show_default=False)] = None,
 ) -> None:
     """Move bar to bar until the ladder ends, the robot misses or it falls.
 
@@ -47,7 +53,8 @@ def replay(
 
     with config_errors(), interruptible(lambda: None):
         done = replay_job(source, bars=bars, out=out, overrides=tuple(set_ or ()), video=video,
-                          on_start=starting, ladder=ladder)
+                          on_start=starting, ladder=ladder,
+                          skills=tuple(skills or ()) if predict or skills else None)
     console = Console()
     console.print(_moves_table(done.doc))
     speed = done.doc.get("mean_speed_y")
@@ -60,6 +67,11 @@ def replay(
                      f"(median), cost of transport {later['cost_of_transport']:.2f} J/(kg m); "
                      if later else "")
                   + f"{done.out}", soft_wrap=True)
+    far = [str(i) for i, m in enumerate(done.doc["moves"])
+           if (m.get("prediction") or {}).get("flagged")]
+    if far:
+        stderr().print(f"moves {', '.join(far)}: predicted farther from every skill than "
+                       "the model trusts (flagged in replay.json)", markup=False)
     if done.media:
         console.print("wrote " + ", ".join(done.media))
     if done.note:
@@ -76,6 +88,7 @@ def _moves_table(doc: dict) -> Table:
         catch = "missed" if m["catch_time"] is None else f"{m['catch_time']:.2f}"
         b2b = "-" if m["bar_to_bar"] is None else f"{m['bar_to_bar']:.2f}"
         table.add_row(str(i), f"{m['from_bar']} -> {m['to_bar']}", m["free_hand"],
-                      f"{m['gap']:.3f}", f"{m['rise']:+.3f}", f"move {m['coefficients_from']}",
+                      f"{m['gap']:.3f}", f"{m['rise']:+.3f}",
+                      "skills" if "prediction" in m else f"move {m['coefficients_from']}",
                       f"{m['release_time']:.2f}", catch, b2b)
     return table

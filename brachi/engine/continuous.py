@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import copy
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import mujoco
@@ -95,6 +95,9 @@ class ContinuousRunner(TrialRunner):
         self.damping = self.model.dof_damping[self.dof].copy()  # N m s/rad, by servo
         self.mass = robot_mass(self.model, self.torso)
         self._scratch: mujoco.MjData | None = None  # `scratch`: made on first use
+        # choose(move, free hand, from bar) -> coefficients: each later move's, chosen at its
+        # start from what the robot measures then (a skills' prediction); None: the plan's
+        self.choose: Callable[[int, str, int], dict[str, float]] | None = None
 
     def scratch(self) -> mujoco.MjData:
         """An MjData of this runner's model to measure a state in, apart from the one it

@@ -39,6 +39,7 @@ class MoveSchedule(ChunkedMoves):
         scenario, dt = runner.scenario, runner.dt
         self.runner, self.stepper, self.moves, self.base = runner, stepper, moves, base
         self.data, self.state, self.coeffs = runner.data, stepper.state, coeffs
+        self.chosen: list[dict[str, float]] = []  # each later move's coefficients, as begun
         self.sense = LoadSense(runner.model, runner.grips)
         spec = scenario.continuous
         self.swing, self.release_timing = spec.gait == "swing", spec.release_timing
@@ -90,6 +91,9 @@ class MoveSchedule(ChunkedMoves):
         runner = self.runner
         self.side, self.tau0 = side, runner.secondary_from
         values = self.coeffs[min(len(self.log), len(self.coeffs) - 1)]
+        if runner.choose is not None:  # chosen now, from what the robot measures here
+            values = runner.coefficients(values, runner.choose(index, side, from_bar))
+        self.chosen.append(values)
         self.desired = runner.move_desired(values, self.tau0, side)
         self.start, self.blend_from, self.held = step, held, None
         self.sense.reset()
@@ -180,7 +184,8 @@ class MoveSchedule(ChunkedMoves):
         start.work, start.peak = runner.metered(self, a - self.base, a - self.base)
         self.starts.append(start)
         if len(self.log) == self.moves:
-            values = self.coeffs[min(len(self.log) - 1, len(self.coeffs) - 1)]
+            values = self.chosen[-1] if self.chosen else self.coeffs[
+                min(len(self.log) - 1, len(self.coeffs) - 1)]
             self.rear_release = a + self.delay_steps_of(values)
             return
         self.begin(move.index + 1, OTHER[self.side], move.to_bar, a, t, self.held)

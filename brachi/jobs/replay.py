@@ -7,12 +7,19 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import mujoco
+import numpy as np
 from pydantic import ValidationError
 
-from brachi.config import Scenario, load_ladder
-from brachi.engine.continuous import ContinuousRunner, LocomotionResult
+from brachi.config import BehaviourTree, Scenario, load_ladder
+from brachi.engine.continuous import STATE, ContinuousRunner, LocomotionResult
+from brachi.engine.situation import move_situation
 from brachi.jobs.errors import JobError
+from brachi.jobs.skills import kinds, read_skill_book
+from brachi.learning.move_trials import move_scenario
 from brachi.learning.moves import plan_for
+from brachi.learning.session import first_situation
+from brachi.learning.skills import SkillBook, prediction_record, within_bounds
 from brachi.runs import open_source
 
 __all__ = ["ReplayJobResult", "replay_job", "traverse_summary"]
@@ -39,7 +46,8 @@ class ReplayJobResult:
 def replay_job(source: Path | str, bars: int | None = None, out: Path | None = None,
                overrides: Sequence[str] = (), video: bool = True,
                on_start: Callable[[int, int], None] | None = None,
-               ladder: Path | str | None = None) -> ReplayJobResult:
+               ladder: Path | str | None = None,
+               skills: Sequence[Path] | None = None) -> ReplayJobResult:
     """Continuous locomotion with a run's learned coefficients, from rest, never reset: bar
     to bar until the ladder ends, the robot misses or it falls. Move 0 takes the learned
     coefficients, move k the learned move k (`moves:` of learned.yaml), or on another ladder
@@ -48,8 +56,12 @@ def replay_job(source: Path | str, bars: int | None = None, out: Path | None = N
     `ladder:` to cross instead of the run's (no new trials); `bars`: the first `bars` bars
     (a uniform ladder may also grow). Writes OUT/replay.json (OUT default RUN_DIR/replay)
     and, with `video` where offscreen rendering works, replay.gif/mp4 and strobe.png.
-    `on_start(moves, bars)` before the moves. ConfigError for a folder that is not a run's
-    or a bad ladder file."""
+    `on_start(moves, bars)` before the moves. skills: given (even empty), every move's
+    coefficients are predicted, at its start, from the skills of the run's skills.json and
+    of these run folders', from the situation the robot measures there (zero-shot: no new
+    trial; replay.json says per move what was predicted, how far from the nearest skill, and
+    flags a move farther than every skill allows). ConfigError for a folder that is not a
+    run's or a bad ladder file."""
 
     if out is not None and Path(out).exists() and not Path(out).is_dir():
         raise JobError(f"--out:1:1: '{out}' is a file: give a folder for replay.json")
@@ -63,6 +75,11 @@ def replay_job(source: Path | str, bars: int | None = None, out: Path | None = N
     plan, source_moves = plan_for(spec.axes, spec.start, learned, moves_learned,
                                   scenario.robot.free_hand)
     runner = ContinuousRunner(scenario, tree)
+    predicted: list[dict] = []
+    if skills is not None:
+        book = read_skill_book([folder.path, *skills], scenario.seed)
+        plan = [_first(book, scenario, tree, plan[0], predicted), *plan[1:]]
+        runner.choose = chooser(runner, book, scenario, tree, predicted)
     frame_rate = 0.0
     if video:  # matplotlib and the renderer: 0.4 s that `--no-video` saves
         from brachi.report.locomotion_media import VIDEO_FPS, write_media
@@ -74,6 +91,9 @@ def replay_job(source: Path | str, bars: int | None = None, out: Path | None = N
                               seed=scenario.seed)
     doc = {"scenario": scenario.name, **({"ladder": str(ladder)} if ladder else {}),
            **traverse_summary(result, spec, source_moves)}
+    for entry in predicted:  # the moves' coefficients came from the skills, at their start
+        if entry["move"] < len(doc["moves"]):
+            doc["moves"][entry["move"]]["prediction"] = entry["prediction"]
     done = ReplayJobResult(replay.path, doc, result, moves)
     with replay.staged() as staging:  # a failure leaves no replay/ behind, nor half of one
         staging.write_doc(doc)
@@ -114,3 +134,38 @@ def traverse_summary(result: LocomotionResult, ladder, sources: Sequence[int]) -
         speed = (ladder.axes[last.to_bar][0] - ladder.axes[first.from_bar][0]) / (
             last.catch_time - first.release_time)
     return {**doc, "moves": moves, "mean_speed_y": speed}
+
+
+def _first(book: SkillBook, scenario: Scenario, tree: BehaviourTree, learned: dict,
+           predicted: list[dict]) -> dict[str, float]:
+    """Move 0's coefficients from the skills (from rest: its gap and rise alone), the run's
+    learned ones where there is no skill of its kind."""
+    (names, indices), _ = kinds(scenario)
+    prediction = book.predict("first", names, indices, first_situation(scenario))
+    if prediction is None:
+        return learned
+    prediction = within_bounds(prediction, scenario, tree)
+    predicted.append({"move": 0, "prediction": prediction_record(prediction)})
+    return {**learned, **prediction.coefficients}
+
+
+def chooser(runner: ContinuousRunner, book: SkillBook, scenario: Scenario,
+            tree: BehaviourTree, predicted: list[dict]):
+    """`ContinuousRunner.choose` from the skills: a later move's coefficients predicted from
+    the situation measured at its start (the robot's state there), each prediction logged
+    into `predicted`; {} (the plan's) where no skill is of the kind."""
+    spec = move_scenario(scenario)
+    _, (names, indices) = kinds(scenario)
+
+    def choose(index: int, side: str, from_bar: int) -> dict[str, float]:
+        state = np.empty(mujoco.mj_stateSize(runner.model, STATE))
+        mujoco.mj_getState(runner.model, runner.data, state, STATE)
+        situation = move_situation(runner, from_bar, side, state)
+        prediction = book.predict("later", names, indices, situation)
+        if prediction is None:
+            return {}
+        prediction = within_bounds(prediction, spec, tree)
+        predicted.append({"move": index, "prediction": prediction_record(prediction)})
+        return prediction.coefficients
+
+    return choose
