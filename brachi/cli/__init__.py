@@ -21,7 +21,9 @@ from brachi.cli import (
     check,
     compare,
     diff,
+    envelope,
     examples,
+    ladder,
     learn,
     model,
     replay,
@@ -36,8 +38,8 @@ from brachi.cli.console import raise_interrupted
 
 __all__ = ["app", "main"]
 
-COMMANDS = (learn, trial, check, tree, model, sweep, replay, report, compare, schema, view, diff,
-            examples)
+COMMANDS = (learn, trial, check, tree, model, sweep, envelope, replay, report, compare, schema,
+            view, diff, examples)
 
 app = typer.Typer(
     name="brachi",
@@ -77,6 +79,7 @@ def _main(
 for _module in COMMANDS:
     _name = _module.__name__.rpartition(".")[2]
     app.command(epilog=f"Example: `{_module.EXAMPLE}`")(getattr(_module, _name))
+app.add_typer(ladder.app)  # brachi ladder random
 
 
 def main() -> None:

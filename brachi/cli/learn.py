@@ -59,6 +59,10 @@ SkillsOption = Annotated[list[Path] | None, typer.Option(
     "--skills", metavar="RUN_DIR", help="Start each move from the prediction of the skills "
     "RUN_DIR/skills.json holds (its learned moves), with their W; repeatable. The later moves "
     "add their own as they are learned.", show_default=False)]
+LadderOption = Annotated[Path | None, typer.Option(
+    "--ladder", metavar="FILE", help="Learn on this file's `ladder:` (a ladder file, `brachi "
+    "ladder random`, or a scenario file) in place: every move from its start bar to its last "
+    "bar, with the scenario's `continuous` settings.", show_default=False)]
 ResumeOption = Annotated[Path | None, typer.Option(
     "--resume", metavar="RUN_DIR", help="Continue a killed run in RUN_DIR (with its "
     "config.json and trials.jsonl); no SCENARIO or other settings.", show_default=False)]
@@ -74,6 +78,7 @@ def learn(
     set_: SetOption = None,
     no_report: NoReportOption = False,
     workers: WorkersOption = None,
+    ladder: LadderOption = None,
     resume: ResumeOption = None,
     skills: SkillsOption = None,
 ) -> None:
@@ -86,7 +91,8 @@ def learn(
 
     job = LearnJob(scenario=scenario, overrides=tuple(set_ or ()), out=out, learner=learner,
                    max_trials=max_trials, max_steps=max_steps, seed=seed, workers=workers,
-                   report=not no_report, resume=resume, skills=tuple(skills or ()))
+                   report=not no_report, ladder=ladder, resume=resume,
+                   skills=tuple(skills or ()))
     progress = _TrialProgress()
     try:
         with config_errors(), interruptible(progress.resume_command):

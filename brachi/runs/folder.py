@@ -107,6 +107,7 @@ class RunSettings:
     max_trials: int | None = None  # None: the default budget
     report: bool = True  # the run ends with its report
     skills: tuple[str, ...] = ()  # run folders whose skills the moves start from (`--skills`)
+    ladder_file: str | None = None  # the ladder it learns in place (--ladder)
 
     def load(self, overrides: Sequence[str], path: Path) -> tuple[Scenario, BehaviourTree]:
         """The run's scenario and tree, plus `overrides`; a bad override of the run's own is
@@ -115,9 +116,13 @@ class RunSettings:
             raise ConfigError([json_problem(str(path), "scenario_file", f"no such file "
                                             f"{self.scenario_file!r}: the scenario the run "
                                             "was started with is gone (moved?)")])
+        if self.ladder_file is not None and not os.path.isfile(self.ladder_file):
+            raise ConfigError([json_problem(str(path), "ladder_file", f"no such file "
+                                            f"{self.ladder_file!r}: the ladder the run was "
+                                            "started on is gone (moved?)")])
         try:
             return load_scenario(self.scenario_file, [*self.overrides, *overrides],
-                                 replaceable=len(self.overrides))
+                                 replaceable=len(self.overrides), ladder=self.ladder_file)
         except ConfigError as err:
             raise regroup_overrides(err, [(str(path), len(self.overrides), False),
                                           (SET, len(overrides), False)]) from None
@@ -141,14 +146,18 @@ class RunFolder:
 
     def write_settings(self, scenario_file: Path, overrides: Sequence[str],
                        learner: str | None = None, max_trials: int | None = None,
-                       report: bool = True, skills: Sequence[Path] = ()) -> None:
+                       report: bool = True, skills: Sequence[Path] = (),
+                       ladder_file: Path | None = None) -> None:
         """config.json: the scenario file (absolute), every --set the run applied, the learner
-        and the trial budget when given, whether the run ends with its report, and the run
-        folders whose skills it starts from (absolute)."""
+        and the trial budget when given, whether the run ends with its report, the run
+        folders whose skills it starts from (absolute), and the ladder file (absolute) it
+        learns in place on, when given."""
         self.path.mkdir(parents=True, exist_ok=True)
         doc = SettingsFile(scenario_file=str(Path(scenario_file).resolve()),
                            overrides=list(overrides), learner=learner, max_trials=max_trials,
-                           report=report, skills=[str(Path(s).resolve()) for s in skills])
+                           report=report, skills=[str(Path(s).resolve()) for s in skills],
+                           ladder_file=None if ladder_file is None else
+                           str(Path(ladder_file).resolve()))
         write_json(self / SETTINGS, doc.model_dump(exclude_none=True))
 
     def read_settings(self) -> RunSettings:
@@ -156,7 +165,7 @@ class RunFolder:
         path = self / SETTINGS
         doc = validate_json(SettingsFile, read_json(path), str(path))
         return RunSettings(doc.scenario_file, list(doc.overrides), doc.learner, doc.max_trials,
-                           doc.report, tuple(doc.skills))
+                           doc.report, tuple(doc.skills), doc.ladder_file)
 
     # ---------------------------------------------------------------- resolved_config.json
 

@@ -80,6 +80,7 @@ class SettingsFile(BaseModel):
     max_trials: int | None = Field(default=None, ge=1)
     report: bool = True  # whether the run ends with its report (false: --no-report)
     skills: list[str] = []  # the run folders whose skills.json the run starts its moves from
+    ladder_file: str | None = None  # learned in place on this file's ladder (--ladder)
 
 
 class ResolvedFile(Open):
