@@ -148,12 +148,12 @@ def skills_of(result: Mapping, first: tuple[list[str], list[str]],
     each is fitted to its own trials (`local_jacobian`) and a move without enough of them
     (a catch at its first trial) takes the nearest skill's of its kind instead."""
     out = []
-    if result["success"]:
+    if result["success"] and result.get("situation"):  # none: a run that kept no situation
         out.append(_skill("first", result["situation"], result["coefficients"],
                           result["trials"], *first, f"{source}: move 0",
                           result.get("prediction")))
     for move in result.get("moves") or () if later is not None else ():
-        if move["success"] and move["within_tolerance"]:
+        if move["success"] and move["within_tolerance"] and move.get("situation"):
             out.append(_skill("later", move["situation"], move["coefficients"],
                               move["trials"], *later, f"{source}: move {move['move']}",
                               move.get("prediction")))

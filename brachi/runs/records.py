@@ -205,7 +205,7 @@ class MoveRecord(Open):
     notes: list[str]
     rail_events: int = Field(ge=0)
     trials: list[TrialRecord]
-    situation: SituationRecord  # where the move started, as the robot measured it
+    situation: SituationRecord | None = None  # where it started, as measured (none: not kept)
     prediction: dict[str, Any] | None = None  # the skills' (`brachi.learning.skills`), if any
     # a held move's pace and energy (brachi.learning.move_trials.PACE; none when not held)
     catch_to_catch: Number = None  # s
@@ -236,7 +236,7 @@ class ResultFile(Open):
     seed: int = Field(ge=0)
     meta: dict[str, Any] | None = None
     wall_time: Number
-    situation: SituationRecord  # the first move's: from rest
+    situation: SituationRecord | None = None  # the first move's, from rest (none: not kept)
     prediction: dict[str, Any] | None = None  # the skills' for the first move, if any
     trials: list[TrialRecord]
     moves: list[MoveRecord] | None = None
