@@ -28,6 +28,7 @@ from brachi.report.plotting import (
     grid,
 )
 from brachi.report.run import Run, TrialData
+from brachi.report.skill_figures import predicted_moves, skills
 
 
 def _unit(spec: dict) -> str:
@@ -285,6 +286,9 @@ FIGURES: tuple[FigureSpec, ...] = (
                moves, applies=lambda run: bool(run.result.get("moves"))),
     FigureSpec("pace", "Pace and energy along the ladder", "result", pace,
                applies=lambda run: pace_totals(run.result.get("moves") or []) is not None),
+    FigureSpec("skills", "The skill model: predicted and learned coefficients, trials against "
+               "what was known", "result", skills,
+               applies=lambda run: bool(predicted_moves(run))),
     FigureSpec("trajectory", "Free-hand trajectory, first and final trial", "track",
                trajectory),
     FigureSpec("strobe", "Stroboscopic view of the final trial", "strobe", strobe),
