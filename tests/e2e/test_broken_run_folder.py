@@ -359,7 +359,7 @@ def test_random_edits_of_run_folder_files_end_in_config_errors(run: Path) -> Non
 def test_a_report_that_fails_half_way_leaves_the_folder_as_it_was(
         run: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch, workers: int) -> None:
     from brachi.jobs import make_report
-    from brachi.report import figures
+    from brachi.report import drawing
 
     folder = tmp_path / "run"
     shutil.copytree(run, folder)
@@ -375,7 +375,7 @@ def test_a_report_that_fails_half_way_leaves_the_folder_as_it_was(
             raise RuntimeError("a figure could not be drawn")
         return b"png"
 
-    monkeypatch.setattr(figures, "png_bytes", second_fails)
+    monkeypatch.setattr(drawing, "png_bytes", second_fails)
     with pytest.raises(RuntimeError, match="could not be drawn"):
         make_report(folder, workers)  # 2: in a worker process, raised here
     assert _snapshot(folder) == before

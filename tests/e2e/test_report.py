@@ -30,7 +30,8 @@ from brachi.report.render import RenderUnavailable, render_frames, side_camera
 ROOT = Path(__file__).resolve().parents[2]
 OVERHAND = ROOT / "scenarios" / "overhand.yaml"
 RENDERED = {"strobe", "frames"}
-ALL = [spec.name for spec in FIGURES if spec.name not in ("moves", "pace")]  # one move
+ALL = [spec.name for spec in FIGURES  # one move, no skills
+       if spec.name not in ("moves", "pace", "skills")]
 
 
 
