@@ -32,7 +32,7 @@ def kinds(scenario: Scenario) -> tuple[tuple[list[str], list[str]], tuple[list[s
 def read_skill_book(folders: Sequence[Path], seed: int = 0) -> SkillBook:
     """The skills of these run folders' skills.json files (each checked: a ConfigError at
     the place of what is wrong, before any work)."""
-    skills = [skill_from_record(record) for folder in folders
+    skills = [skill_from_record(record, str(Path(folder).resolve())) for folder in folders
               for record in RunFolder(folder).read_skills()["skills"]]
     return SkillBook(skills, seed)
 
@@ -55,8 +55,7 @@ def write_skills(run_dir: Path, scenario: Scenario) -> int:
     folder = RunFolder(run_dir)
     result = folder.read_result()
     first, later = kinds(scenario)
-    skills = skills_of(result, first, later if scenario.continuous.moves > 1 else None,
-                       str(Path(run_dir).resolve()))
+    skills = skills_of(result, first, later if scenario.continuous.moves > 1 else None)
     folder.write_skills({"fingerprint": result["fingerprint"],
                          "skills": [skill_record(s) for s in skills]})
     return len(skills)

@@ -141,21 +141,24 @@ def local_jacobian(xs: np.ndarray, ps: np.ndarray, at: np.ndarray,
 
 
 def skills_of(result: Mapping, first: tuple[list[str], list[str]],
-              later: tuple[list[str], list[str]] | None, source: str) -> list[Skill]:
+              later: tuple[list[str], list[str]] | None, source: str = "") -> list[Skill]:
     """The skills a run's result.json (`result`) gives: its first move when it was learned,
     and each later move learned (caught, held, every index within its tolerance). `first`
     and `later`: (the coefficients learned, the indices) of the first and later moves; W of
     each is fitted to its own trials (`local_jacobian`) and a move without enough of them
-    (a catch at its first trial) takes the nearest skill's of its kind instead."""
+    (a catch at its first trial) takes the nearest skill's of its kind instead. Each skill's
+    source is "move K", after `source` and ": " when given (skills.json names the move
+    alone: the folder's files do not say where it is)."""
+    prefix = f"{source}: " if source else ""
     out = []
     if result["success"] and result.get("situation"):  # none: a run that kept no situation
         out.append(_skill("first", result["situation"], result["coefficients"],
-                          result["trials"], *first, f"{source}: move 0",
+                          result["trials"], *first, f"{prefix}move 0",
                           result.get("prediction")))
     for move in result.get("moves") or () if later is not None else ():
         if move["success"] and move["within_tolerance"] and move.get("situation"):
             out.append(_skill("later", move["situation"], move["coefficients"],
-                              move["trials"], *later, f"{source}: move {move['move']}",
+                              move["trials"], *later, f"{prefix}move {move['move']}",
                               move.get("prediction")))
     return _fill_jacobians(out)
 
@@ -206,14 +209,15 @@ def skill_record(skill: Skill) -> dict:
             "source": skill.source}
 
 
-def skill_from_record(record: Mapping) -> Skill:
-    """A skill of skills.json, read back (already checked against its record)."""
+def skill_from_record(record: Mapping, folder: str = "") -> Skill:
+    """A skill of skills.json, read back (already checked against its record); `folder`:
+    the run folder it was read from, its source's prefix (skills.json names the move)."""
     s = record["situation"]
     shape = (len(record["indices"]), len(record["coefficients"]))
     W = np.full(shape, np.nan) if record["W"] is None else np.array(record["W"], float)
     return Skill(Situation(s["gap"], s["rise"], s["hand"], dict(s["state"])),
                  dict(record["coefficients"]), tuple(record["indices"]), W,
-                 record["source"], record["kind"])
+                 f"{folder}: {record['source']}" if folder else record["source"], record["kind"])
 
 
 class SkillBook:

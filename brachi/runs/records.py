@@ -156,7 +156,8 @@ class SituationRecord(BaseModel):
 class SkillRecord(BaseModel):
     """A skill of skills.json: a learned move's situation, its learned coefficients (by name,
     in the order learned), the indices it was learned to, W (a row per index, a column per
-    coefficient: index units per unit of coefficient) and where it was learned."""
+    coefficient: index units per unit of coefficient) and where it was learned (`source`:
+    "move K" of the run folder, which names no path, so a folder reads the same anywhere)."""
 
     model_config = ConfigDict(extra="forbid", strict=True, frozen=True, defer_build=True)
     kind: Literal["first", "later"]
