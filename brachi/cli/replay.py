@@ -4,13 +4,16 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 from rich.console import Console
 from rich.table import Table
 
 from brachi.cli.console import config_errors, interruptible, stderr
+
+if TYPE_CHECKING:
+    from brachi.jobs.replay import ReplayJobResult
 
 EXAMPLE = "brachi replay runs/continuous-20261212-120000 --bars 9"
 
@@ -55,6 +58,13 @@ def replay(
         done = replay_job(source, bars=bars, out=out, overrides=tuple(set_ or ()), video=video,
                           on_start=starting, ladder=ladder,
                           skills=tuple(skills or ()) if predict or skills else None)
+    _summary(done)
+    raise typer.Exit(0 if done.success else 1)
+
+
+def _summary(done: ReplayJobResult) -> None:
+    """The moves' table, the replay's line, the moves predicted too far from every skill,
+    the media written and the job's note (`brachi.jobs.replay_job`'s result)."""
     console = Console()
     console.print(_moves_table(done.doc))
     speed = done.doc.get("mean_speed_y")
@@ -76,7 +86,6 @@ def replay(
         console.print("wrote " + ", ".join(done.media))
     if done.note:
         stderr().print(done.note, markup=False, soft_wrap=True)
-    raise typer.Exit(0 if done.success else 1)
 
 
 def _moves_table(doc: dict) -> Table:

@@ -38,7 +38,8 @@ from brachi.sim.sensors import LINVEL, POS, XAXIS, columns, site_columns
 from brachi.sim.stepper import Stepper
 from brachi.sim.task import PREFIX, GripCheck
 
-__all__ = ["ContinuousRunner", "LocomotionResult", "Move", "MoveColumns", "MoveStart"]
+__all__ = ["ContinuousRunner", "LocomotionResult", "Move", "MoveColumns", "MoveStart",
+           "check_release_timing"]
 
 
 @dataclass(frozen=True)
@@ -69,6 +70,27 @@ class MoveColumns:
 STATE = mujoco.mjtState.mjSTATE_INTEGRATION
 
 
+def check_release_timing(tree: BehaviourTree, secondary_from: float, name: str) -> None:
+    """The swing gait's release coefficient must time the release alone: no behaviour
+    of a coordinator the later moves play (from `secondary_from` on, s) may name it, but one
+    whose primitive is flat (every knot the same: Eqs. 1 and 2 leave it as it is)."""
+    windows = tree.windows()
+    for cname, coord in tree.coordinators.items():
+        if windows[cname][1] <= secondary_from:
+            continue
+        for bname, behaviour in coord.behaviours.items():
+            flat = all(k.angles == behaviour.knots[0].angles for k in behaviour.knots)
+            if not flat and (name == behaviour.timing or name in behaviour.amplitude):
+                raise ValueError(
+                    f"continuous.release_timing: '{name}' is also a coefficient of "
+                    f"coordinators.{cname}.behaviours.{bname}, which the later moves play "
+                    f"(the tree from secondary_from {secondary_from:g} s on): give "
+                    "a coefficient that drives nothing there")
+    if name not in tree.coefficient_names():
+        raise ValueError(f"continuous.release_timing: no behaviour names coefficient "
+                         f"'{name}'")
+
+
 class ContinuousRunner(TrialRunner):
     """Runs several moves in a row on one compiled model (the ladder must be long enough)."""
 
@@ -79,7 +101,7 @@ class ContinuousRunner(TrialRunner):
         self.secondary_from = (spec.secondary_from if spec.secondary_from is not None
                                else 0.5 * self.locomotion_start)
         if spec.release_timing is not None:
-            self._check_release_timing(spec.release_timing)
+            check_release_timing(self.tree, self.secondary_from, spec.release_timing)
         self.blend = spec.blend
         self.all_sites = {n: self.model.site(f"{PREFIX}{n}").id for n in
                            sorted({*self.markers, *(mirrored(m) for m in self.markers)})}
@@ -105,26 +127,6 @@ class ContinuousRunner(TrialRunner):
         if self._scratch is None:
             self._scratch = mujoco.MjData(self.model)
         return self._scratch
-
-    def _check_release_timing(self, name: str) -> None:
-        """The swing gait's release coefficient must time the release alone: no behaviour
-        of a coordinator the later moves play (from secondary_from on) may name it, but one
-        whose primitive is flat (every knot the same: Eqs. 1 and 2 leave it as it is)."""
-        windows = self.tree.windows()
-        for cname, coord in self.tree.coordinators.items():
-            if windows[cname][1] <= self.secondary_from:
-                continue
-            for bname, behaviour in coord.behaviours.items():
-                flat = all(k.angles == behaviour.knots[0].angles for k in behaviour.knots)
-                if not flat and (name == behaviour.timing or name in behaviour.amplitude):
-                    raise ValueError(
-                        f"continuous.release_timing: '{name}' is also a coefficient of "
-                        f"coordinators.{cname}.behaviours.{bname}, which the later moves play "
-                        f"(the tree from secondary_from {self.secondary_from:g} s on): give "
-                        "a coefficient that drives nothing there")
-        if name not in self.tree.coefficient_names():
-            raise ValueError(f"continuous.release_timing: no behaviour names coefficient "
-                             f"'{name}'")
 
     def move_desired(self, coeffs: dict[str, float], tau0: float, side: str) -> np.ndarray:
         """Set-points (steps x actuators) from tree time tau0 to the end, for free hand side."""

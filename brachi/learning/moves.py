@@ -45,6 +45,7 @@ from brachi.config.models import BehaviourTree, Scenario
 from brachi.engine.continuous import ContinuousRunner, MoveStart
 from brachi.engine.situation import Situation, move_situation
 from brachi.learning.backtrack import backtracked
+from brachi.learning.move_record import SIDE, move_record
 from brachi.learning.move_trials import PACE, MoveTrials, move_scenario
 from brachi.learning.session import (
     LearnResult,
@@ -62,14 +63,13 @@ from brachi.learning.skills import (
     within_bounds,
 )
 from brachi.learning.verdicts import move_verdict
-from brachi.runs.records import MoveRecord, fields_of, fingerprint
+from brachi.runs.records import fingerprint
 
 __all__ = ["PACE", "MoveLog", "MoveTrials", "MovesResult", "carried", "learn_moves",
            "move_scenario", "plan_for", "SAME_GEOMETRY"]
 
 SAME_GEOMETRY = 1e-3  # m: moves whose gap and rise differ less are the same move
 SAME = "the same hand, gap and rise"  # why a move starts from a learned move's coefficients
-SIDE = {"l": "left", "r": "right"}
 HELD = "best held catch, outside tolerance"  # why a retry starts from an attempt's own trial
 PREDICTED = "the skills' prediction"  # why a move's first attempt starts where it starts
 
@@ -251,7 +251,7 @@ class MoveSession:
             if (held := best_held(result, why, len(starts) > len(attempts) - made)) is not None:
                 starts.insert(len(attempts) - made, (k, f"attempt {len(attempts)}'s {HELD}",
                                                      {**initial, **held}))
-        record = _record(k, start, bar, gap, rise, attempts, situation.record())
+        record = move_record(k, start, bar, gap, rise, attempts, situation.record())
         if prediction is not None:
             record["prediction"] = prediction_record(prediction)
         return Learned(k, start, previous, attempts, result, trials, record)
@@ -337,42 +337,6 @@ def _starts(done: list[dict], k: int, side: str, gap: float, rise: float,
     out.append((0, "the first move", first))
     seen: set[int] = set()
     return [s for s in out if not (s[0] in seen or seen.add(s[0]))]
-
-
-def _record(k: int, start: MoveStart, bar: int, gap: float, rise: float,
-            attempts: list[tuple[int, str, LearnResult]], situation: dict) -> dict:
-    """A later move's record: its attempts' trials in one list (indices running on), their
-    notes, and a note for each attempt after the first (a safety rail)."""
-    trials: list[dict] = []
-    notes: list[str] = []
-    for n, (origin, why, result) in enumerate(attempts, start=1):
-        if n > 1:
-            notes.append(f"attempt {n}: from move {origin}'s coefficients ({why}), a fresh "
-                         f"W, after attempt {n - 1} ended: {attempts[n - 2][2].message}")
-        notes.extend(f"attempt {n}: {line}" if len(attempts) > 1 else line
-                     for line in result.notes)
-        base = len(trials)
-        trials.extend({**t, "index": base + i, "attempt": n}
-                      for i, t in enumerate(result.trials))
-    origin, why, result = attempts[-1]
-    last = trials[-1] if trials else {}
-    won = (trials[len(trials) - len(result.trials) + result.first_success]
-           if result.success and result.first_success is not None else None)
-    outside = [] if won is None else [n for n, ok in won["within_tolerance"].items() if not ok]
-    return fields_of(MoveRecord, {
-        "move": k, "from_bar": bar, "to_bar": bar + 1, "free_hand": SIDE[start.free_hand],
-        "gap": gap, "rise": rise, "success": result.success, "message": result.message,
-        "start_from": origin, "start_why": why, "attempts": len(attempts),
-        "reused": bool(result.success and len(trials) == 1),
-        "learner": result.learner, "steps": sum(a[2].steps for a in attempts),
-        "n_trials": len(trials), "coefficients": result.coefficients,
-        "cost": [t["cost"] for t in trials if t["role"] == "current"],
-        "catch_time": last.get("catch_time"), "bar_to_bar": last.get("bar_to_bar"),
-        "catch_trial": None if won is None else won["index"],
-        "catch_cost": None if won is None else won["cost"],
-        "within_tolerance": won is not None and not outside, "outside_tolerance": outside,
-        "notes": notes, "rail_events": len(notes), "trials": trials, "situation": situation,
-    })
 
 
 def plan_for(ladder_axes: list[tuple[float, float]], start_bar: int, first: dict[str, float],

@@ -12,9 +12,9 @@ import numpy as np
 
 from brachi.config import ConfigError, Problem
 
-__all__ = ["STROBE_ARRAYS", "TRIAL_ARRAYS", "binary_problem", "check_arrays", "check_states",
-           "check_strobe_arrays", "check_trial_arrays", "npz_bytes", "read_arrays",
-           "state_files"]
+__all__ = ["STROBE_ARRAYS", "TRIAL_ARRAYS", "binary_problem", "check_arrays", "check_state_arrays",
+           "check_states", "check_strobe_arrays", "check_trial_arrays", "npz_bytes",
+           "read_arrays", "state_files"]
 
 
 # name -> (dtype kinds accepted, shape: a number, or a letter every array shares). The order
@@ -113,6 +113,17 @@ def check_states(path: os.PathLike[str], data: dict[str, Any]) -> None:
                 if not os.path.isfile(os.path.join(folder, file))]
     if problems:
         raise ConfigError(problems)
+
+
+def check_state_arrays(folder: Path, data: dict[str, Any]) -> None:
+    """Each npz file states.json (`data`) names in the run folder: every array there, of
+    its kind and shape (a trial's for the run's free hand, the strobe's)."""
+    for label in ("first", "final"):
+        file = data["trials"][label]["file"]
+        check_trial_arrays(str(folder / file), read_arrays(folder / file), data["free_hand"])
+    if data.get("strobe") is not None:
+        file = data["strobe"]["file"]
+        check_strobe_arrays(str(folder / file), read_arrays(folder / file))
 
 
 def state_files(data: dict[str, Any]) -> list[tuple[str, str]]:

@@ -22,8 +22,8 @@ from brachi.config.yamldoc import Document, Mark, load_yaml, read_bounded
 from brachi.runs.jsonfile import MAX_JSON_BYTES, json_problem, parse_json, problem, validate_json
 from brachi.runs.records import LearnedFile, SweepRow
 
-__all__ = ["Learned", "check_learned", "check_result", "load_learned", "move_problems",
-           "read_sweep_rows", "resolved_models"]
+__all__ = ["Learned", "check_learned", "check_result", "check_skills", "load_learned",
+           "move_problems", "read_sweep_rows", "resolved_models"]
 
 
 def _under(key: str, problems: list[Problem]) -> ConfigError:
@@ -57,6 +57,18 @@ def resolved_models(path: os.PathLike[str], data: dict[str, Any],
     if problems:
         raise _under("scenario", problems)
     return scenario, tree
+
+
+def check_skills(path: os.PathLike[str], data: dict[str, Any]) -> None:
+    """skills.json (`data`, checked against `SkillsFile`): each skill's W, when measured, a
+    row per index and a column per coefficient; ConfigError at the place of one not so."""
+    for i, skill in enumerate(data["skills"]):
+        rows, cols = len(skill["indices"]), len(skill["coefficients"])
+        W = skill["W"]
+        if W is not None and (len(W) != rows or any(len(row) != cols for row in W)):
+            raise ConfigError([json_problem(os.fspath(path), f"skills.{i}.W", f"must be "
+                                            f"{rows} rows (its indices) of {cols} numbers "
+                                            "(its coefficients)")])
 
 
 def check_result(path: os.PathLike[str], data: dict[str, Any], scenario: Scenario) -> None:

@@ -34,15 +34,9 @@ import yaml
 
 from brachi.config import BehaviourTree, ConfigError, Problem, Scenario, load_scenario
 from brachi.config.loader import SET, regroup_overrides
-from brachi.runs.arrays import (
-    check_states,
-    check_strobe_arrays,
-    check_trial_arrays,
-    npz_bytes,
-    read_arrays,
-)
+from brachi.runs.arrays import check_state_arrays, check_states, npz_bytes, read_arrays
 from brachi.runs.atomic import write_atomic, write_json
-from brachi.runs.checks import load_learned, resolved_models
+from brachi.runs.checks import check_skills, load_learned, resolved_models
 from brachi.runs.jsonfile import (
     json_problem,
     read_json,
@@ -240,13 +234,7 @@ class RunFolder:
                              "its end; this one has none (learned by an older brachi, or "
                              "cut short: `brachi learn --resume` finishes it)")
         validate_json(SkillsFile, data := read_json(path), str(path))
-        for i, skill in enumerate(data["skills"]):
-            rows, cols = len(skill["indices"]), len(skill["coefficients"])
-            W = skill["W"]
-            if W is not None and (len(W) != rows or any(len(row) != cols for row in W)):
-                raise ConfigError([json_problem(str(path), f"skills.{i}.W", f"must be "
-                                                f"{rows} rows (its indices) of {cols} "
-                                                "numbers (its coefficients)")])
+        check_skills(path, data)
         return data
 
     def load(self, overrides: Sequence[str] = (), learned_file: Path | None = None) -> tuple[
@@ -292,12 +280,7 @@ class RunFolder:
         kind and shape); ConfigError when one is missing or not one."""
         validate_json(StatesFile, data := read_json(self.states_file), str(self.states_file))
         check_states(self.states_file, data)
-        for label in ("first", "final"):
-            file = data["trials"][label]["file"]
-            check_trial_arrays(str(self / file), self.read_arrays(file), data["free_hand"])
-        if data.get("strobe") is not None:
-            file = data["strobe"]["file"]
-            check_strobe_arrays(str(self / file), self.read_arrays(file))
+        check_state_arrays(self.path, data)
         return data
 
     def write_arrays(self, name: str, **arrays: Any) -> str:

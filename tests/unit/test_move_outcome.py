@@ -4,7 +4,8 @@ from __future__ import annotations
 
 from types import SimpleNamespace
 
-from brachi.learning.moves import MovesResult, _record
+from brachi.learning.move_record import move_record
+from brachi.learning.moves import MovesResult
 from brachi.learning.session import LearnResult
 from brachi.learning.verdicts import move_outcome, move_verdict, outside_note
 
@@ -33,7 +34,7 @@ START = SimpleNamespace(free_hand="r")  # a MoveStart's hand
 def test_a_held_catch_outside_a_tolerance_is_recorded_as_such() -> None:
     trials = [_trial(0, False, {"d_hand": False, "x_hand": True}, 3.0),
               _trial(1, True, {"d_hand": False, "x_hand": True}, 1.5)]
-    record = _record(1, START, 1, 0.4, 0.0, [(0, "the move before", _attempt(trials, True, 1))])
+    record = move_record(1, START, 1, 0.4, 0.0, [(0, "the move before", _attempt(trials, True, 1))])
     assert record["success"] and record["catch_trial"] == 1 and record["catch_cost"] == 1.5
     assert record["within_tolerance"] is False and record["outside_tolerance"] == ["d_hand"]
     assert move_verdict(record) == "caught and held"
@@ -46,14 +47,14 @@ def test_the_catching_trial_of_a_retry_is_found_among_every_attempts_trials() ->
     failed = _attempt([_trial(0, False, {"d_hand": False}, 2.0)], False, None)
     caught = _attempt([_trial(0, False, {"d_hand": False}, 2.0),
                        _trial(1, True, {"d_hand": True}, 0.5)], True, 1)
-    record = _record(2, START, 2, 0.4, 0.0, [(1, "the move before", failed),
+    record = move_record(2, START, 2, 0.4, 0.0, [(1, "the move before", failed),
                                              (0, "the first move", caught)])
     assert record["catch_trial"] == 2 and record["within_tolerance"]
     assert record["outside_tolerance"] == [] and move_outcome(record) == "learned"
 
 
 def test_a_move_not_caught_is_neither_learned_nor_within_tolerance() -> None:
-    record = _record(1, START, 1, 0.4, 0.0, [
+    record = move_record(1, START, 1, 0.4, 0.0, [
         (0, "the move before", _attempt([_trial(0, False, {"d_hand": True}, 0.1)], False, None))])
     assert not record["within_tolerance"] and record["catch_trial"] is None
     assert move_outcome(record) == "not learned" and outside_note(record) == ""
