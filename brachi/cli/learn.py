@@ -55,6 +55,10 @@ WorkersOption = Annotated[int | None, typer.Option(
     min=1, max=256, help="Trials run at once (this thread and worker threads), and the "
     "report's figures drawn at once; default: the cores. Results do not depend on it.",
     show_default=False)]
+SkillsOption = Annotated[list[Path] | None, typer.Option(
+    "--skills", metavar="RUN_DIR", help="Start each move from the prediction of the skills "
+    "RUN_DIR/skills.json holds (its learned moves), with their W; repeatable. The later moves "
+    "add their own as they are learned.", show_default=False)]
 LadderOption = Annotated[Path | None, typer.Option(
     "--ladder", metavar="FILE", help="Learn on this file's `ladder:` (a ladder file, `brachi "
     "ladder random`, or a scenario file) in place: every move from its start bar to its last "
@@ -76,6 +80,7 @@ def learn(
     workers: WorkersOption = None,
     ladder: LadderOption = None,
     resume: ResumeOption = None,
+    skills: SkillsOption = None,
 ) -> None:
     """Learn the scenario's coefficients with its learner (default: the paper's rule, newton).
 
@@ -86,7 +91,8 @@ def learn(
 
     job = LearnJob(scenario=scenario, overrides=tuple(set_ or ()), out=out, learner=learner,
                    max_trials=max_trials, max_steps=max_steps, seed=seed, workers=workers,
-                   report=not no_report, ladder=ladder, resume=resume)
+                   report=not no_report, ladder=ladder, resume=resume,
+                   skills=tuple(skills or ()))
     progress = _TrialProgress()
     try:
         with config_errors(), interruptible(progress.resume_command):

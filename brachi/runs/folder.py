@@ -34,15 +34,9 @@ import yaml
 
 from brachi.config import BehaviourTree, ConfigError, Problem, Scenario, load_scenario
 from brachi.config.loader import SET, regroup_overrides
-from brachi.runs.arrays import (
-    check_states,
-    check_strobe_arrays,
-    check_trial_arrays,
-    npz_bytes,
-    read_arrays,
-)
+from brachi.runs.arrays import check_state_arrays, check_states, npz_bytes, read_arrays
 from brachi.runs.atomic import write_atomic, write_json
-from brachi.runs.checks import load_learned, resolved_models
+from brachi.runs.checks import check_skills, load_learned, resolved_models
 from brachi.runs.jsonfile import (
     json_problem,
     read_json,
@@ -58,6 +52,7 @@ from brachi.runs.names import (
     RESOLVED,
     RESULT,
     SETTINGS,
+    SKILLS,
     STATES,
     STATES_FILE,
     TRIALS,
@@ -68,6 +63,7 @@ from brachi.runs.records import (
     ResolvedFile,
     ResultFile,
     SettingsFile,
+    SkillsFile,
     StatesFile,
     config_doc,
 )
@@ -104,6 +100,7 @@ class RunSettings:
     learner: str | None = None  # None: the scenario's learning.learner
     max_trials: int | None = None  # None: the default budget
     report: bool = True  # the run ends with its report
+    skills: tuple[str, ...] = ()  # run folders whose skills the moves start from (`--skills`)
     ladder_file: str | None = None  # the ladder it learns in place (--ladder)
 
     def load(self, overrides: Sequence[str], path: Path) -> tuple[Scenario, BehaviourTree]:
@@ -143,14 +140,17 @@ class RunFolder:
 
     def write_settings(self, scenario_file: Path, overrides: Sequence[str],
                        learner: str | None = None, max_trials: int | None = None,
-                       report: bool = True, ladder_file: Path | None = None) -> None:
+                       report: bool = True, skills: Sequence[Path] = (),
+                       ladder_file: Path | None = None) -> None:
         """config.json: the scenario file (absolute), every --set the run applied, the learner
-        and the trial budget when given, whether the run ends with its report, and the
-        ladder file (absolute) it learns in place on, when given."""
+        and the trial budget when given, whether the run ends with its report, the run
+        folders whose skills it starts from (absolute), and the ladder file (absolute) it
+        learns in place on, when given."""
         self.path.mkdir(parents=True, exist_ok=True)
         doc = SettingsFile(scenario_file=str(Path(scenario_file).resolve()),
                            overrides=list(overrides), learner=learner, max_trials=max_trials,
-                           report=report, ladder_file=None if ladder_file is None else
+                           report=report, skills=[str(Path(s).resolve()) for s in skills],
+                           ladder_file=None if ladder_file is None else
                            str(Path(ladder_file).resolve()))
         write_json(self / SETTINGS, doc.model_dump(exclude_none=True))
 
@@ -159,7 +159,7 @@ class RunFolder:
         path = self / SETTINGS
         doc = validate_json(SettingsFile, read_json(path), str(path))
         return RunSettings(doc.scenario_file, list(doc.overrides), doc.learner, doc.max_trials,
-                           doc.report, doc.ladder_file)
+                           doc.report, tuple(doc.skills), doc.ladder_file)
 
     # ---------------------------------------------------------------- resolved_config.json
 
@@ -220,6 +220,23 @@ class RunFolder:
         LearnedFile.model_validate(doc)
         write_atomic(self / LEARNED, yaml.safe_dump(doc, sort_keys=False))
 
+    def write_skills(self, doc: dict[str, Any]) -> None:
+        """skills.json: `doc`, a `SkillsFile` record's data, whole."""
+        SkillsFile.model_validate(doc)
+        write_json(self / SKILLS, doc)
+
+    def read_skills(self) -> dict[str, Any]:
+        """skills.json as JSON data: ConfigError when it is missing or not one, or when a
+        skill's W is not a row per index and a column per coefficient (at its place)."""
+        path = self / SKILLS
+        if not path.is_file() and self.path.is_dir():
+            raise _not_found(path, "a run folder of brachi learn writes its skills.json at "
+                             "its end; this one has none (learned by an older brachi, or "
+                             "cut short: `brachi learn --resume` finishes it)")
+        validate_json(SkillsFile, data := read_json(path), str(path))
+        check_skills(path, data)
+        return data
+
     def load(self, overrides: Sequence[str] = (), learned_file: Path | None = None) -> tuple[
             Scenario, BehaviourTree, dict[str, float], list[dict[str, Any]]]:
         """The scenario as the run had it plus `overrides`, the learned coefficients, and the
@@ -263,12 +280,7 @@ class RunFolder:
         kind and shape); ConfigError when one is missing or not one."""
         validate_json(StatesFile, data := read_json(self.states_file), str(self.states_file))
         check_states(self.states_file, data)
-        for label in ("first", "final"):
-            file = data["trials"][label]["file"]
-            check_trial_arrays(str(self / file), self.read_arrays(file), data["free_hand"])
-        if data.get("strobe") is not None:
-            file = data["strobe"]["file"]
-            check_strobe_arrays(str(self / file), self.read_arrays(file))
+        check_state_arrays(self.path, data)
         return data
 
     def write_arrays(self, name: str, **arrays: Any) -> str:
