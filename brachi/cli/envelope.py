@@ -87,26 +87,17 @@ def envelope(
     not, trials, rails; and the summaries) and envelope.png. Exits 0 when every cell and
     ladder learned, 1 otherwise.
     """
-    from brachi.config import load_scenario
     from brachi.jobs.envelope import envelope_job
-    from brachi.learning import require_learners
     from brachi.studies.envelope import EnvelopeSpec
 
-    with config_errors():
-        base, _ = load_scenario(scenario, list(set_ or ()))
-        require_learners([learner or base.learning.learner])
+    base = _scenario(scenario, set_, learner)
     spec = EnvelopeSpec(
         scenario=str(scenario), overrides=tuple(set_ or ()),
         gaps=() if no_grid else _values(gaps, "--gaps"),
         rises=() if no_grid else _values(rises, "--rises"), seeds=seeds, noise=noise,
         ladders=ladders, bars=bars, ladder_gaps=span(ladder_gaps, "--ladder-gaps"), rise=rise,
         band=band, seed=seed, learner=learner)
-    if ladders:
-        try:
-            spec.ladder(0)
-        except ValueError as err:
-            field, _, message = str(err).partition(": ")
-            raise typer.BadParameter(message, param_hint=f"--{field}") from None
+    _check_ladders(spec)
     out = out or Path("runs") / f"envelope-{base.name}"
     progress = Progress("[progress.description]{task.description}", BarColumn(),
                         MofNCompleteColumn(), TimeElapsedColumn(),
@@ -124,6 +115,27 @@ def envelope(
     every = all(r["success"] for r in done.grid) and all(r["learned"] and r["crossed"]
                                                           for r in done.ladders)
     raise typer.Exit(0 if every else 1)
+
+
+def _scenario(scenario: Path, set_: list[str] | None, learner: str | None):
+    """The scenario as given, its learner (or `learner`) one that is installed."""
+    from brachi.config import load_scenario
+    from brachi.learning import require_learners
+
+    with config_errors():
+        base, _ = load_scenario(scenario, list(set_ or ()))
+        require_learners([learner or base.learning.learner])
+    return base
+
+
+def _check_ladders(spec) -> None:
+    """A random ladder the options give can be drawn (else the option's error)."""
+    if spec.ladders:
+        try:
+            spec.ladder(0)
+        except ValueError as err:
+            field, _, message = str(err).partition(": ")
+            raise typer.BadParameter(message, param_hint=f"--{field}") from None
 
 
 def _row_line(row: dict) -> str:

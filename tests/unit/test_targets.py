@@ -59,7 +59,7 @@ def test_a_change_of_an_index_the_scenario_lacks_is_an_error_at_its_line(tmp_pat
         "target of (did you mean 'g_cog'?)"]
 
 
-@pytest.mark.parametrize("name", ["overhand", "irregular"])
+@pytest.mark.parametrize("name", ["overhand", "random_ladders"])
 def test_at_the_design_geometry_the_targets_are_today_s(name: str) -> None:
     scenario, _ = load_scenario(ROOT / "scenarios" / f"{name}.yaml")
     assert scenario.targets is not None
@@ -71,7 +71,7 @@ def test_side_hand_s_targets_at_its_design_geometry_are_its_own() -> None:
     scenario, _ = load_scenario(ROOT / "scenarios" / "sidehand.yaml")
     assert resolved(at_geometry(scenario, 0.40, 0.0)) == {
         "d_hand": 0.015, "x_hand": 0.223, "g_cog": 0.665, "theta_body": -0.144,
-        "theta_shld": -1.088, "x_neck": 0.349}
+        "theta_shld": -1.088, "x_neck": 0.349, "v_hand": 0.2}
 
 
 def test_a_target_moves_with_the_geometry_as_its_table_says() -> None:
@@ -106,7 +106,7 @@ def test_a_ladder_s_first_move_sets_its_geometry() -> None:
 
 
 def test_later_moves_take_the_continuous_targets() -> None:
-    scenario, _ = load_scenario(ROOT / "scenarios" / "irregular.yaml")
+    scenario, _ = load_scenario(ROOT / "scenarios" / "random_ladders.yaml")
     later = move_scenario(scenario)
     assert later.targets == scenario.continuous.targets
     assert set(later.indices) == set(scenario.continuous.indices)
