@@ -156,8 +156,13 @@ continuous:
       target: 0.1
       tolerance: 0.15
   learner: damped           # Levenberg-Marquardt on an affine fit of all its trials
-  max_steps: 12             # a later move's budget: 67 trials (then up to 2 more attempts)
+  max_steps: 12             # a later move's budget: 67 trials (then up to 3 more attempts)
   success: catch_and_tolerance  # every move learned into tolerance, not only held
+  attempts: 4               # starts a move may take (each retry a safety rail)
+  backtrack: 3              # a move not learned from where the catch before left the robot
+                            # is tried again from up to 3 other held catches of the move
+                            # before (a safety rail): on 20 random ladders 6 learned every
+                            # move, against 2 with attempts 3 and no backtrack
 
   # the later moves' targets over each move's gap and rise, as the first move's: target
   # motions of a later move (after a 0.40 m level first move) designed at each node by

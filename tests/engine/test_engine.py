@@ -90,7 +90,8 @@ def test_a_trial_starts_from_the_last_ones_release_only_when_it_is_the_same(
     warm, cold = TrialRunner(scenario, tree), TrialRunner(scenario, tree)
     cold.reuse_prefix = False
     learned = learned_overhand.coefficients
-    warm.run({}, keep=True)
+    swing = {"r1": learned["r1"]}  # the leg swing's energy: the preliminary swing's one
+    warm.run(swing, keep=True)  # coefficient, the same in both trials
     assert warm.steps_reused == 0
     a, b = warm.run(learned, seed=4, keep=True), cold.run(learned, seed=4, keep=True)
     release = round(warm.locomotion_start / warm.dt)
@@ -162,7 +163,7 @@ def test_a_diverging_trial_is_the_loops(factor: float) -> None:
 def test_a_clone_runs_on_its_own_model(overhand, learned_overhand) -> None:
     """A clone steps its own model and data, and starts from the state its original kept."""
     fast, slow = overhand
-    fast.run({}, seed=3)
+    fast.run({"r1": learned_overhand.coefficients["r1"]}, seed=3, keep=True)  # the same swing
     twin = fast.clone()
     assert twin.model is not fast.model and twin.data is not fast.data
     a = twin.run(learned_overhand.coefficients, seed=3, keep=True)

@@ -137,7 +137,15 @@ class DivergingRunner:
 
 @pytest.fixture(scope="module")
 def overhand() -> tuple:
-    scenario, tree = load_scenario(OVERHAND)
+    """Over-hand learned as the paper does: its rule on the paper's six coefficients, to the
+    design's targets (the rails below are the paper's rule's)."""
+    return paper(*load_scenario(OVERHAND))
+
+
+def paper(scenario, tree) -> tuple:
+    rule = scenario.learning.model_copy(update={
+        "learner": "newton", "coefficients": ["r3", "r4", "r5", "r6", "t3", "t4"]})
+    scenario = scenario.model_copy(update={"targets": None, "learning": rule})
     return scenario, tree, TrialRunner(scenario, tree)
 
 
@@ -189,12 +197,14 @@ def test_a_learn_that_cannot_succeed_in_time_exits_1_with_its_results(invoke,
 
 
 def test_a_learn_out_of_steps_after_a_held_catch_outside_tolerance_says_so(
-        invoke, tmp_path: Path) -> None:
-    # over-hand's step 2 catches and holds with d_hand outside its band; success is step 3
+        overhand: tuple, tmp_path: Path) -> None:
+    # the paper's rule's step 2 catches and holds with d_hand outside its band; success is
+    # step 3
+    scenario, tree, _ = overhand
+    two = scenario.model_copy(update={"learning": scenario.learning.model_copy(
+        update={"max_steps": 2})})
     out = tmp_path / "run"
-    done = invoke(*["learn", str(OVERHAND), "--max-steps", "2", "--out", str(out),
-                    "--no-report", "--workers", "1"])
-    assert done.exit_code == 1, done.output
+    assert not learn_run(out, two, tree).success
     doc = json.loads((out / "result.json").read_text())
     held = [t for t in doc["trials"] if t["held"]]
     assert held and not any(all(t["within_tolerance"].values()) for t in held)
