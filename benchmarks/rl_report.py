@@ -19,8 +19,9 @@ from pathlib import Path
 
 NAMES = {("ppo", "setpoints"): "PPO, set-points", ("ppo", "residual"): "PPO, residual",
          ("sac", "residual"): "SAC, residual"}
-LEARNERS = {"newton": "the paper's rule (newton)", "jacobian": "jacobian (brachi's best)",
-            "cma": "CMA-ES (cma)", "bo": "Bayesian optimisation (bo)"}
+LEARNERS = {"newton": "the paper's rule (newton)", "jacobian": "jacobian (keeps its W)",
+            "damped": "damped (over-hand's)", "cma": "CMA-ES (cma)",
+            "bo": "Bayesian optimisation (bo)"}
 
 
 def methods(rl: dict, compares: list[dict]) -> list[dict]:
