@@ -46,15 +46,13 @@ import time
 from pathlib import Path
 
 import numpy as np
+from target_motion import Designer, LaterDesigner, parse_values, show
 
 from brachi.config.models import TargetsSpec
 from brachi.measure.targets import change_at, geometry
 
 GAPS = (0.30, 0.35, 0.40, 0.45, 0.50)
 RISES = (-0.08, -0.04, 0.0, 0.04, 0.08)
-
-
-from target_motion import Designer, LaterDesigner, parse_values, show  # noqa: E402
 
 
 def design(args) -> None:

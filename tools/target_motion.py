@@ -10,11 +10,10 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from brachi.config import load_scenario
+from brachi.engine.continuous import ContinuousRunner
 from brachi.engine.trial import TrialRunner
+from brachi.learning.move_trials import MoveTrials, move_scenario
 from brachi.measure.targets import geometry
-
-GAPS = (0.30, 0.35, 0.40, 0.45, 0.50)
-RISES = (-0.08, -0.04, 0.0, 0.04, 0.08)
 
 
 def parse_values(text: str) -> dict[str, float]:
@@ -180,8 +179,6 @@ class LaterDesigner(Designer):
 
     def __init__(self, path: str, overrides: list[str], names: list[str] | None,
                  settings: dict, first: dict[str, float], first_gap: float) -> None:
-        from brachi.learning.move_trials import move_scenario
-
         super().__init__(path, overrides, None, settings)
         self.scenario = move_scenario(self.scenario).model_copy(update={"targets": None})
         self.names = names or list(self.scenario.learning.coefficients)
@@ -190,9 +187,6 @@ class LaterDesigner(Designer):
         self._moves: dict[tuple[float, float], object] = {}
 
     def runner(self, gap: float, rise: float):
-        from brachi.engine.continuous import ContinuousRunner
-        from brachi.learning.move_trials import MoveTrials
-
         key = (round(gap, 6), round(rise, 6))
         if key not in self._moves:
             sc = self.scenario
