@@ -39,13 +39,17 @@ hand's closest approach, a catch's at the catch, so the two lie on branches apar
   the slope alone (without it, a missed trial next to a held one reads as a steep W and the
   steps shrink to nothing: side-hand continuous move 1 ran 58 steps within 1e-3 of its best);
 - a step whose trial missed the bar makes the next step from the best trial half as long
-  (halving while they miss, full length again after a held one);
-- after RESTART_AFTER steps in a row that did not lower the error, it probes every
-  coefficient around the best trial (alpha each) and fits only that trial, the best and the
-  trials from there on (a note): the fit of all trials is then no longer a local model. Once per
-  best trial; a step that would land within alpha / 10 of a trial already run restarts so
-  too, or, when this best trial had its restart, stops the learner (a note): the move's next
-  attempt takes over (`brachi.learning.moves`).
+  (halving while they miss, full length again after a held one).
+
+Held or not, after RESTART_AFTER steps in a row that did not lower the error `damped` probes
+every coefficient around the best trial (alpha each) and fits only that trial, the best and
+the trials from there on (a note): the fit of all trials is then no longer a local model.
+Once per best trial; a step that would land within alpha / 10 of a trial already run restarts
+so too, or, when this best trial had its restart, stops the learner (a note): the move's next
+attempt takes over (`brachi.learning.moves`). Before any held catch, where a fit over far
+trials can settle on a point it keeps proposing (each step a trial at the same place), the
+landing check waits for a step that did not lower the error: steps that do lower it may shrink
+as they converge.
 
 Noise averages out as trials accumulate: the fit uses all of them. A failed trial (no
 finite performance) is left out of the fit; after a failed step the next one from the best
@@ -62,7 +66,7 @@ import numpy as np
 from brachi.learning.base import Point, Problem, solve_step, step_within
 from brachi.learning.secant import MAX_CONDITION
 
-RESTART_AFTER = 3  # steps in a row that did not lower the error (after a held catch)
+RESTART_AFTER = 3  # steps in a row that did not lower the error
 NEAR = 0.1  # of alpha: a step landing this near a trial already run learns nothing new
 
 
@@ -140,7 +144,7 @@ class AffineLearner:
             self.notes.extend([f"step {self.steps}: {note}"] if note else [])
         x, acted = step_within(x, self.shrink * dr, self.problem)
         self.notes.extend(f"step {self.steps}: {line}" for line in acted)
-        if any(self.held):
+        if self.damped and (any(self.held) or self.worse):
             near = float(np.min(np.max(np.abs(np.array(self.xs) - x), axis=1)))
             if near < NEAR * self.problem.alpha:
                 if self.restarted != self.best:
@@ -160,7 +164,7 @@ class AffineLearner:
         x = self.xs[self.best]
         self.restarted, self.local, self.lam, self.worse = self.best, len(self.xs), None, 0
         why = why or f"{RESTART_AFTER} steps in a row did not lower the error"
-        self.notes.append(f"step {self.steps}: {why} after a held catch; probed every "
+        self.notes.append(f"step {self.steps}: {why}; probed every "
                           "coefficient around the best trial and fit the trials from there on")
         return [Point(self._probe(x, v), "probe", j) for j, v in enumerate(np.eye(x.size))]
 
@@ -201,8 +205,8 @@ class AffineLearner:
                 if not held[0]:
                     self.shrink = 0.5 * self.missed
                 self.missed = self.shrink if not held[0] else 1.0
-                self.restart = (not self.widen and self.worse >= RESTART_AFTER
-                                and self.restarted != self.best)
+            self.restart = (not self.widen and self.worse >= RESTART_AFTER
+                            and self.restarted != self.best)
 
     def _directions(self) -> bool:
         """Set `basis` and `rest` from the problem's W measured before, when it has fewer

@@ -3,7 +3,7 @@ catch_and_tolerance`): after its first held catch it keeps to the catch. The fit
 between held and missed trials, a step whose trial misses halves the next one, a stall probes
 every coefficient around the best trial and fits from there on (or stops the learner), and a
 later move's retry starts from the attempt's best held catch. Without a held catch (and so
-under `catch`, where the first held catch ends the move) nothing of this acts."""
+under `catch`, where the first held catch ends the move) only the stall's probes act."""
 
 from __future__ import annotations
 
@@ -73,7 +73,8 @@ def test_a_step_whose_trial_misses_halves_the_next_one_after_a_held_catch() -> N
 
 
 def test_without_a_held_catch_a_missed_step_is_not_shortened() -> None:
-    learner = make_learner("damped", problem())
+    far = 1.3 * R_STAR  # p* on the missed branch, well away from the simplex
+    learner = make_learner("damped", problem(target=W_TRUE @ far + OFFSET + JUMP))
     simplex = learner.propose()
     xs = [p.x for p in simplex]
     learner.tell(xs, [branched(x) for x in xs], held=[False] * len(xs))
@@ -82,21 +83,24 @@ def test_without_a_held_catch_a_missed_step_is_not_shortened() -> None:
     assert learner.shrink == 1.0 and learner.local is None
 
 
-def test_steps_that_do_not_lower_the_error_after_a_held_catch_probe_around_the_best() -> None:
+@pytest.mark.parametrize("held", [True, False])
+def test_steps_that_do_not_lower_the_error_probe_around_the_best(held) -> None:
+    """After a held catch, and before any (a fit over far trials can stall there too)."""
     learner = make_learner("damped", problem(target=W_TRUE @ R_STAR + OFFSET))
-    told_simplex(learner, perf=lambda r: W_TRUE @ r + OFFSET)
+    xs = [p.x for p in learner.propose()]
+    learner.tell(xs, [W_TRUE @ x + OFFSET for x in xs], held=[held] * len(xs))
     best = learner.xs[learner.best].copy()
-    for _ in range(RESTART_AFTER):  # two worse steps, their trials read far off
+    for _ in range(RESTART_AFTER):  # worse steps, their trials read far off
         (step,) = learner.propose()
         assert step.role == "current"
-        learner.tell([step.x], [W_TRUE @ step.x + OFFSET + 50.0], held=[True])
+        learner.tell([step.x], [W_TRUE @ step.x + OFFSET + 50.0], held=[held])
     probes = learner.propose()
     assert [p.role for p in probes] == ["probe"] * N
     assert [p.coefficient for p in probes] == list(range(N))
     np.testing.assert_allclose(np.array([p.x for p in probes]) - best, 0.05 * np.eye(N))
     assert "probed every coefficient around the best trial" in learner.notes[-1]
     xs = [p.x for p in probes]
-    learner.tell(xs, [W_TRUE @ x + OFFSET for x in xs], held=[True] * N)
+    learner.tell(xs, [W_TRUE @ x + OFFSET for x in xs], held=[held] * N)
     W, _ = learner.model()  # the best trial and the probes: the worse steps are left out
     np.testing.assert_allclose(W, W_TRUE, atol=1e-9)
 
