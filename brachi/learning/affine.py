@@ -45,11 +45,11 @@ Held or not, after RESTART_AFTER steps in a row that did not lower the error `da
 every coefficient around the best trial (alpha each) and fits only that trial, the best and
 the trials from there on (a note): the fit of all trials is then no longer a local model.
 Once per best trial; a step that would land within alpha / 10 of a trial already run restarts
-so too, or, when this best trial had its restart, stops the learner (a note): the move's next
-attempt takes over (`brachi.learning.moves`). Before any held catch, where a fit over far
-trials can settle on a point it keeps proposing (each step a trial at the same place), the
-landing check waits for a step that did not lower the error: steps that do lower it may shrink
-as they converge.
+so too, or, when this best trial had its restart, stops the learner after a held catch (a
+note): the move's next attempt takes over (`brachi.learning.moves`). Before any held catch,
+where a fit over far trials can settle on a point it keeps proposing (each step a trial at the
+same place), the landing check waits for a step that did not lower the error (steps that do
+lower it may shrink as they converge), and after the restart the steps go on.
 
 Noise averages out as trials accumulate: the fit uses all of them. A failed trial (no
 finite performance) is left out of the fit; after a failed step the next one from the best
@@ -151,6 +151,8 @@ class AffineLearner:
                     self.steps -= 1  # the probes continue the step before
                     return self._restart(f"the step would land {near:.2g} from a trial "
                                          "already run")
+                if not any(self.held):  # no catch to keep to yet: the steps go on
+                    return [Point(x, "current")]
                 self.stopped = (f"step {self.steps}: the step would land {near:.2g} from a "
                                 "trial already run, after a restart around the same best "
                                 "trial")
