@@ -151,13 +151,12 @@ class AffineLearner:
                     self.steps -= 1  # the probes continue the step before
                     return self._restart(f"the step would land {near:.2g} from a trial "
                                          "already run")
-                if not any(self.held):  # no catch to keep to yet: the steps go on
-                    return [Point(x, "current")]
-                self.stopped = (f"step {self.steps}: the step would land {near:.2g} from a "
-                                "trial already run, after a restart around the same best "
-                                "trial")
-                self.notes.append(self.stopped)
-                return []
+                if any(self.held):  # a catch to keep to: the attempt ends (else steps go on)
+                    self.stopped = (f"step {self.steps}: the step would land {near:.2g} from "
+                                    "a trial already run, after a restart around the same "
+                                    "best trial")
+                    self.notes.append(self.stopped)
+                    return []
         return [Point(x, "current")]
 
     def _restart(self, why: str = "") -> list[Point]:
