@@ -23,6 +23,7 @@ from brachi.cli.console import (
 )
 from brachi.config.learners import LEARNERS
 from brachi.learning.verdicts import move_verdict, outside_note
+from brachi.runs.records import trials_run
 
 if TYPE_CHECKING:
     from brachi.config import Scenario
@@ -139,7 +140,7 @@ def _count(n: int, noun: str) -> str:
 
 
 def _moves_done(moves: MovesResult) -> None:
-    later = [m["n_trials"] for m in moves.moves]
+    later = [trials_run(m) for m in moves.moves]
     median = f", median {statistics.median(later):g} trials a move" if later else ""
     stdout().print(f"later moves: {moves.message}{median}", soft_wrap=True)
 

@@ -196,6 +196,8 @@ class Learned:
     trials: MoveTrials
     record: dict
     relearned: Learned | None = None  # learned again into tolerance (`backtracked`)
+    taken: set[tuple] = field(default_factory=set)  # its catches a backtrack took
+    origins: set[tuple] = field(default_factory=set)  # its trials learned again from
 
 
 class MoveSession:
@@ -218,19 +220,21 @@ class MoveSession:
     def learn_move(self, done: list[dict], k: int, start: MoveStart,
                    previous: dict[str, float], first_all: dict[str, float],
                    jacobian: np.ndarray | None, attempts: list | None = None,
-                   spec: Scenario | None = None) -> Learned:
+                   spec: Scenario | None = None, origin: str | None = None) -> Learned:
         """Move k's attempts from `start`, from each start `_starts` offers in turn until
         one meets the success rule (up to continuous.attempts); `attempts` already made go
-        on (a backtrack's learning again); `spec`: another success rule's. With skills, an
-        attempt from their prediction (`warm`, with its W) comes first, when it is no
-        flagged guess."""
+        on (a backtrack's learning again); `spec`: another success rule's; `origin`: why it
+        starts from `previous` alone (a backtrack's learning again from one of its trials).
+        With skills, an attempt from their prediction (`warm`, with its W) comes first, when
+        it is no flagged guess."""
         spec = spec or self.spec
         ladder = spec.ladder
         bar = ladder.start + k
         gap, rise = ladder.gap(bar + 1), ladder.rise(bar + 1)
         here = at_geometry(spec, gap, rise)  # the move's targets p*
         situation = move_situation(self.runner, bar, start.free_hand, start.state)
-        starts = _starts(done, k, start.free_hand, gap, rise, previous, first_all)
+        starts = ([(k, origin, previous)] if origin else
+                  _starts(done, k, start.free_hand, gap, rise, previous, first_all))
         prediction = self._prediction(situation) if attempts is None else None
         if prediction is not None:
             starts.insert(0, (k, PREDICTED, {**previous, **prediction.coefficients}))

@@ -11,6 +11,7 @@ from matplotlib.patches import Patch
 
 from brachi.report.plotting import BAD, FINAL, GOOD, NEAR, figure, grid
 from brachi.report.run import Run
+from brachi.runs.records import trials_run
 
 __all__ = ["moves", "pace", "pace_totals"]
 
@@ -26,7 +27,7 @@ def moves(run: Run) -> Figure:
     names = list(records[0]["coefficients"]) if records else []
     fig = figure(11, 3.0 * math.ceil((len(names) + 1) / 3))
     axes = grid(fig, len(names) + 1)
-    trials = [run.result["n_trials"], *(m["n_trials"] for m in records)]
+    trials = [run.result["n_trials"], *(trials_run(m) for m in records)]
     colours = [GOOD, *(BAD if not m["success"] else NEAR if m.get("within_tolerance") is False
                        else GOOD for m in records)]
     axes[0].bar(range(len(trials)), trials, color=colours)

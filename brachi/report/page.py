@@ -16,6 +16,7 @@ from brachi.report.figures import FIGURES, FigureSpec
 from brachi.report.move_figures import pace_totals
 from brachi.report.run import Run, read_run
 from brachi.runs import RunFolder
+from brachi.runs.records import trials_run
 
 
 @dataclass
@@ -150,7 +151,7 @@ class _Page:
                 "speed (m/s)", "positive work (J)", "cost of transport (J/(kg m))"]
         rows = [[str(m["move"]), f"{m['from_bar']} -> {m['to_bar']}", m["free_hand"],
                  f"{m['gap']:.3f}", f"{m['rise']:+.3f}", move_outcome(m),
-                 str(m["n_trials"]), str(m["steps"]),
+                 str(trials_run(m)), str(m["steps"]),
                  f"move {m['start_from']} ({m['start_why']})", str(m["rail_events"]),
                  _num(m["bar_to_bar"], ".3f"), _num(m.get("catch_to_catch"), ".3f"),
                  _num(m.get("speed"), ".3f"), _num(m.get("positive_work"), ".1f"),

@@ -19,7 +19,7 @@ __all__ = ["TRIAL_FIELDS", "LearnedFile", "LearnedMove", "MoveRecord", "MoveTria
            "ResolvedFile", "ResultFile", "SettingsFile", "SituationRecord", "SkillRecord",
            "SkillsFile", "StatesFile", "SweepRow", "TrialFields", "TrialRecord",
            "canonical_json", "config_doc", "config_sha256", "fields_of", "fingerprint",
-           "other_run"]
+           "other_run", "trials_run"]
 
 
 def config_doc(scenario: Scenario, tree: BehaviourTree) -> dict[str, Any]:
@@ -196,6 +196,9 @@ class MoveRecord(Open):
     learner: str
     steps: int = Field(ge=0)
     n_trials: int = Field(ge=0)
+    # trials run for the move that `trials` does not hold: its tries from other starts and
+    # the move before's learnings again a backtrack ran and did not keep
+    backtrack_trials: int = Field(default=0, ge=0)
     coefficients: dict[str, float]
     cost: list[Number]
     catch_time: Number
@@ -307,6 +310,11 @@ class LearnedFile(BaseModel):
     success: bool | None = None
     coefficients: dict[str, Finite]
     moves: list[LearnedMove] = []
+
+
+def trials_run(move: dict[str, Any]) -> int:
+    """Every trial run for a later move (`MoveRecord`): its own and its backtracks'."""
+    return int(move["n_trials"]) + int(move.get("backtrack_trials", 0))
 
 
 def fields_of(record: type[BaseModel], values: dict[str, Any]) -> dict[str, Any]:

@@ -28,6 +28,7 @@ from brachi.config.random_ladder import ladder_yaml, random_ladder
 from brachi.learning.session import learn
 from brachi.learning.verdicts import move_verdict
 from brachi.runs import write_atomic
+from brachi.runs.records import trials_run
 
 __all__ = ["GRID_GAPS", "GRID_RISES", "EnvelopeSpec", "GridCell", "envelope_map",
            "grid_cells", "grid_summary", "ladder_row", "ladders_summary", "learned",
@@ -146,7 +147,7 @@ def ladder_row(seed: int, ladder: LadderSpec, result: dict, replay: dict | None)
     for m in result.get("moves", []):
         moves.append({"move": m["move"], "gap": m["gap"], "rise": m["rise"],
                       "learned": move_verdict(m) == "learned",
-                      "trials": m["n_trials"], "rails": m["rail_events"]})
+                      "trials": trials_run(m), "rails": m["rail_events"]})
     wanted = ladder.count - 1 - ladder.start
     crossed = replay is not None and replay["moves_completed"] == wanted and not replay["fell"]
     return {"ladder": seed, "bars": ladder.count, "moves": moves,
