@@ -251,10 +251,11 @@ class ContinuousSpec(Strict):
     backtrack: Int = Field(
         default=0, ge=0, le=8,
         description="a later move not learned from where the move before's catch left the "
-        "robot is tried again from up to this many held catches of the move before, learned "
-        "again under catch_and_tolerance from where it started (those within every "
-        "tolerance first, then by cost); the first one the move is learned from replaces "
-        "the move before's catch (a safety rail; 0: none)")
+        "robot is tried again from up to this many other held catches of the move before, "
+        "learned again under catch_and_tolerance from where it started (within every "
+        "tolerance first, then by cost; under catch_and_tolerance only those), from its "
+        "catch and, when that gives no other, from its other trials; the first one the move "
+        "is learned from replaces the move before's catch (a safety rail; 0: none)")
     initial: dict[Name, Finite] = Field(
         default_factory=dict,
         description="coefficient values (dimensionless) the later moves start from, over move "

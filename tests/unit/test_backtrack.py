@@ -14,8 +14,9 @@ from brachi.learning.moves import Learned
 NAMES = ("r1", "r3")
 
 
-def trial(index: int, r1: float, held: bool, within: bool, cost: float) -> dict:
-    return {"index": index, "coefficients": {"r1": r1, "r3": 1.0}, "held": held,
+def trial(index: int, r1: float, held: bool, within: bool, cost: float, r3: float = 1.0
+          ) -> dict:
+    return {"index": index, "coefficients": {"r1": r1, "r3": r3}, "held": held,
             "error": {"g_cog": r1 - 1.1},
             "within_tolerance": {"g_cog": within}, "cost": cost, "catch_time": 9.0,
             "bar_to_bar": 1.2}
@@ -55,7 +56,8 @@ def learned(k: int, trials: list[dict], success: bool, start: str = "rest") -> L
 
 class Session:
     """Move 1 learned into tolerance at r1 1.10 (its trial 2; trial 1, r1 1.05, held outside
-    tolerance); move 2 is learned only from where r1 1.20 left the robot."""
+    tolerance; trial 3 moved only r3, which changed nothing measured); move 2 is learned only
+    from where r1 1.20 left the robot."""
 
     def __init__(self) -> None:
         cont = SimpleNamespace(success="catch_and_tolerance", backtrack=2, initial={})
@@ -83,14 +85,17 @@ class Session:
 def test_a_backtrack_starts_the_move_from_a_catch_it_has_not_failed_from() -> None:
     session = Session()
     before = learned(1, [trial(0, 1.0, False, False, 3.0), trial(1, 1.05, True, False, 1.0),
-                         trial(2, 1.10, True, True, 0.2)], True)
+                         trial(2, 1.10, True, True, 0.2), trial(3, 1.10, True, True, 0.2, 1.2)],
+                     True)
+    before.record["catch_trial"] = 2
     records = [before.record]
     failed = learned(2, [trial(0, 0.9, False, False, 5.0)], False, start="after r1=1.1")
 
     move = backtracked(session, records, [before], failed, {}, None)
 
     starts = [(k, start, previous["r1"], origin) for k, start, previous, origin in session.calls]
-    # learned again from its catch (the same catch, not taken), then from its held trial 1
+    # learned again from its catch (the same catch, not taken), then from its held trial 1:
+    # trial 3, alike in every index to the catch, is the same motion and not learned from
     assert starts[0][:3] == (1, "rest", 1.10) and starts[0][3] is None
     assert starts[1][:3] == (1, "rest", 1.05) and "trial 1" in starts[1][3]
     # ... and the move from where that learning's catch left the robot, not from r1 1.10
