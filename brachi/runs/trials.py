@@ -56,24 +56,26 @@ class MovesLog:
     `brachi.learning.moves.learn_moves` is given). Resuming, the file holds the recorded
     trials (`start`) and is rewritten whole from them (without a line a kill cut short) only
     when the first new trial comes or the learning ends: until then a refused resume has
-    changed nothing. A new trial of a move before one that has recorded trials is an error:
-    resuming went another way than the run."""
+    changed nothing. A new trial while an attempt with recorded trials has not been reached
+    yet (in the run's order, a backtrack's too) is an error: resuming went another way than
+    the run."""
 
     def __init__(self, folder: Path) -> None:
         self.path = folder / MOVES
         self.name = str(self.path)
         self.recorded: list[dict] = []
+        self.reached: set[tuple[int, int]] = set()  # (move, attempt) the learning began
         self.handle: IO[str] | None = None
 
     def start(self, recorded: Sequence[dict]) -> None:
         self.recorded = list(recorded)
 
     def attempt(self, move: int, attempt: int) -> _AttemptLog:
+        self.reached.add((move, attempt))
         return _AttemptLog(self, move, attempt)
 
     def write(self, entry: dict) -> None:
-        ahead = [r for r in self.recorded if (r["move"], r["attempt"]) >
-                 (entry["move"], entry["attempt"])]
+        ahead = [r for r in self.recorded if (r["move"], r["attempt"]) not in self.reached]
         if ahead:
             raise ConfigError([Problem(self.name, self.recorded.index(ahead[0]) + 1, 1, "move",
                                        f"move {entry['move']} (attempt {entry['attempt']}) "
@@ -150,12 +152,18 @@ def read_trials(path: Path, record: type[TrialRecord] = TrialRecord) -> list[dic
 def _next(before: list[dict], entry: dict) -> int | None:
     """The index the moves.jsonl line `entry` must have after the lines `before`: the next
     of its move's attempt, 0 for a new attempt or move; None (no index fits) when its move
-    or attempt comes out of order."""
+    or attempt comes out of order. A move's next attempt may also follow the move after it
+    (a backtrack learns the move before again) or the move before it (and then the move
+    again from there)."""
     if not before:
         return 0 if (entry["move"], entry["attempt"]) == (1, 1) else None
     last = before[-1]
     here, there = (entry["move"], entry["attempt"]), (last["move"], last["attempt"])
     if here == there:
         return last["index"] + 1
-    starts = (last["move"], last["attempt"] + 1), (last["move"] + 1, 1)
-    return 0 if here in starts else None
+    if here in ((last["move"], last["attempt"] + 1), (last["move"] + 1, 1)):
+        return 0
+    if abs(entry["move"] - last["move"]) != 1:
+        return None
+    made = max((line["attempt"] for line in before if line["move"] == entry["move"]), default=0)
+    return 0 if made and entry["attempt"] == made + 1 else None
