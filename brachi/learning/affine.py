@@ -1,7 +1,8 @@
 """Affine-model learners: p = W r + c fitted by least squares over every trial so far.
 
 The first batch is a simplex of n + 1 trials: r and r + alpha on each coefficient in turn
-(all n, unlike the paper's n - 1: an affine model has n + 1 unknowns per index). Then each
+(r - alpha when only that keeps it within its bounds, a timing's window included; all n,
+unlike the paper's n - 1: an affine model has n + 1 unknowns per index). Then each
 step is one trial. The step starts from the best trial so far (least sum of squared scaled
 errors), takes the error measured there, e = p* - p_best, and uses the fitted slope W:
 
@@ -126,13 +127,12 @@ class AffineLearner:
         self.steps += 1
         if not self.xs:
             r = self.problem.start.astype(float)
-            a = self.problem.alpha
             if self.damped and self._directions():
                 return [Point(r.copy(), "current"),
                         *(Point(self._probe(r, v), "probe") for v in self.basis.T)]
             self.restarted = 0  # the simplex probed every coefficient around the start
             return [Point(r.copy(), "current"), *(
-                Point(r + a * np.eye(r.size)[j], "probe", j) for j in range(r.size))]
+                Point(self._probe(r, np.eye(r.size)[j]), "probe", j) for j in range(r.size))]
         W, _ = self.model()
         self.fitted = W
         x = self.xs[self.best]

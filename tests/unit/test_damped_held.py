@@ -169,3 +169,18 @@ def test_a_retry_starts_from_the_attempts_best_held_catch() -> None:
     assert best_held(result, "the move before") is None  # it started there
     result.trials = [trial(0, 1.0, False, 1.0)]
     assert best_held(result, "the move before") is None
+
+
+@pytest.mark.parametrize("name", ["damped", "affine"])
+def test_the_first_simplex_stays_within_the_bounds(name: str) -> None:
+    # a later move may start from a learned point at a bound (a timing at its window's edge):
+    # its probe of that coefficient goes the other way, so the value it records is the one
+    # that acts
+    start = np.ones(N)
+    start[2] = 2.5
+    learner = make_learner(name, Problem(start=start, target=branched(R_STAR),
+                                         tolerance=np.full(N, 1e-3), alpha=0.05,
+                                         bounds=(0.25, 2.5), max_change=0.5))
+    probes = [p.x for p in learner.propose() if p.role == "probe"]
+    assert len(probes) == N and all(np.all(x <= 2.5) for x in probes)
+    assert probes[2][2] == pytest.approx(2.45)
