@@ -161,7 +161,7 @@ continuous:
   attempts: 4               # starts a move may take (each retry a safety rail)
   backtrack: 3              # a move not learned from where the catch before left the robot
                             # is tried again from up to 3 other held catches of the move
-                            # before, learned again (a safety rail): on 20 random ladders 13
+                            # before, learned again (a safety rail): on 20 random ladders 12
                             # learned every move (docs/design.md, "Targets over the envelope")
 
   # the later moves' targets over each move's gap and rise, as the first move's: target
