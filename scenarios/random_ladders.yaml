@@ -127,6 +127,10 @@ learning:                   # the first move's, as scenarios/overhand.yaml's
   alphas: {jacobian: 0.15}
   max_steps: 5
   success: catch_and_tolerance  # a held catch with every index within its tolerance
+  bounds: [0.1, 3.0]        # every learned coefficient (the later moves' too) within these:
+                            # wider than the default [0.25, 2.5], where later moves pressed
+                            # on r4 and r5; 42 of 60 random ladders learned, 27 in the
+                            # default box (docs/design.md, "Targets over the envelope")
 
 # Continuous locomotion: after each sensed catch the robot hangs from both bars for
 # release_delay (its swing settles), the rear hand lets go, and the tree from secondary_from
@@ -161,7 +165,7 @@ continuous:
   attempts: 4               # starts a move may take (each retry a safety rail)
   backtrack: 3              # a move not learned from where the catch before left the robot
                             # is tried again from up to 3 other held catches of the move
-                            # before, learned again (a safety rail): on 20 random ladders 12
+                            # before, learned again (a safety rail): on 20 random ladders 14
                             # learned every move (docs/design.md, "Targets over the envelope")
 
   # the later moves' targets over each move's gap and rise, as the first move's: target
