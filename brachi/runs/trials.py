@@ -64,25 +64,28 @@ class MovesLog:
         self.path = folder / MOVES
         self.name = str(self.path)
         self.recorded: list[dict] = []
+        self.groups: dict[tuple[int, int], int] = {}  # recorded (move, attempt) -> first line
         self.reached: set[tuple[int, int]] = set()  # (move, attempt) the learning began
         self.handle: IO[str] | None = None
 
     def start(self, recorded: Sequence[dict]) -> None:
         self.recorded = list(recorded)
+        self.groups = {}
+        for line, entry in enumerate(self.recorded, start=1):
+            self.groups.setdefault((entry["move"], entry["attempt"]), line)
 
     def attempt(self, move: int, attempt: int) -> _AttemptLog:
         self.reached.add((move, attempt))
         return _AttemptLog(self, move, attempt)
 
     def write(self, entry: dict) -> None:
-        ahead = [r for r in self.recorded if (r["move"], r["attempt"]) not in self.reached]
-        if ahead:
-            raise ConfigError([Problem(self.name, self.recorded.index(ahead[0]) + 1, 1, "move",
+        ahead = next((g for g in self.groups if g not in self.reached), None)
+        if ahead is not None:  # a few attempts to look through, not every recorded line
+            raise ConfigError([Problem(self.name, self.groups[ahead], 1, "move",
                                        f"move {entry['move']} (attempt {entry['attempt']}) "
                                        f"runs a trial it did not record, before the recorded "
-                                       f"trials of move {ahead[0]['move']} (attempt "
-                                       f"{ahead[0]['attempt']}): resuming went another way "
-                                       "than the run")])
+                                       f"trials of move {ahead[0]} (attempt {ahead[1]}): "
+                                       "resuming went another way than the run")])
         self._open()
         self.handle.write(json.dumps(entry) + "\n")
         self.handle.flush()
