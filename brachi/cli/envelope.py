@@ -144,6 +144,8 @@ def _row_line(row: dict) -> str:
                 f"{row['rise']:+.3f} seed {row['seed']}: {row['trials']} trials, rails "
                 f"{row['rails']}")
     ok = sum(m["learned"] for m in row["moves"])
+    if "error" in row:
+        return f"-- ladder {row['ladder']}: stopped on an error: {row['error']}"
     return (f"{'ok' if row['learned'] else '--'} ladder {row['ladder']}: {ok}/"
             f"{len(row['moves'])} moves learned, {sum(m['trials'] for m in row['moves'])} "
             f"trials, replay {row['replay_moves']} moves{', fell' if row['fell'] else ''}")
@@ -161,6 +163,9 @@ def _summary(done) -> None:
                       f"move, {lad['crossed']} crossed by the replay; {lad['moves_learned']} "
                       f"of {lad['moves']} moves learned, trials a move {_spread(lad['trials'])}"
                       f"; rails acted {lad['rails']} times", soft_wrap=True)
+        for row in (r for r in done.ladders if "error" in r):
+            console.print(f"ladder {row['ladder']} stopped on an error (--resume runs it "
+                          f"again): {row['error']}", soft_wrap=True, markup=False)
     console.print(f"wrote {done.out / 'envelope.json'} and {done.out / 'envelope.png'}",
                   soft_wrap=True)
 

@@ -19,10 +19,11 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
 
+from brachi.config.errors import ConfigError
 from brachi.jobs.errors import JobError
 from brachi.jobs.learn import LearnJob, learn_job
 from brachi.jobs.replay import replay_job
-from brachi.runs import RunFolder, write_atomic
+from brachi.runs import RunFolder, RunFolderError, write_atomic
 from brachi.studies.envelope import (
     EnvelopeSpec,
     envelope_map,
@@ -51,13 +52,29 @@ class EnvelopeResult:
 
 def run_ladder_cell(spec: EnvelopeSpec, index: int, out: Path) -> dict:
     """Random ladder `index`: its file, learned in place (a run folder cut short is resumed),
-    replayed from rest with what was learned; its row (`ladder_row`)."""
+    replayed from rest with what was learned; its row (`ladder_row`). A ladder whose learn
+    or replay stops on an error (a file refused, say) is a row with that `error`, not learned
+    and not crossed, so the study goes on; `--resume` runs it again."""
     seed, ladder = spec.ladder(index)
     folder = out / "ladders"
     folder.mkdir(parents=True, exist_ok=True)
     file, run_dir = folder / f"seed-{seed}.yaml", folder / f"seed-{seed}"
     if not file.is_file():
         write_atomic(file, spec.ladder_text(index))
+    run = str(run_dir.relative_to(out))
+    try:
+        _learn_ladder(spec, seed, file, run_dir)
+    except (ConfigError, RunFolderError) as err:
+        return {**ladder_row(seed, ladder, None, None), "run": run, "error": str(err)}
+    result = RunFolder(run_dir).read_result()
+    try:
+        replay = replay_job(run_dir, video=False).doc
+    except (ConfigError, RunFolderError) as err:
+        return {**ladder_row(seed, ladder, result, None), "run": run, "error": str(err)}
+    return {**ladder_row(seed, ladder, result, replay), "run": run}
+
+
+def _learn_ladder(spec: EnvelopeSpec, seed: int, file: Path, run_dir: Path) -> None:
     if (run_dir / "config.json").is_file():
         try:
             learn_job(LearnJob(resume=run_dir, report=False, workers=1))
@@ -70,9 +87,6 @@ def run_ladder_cell(spec: EnvelopeSpec, index: int, out: Path) -> dict:
                      *([f"learning.learner={spec.learner}"] if spec.learner else [])]
         learn_job(LearnJob(spec.scenario, overrides=overrides, out=run_dir, ladder=file,
                            report=False, workers=1))
-    result = RunFolder(run_dir).read_result()
-    replay = replay_job(run_dir, video=False).doc
-    return {**ladder_row(seed, ladder, result, replay), "run": str(run_dir.relative_to(out))}
 
 
 def _grid_task(spec: EnvelopeSpec, cell, out: Path) -> dict:
@@ -124,6 +138,9 @@ def _read_done(out: Path, keys: set[str]) -> dict[str, dict]:
             raise JobError(f"{log}:{line_no}:1: not a row of this study") from None
         if key not in keys:
             raise JobError(f"{log}:{line_no}:1: {key} is not a cell of this study")
+        if "error" in row:  # stopped on an error: run again
+            done.pop(key, None)
+            continue
         done[key] = row
     return done
 

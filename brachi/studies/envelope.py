@@ -135,16 +135,18 @@ def learned(success: bool, trials: Sequence[dict], first_success: int | None) ->
     return bool(won.get("held")) and all(won["within_tolerance"].values())
 
 
-def ladder_row(seed: int, ladder: LadderSpec, result: dict, replay: dict | None) -> dict:
-    """A random ladder's row from its learn run's result.json (`result`) and its replay's
-    replay.json (`replay`, None when not replayed): every move's gap, rise, whether it was
-    learned, its trials and rails; whether the replay crossed without a fall."""
-    moves = [{"move": 0, "gap": ladder.gap(ladder.start + 1),
+def ladder_row(seed: int, ladder: LadderSpec, result: dict | None,
+               replay: dict | None) -> dict:
+    """A random ladder's row from its learn run's result.json (`result`, None when the run
+    stopped before it wrote one) and its replay's replay.json (`replay`, None when not
+    replayed): every move's gap, rise, whether it was learned, its trials and rails; whether
+    the replay crossed without a fall."""
+    moves = [] if result is None else [{"move": 0, "gap": ladder.gap(ladder.start + 1),
               "rise": ladder.rise(ladder.start + 1),
               "learned": learned(result["success"], result["trials"],
                                  result["first_success"]),
               "trials": result["n_trials"], "rails": len(result.get("notes", []))}]
-    for m in result.get("moves", []):
+    for m in (result or {}).get("moves", []):
         moves.append({"move": m["move"], "gap": m["gap"], "rise": m["rise"],
                       "learned": move_verdict(m) == "learned",
                       "trials": trials_run(m), "rails": m["rail_events"]})
@@ -180,13 +182,14 @@ def grid_summary(rows: Sequence[dict]) -> dict:
 
 def ladders_summary(rows: Sequence[dict]) -> dict:
     """Ladders with every move learned, ladders crossed by the replay, moves learned, trials
-    a learned move (median, worst), rails summed."""
+    a learned move (median, worst), rails summed, ladders stopped by an error."""
     moves = [m for r in rows for m in r["moves"]]
     return {"ladders": len(rows), "learned": sum(r["learned"] for r in rows),
             "crossed": sum(r["crossed"] for r in rows),
             "moves": len(moves), "moves_learned": sum(m["learned"] for m in moves),
             "trials": _spread([m["trials"] for m in moves if m["learned"]]),
-            "rails": sum(m["rails"] for m in moves)}
+            "rails": sum(m["rails"] for m in moves),
+            "errors": sum("error" in r for r in rows)}
 
 
 def envelope_map(spec: EnvelopeSpec, grid: Sequence[dict], ladders: Sequence[dict],
@@ -208,6 +211,7 @@ def envelope_map(spec: EnvelopeSpec, grid: Sequence[dict], ladders: Sequence[dic
     if ladders:
         ax = axes[-1]
         moves = [m for r in ladders for m in r["moves"]]
+        art = None
         for learned, marker in ((True, "o"), (False, "x")):
             sel = [m for m in moves if m["learned"] == learned]
             if sel:
@@ -215,7 +219,9 @@ def envelope_map(spec: EnvelopeSpec, grid: Sequence[dict], ladders: Sequence[dic
                                  c=[m["trials"] for m in sel], cmap="viridis_r", marker=marker,
                                  vmin=1, vmax=max(m["trials"] for m in moves),
                                  label="learned" if learned else "not learned")
-        fig.colorbar(art, ax=ax, label="trials")
+        if art is not None:  # none when every ladder stopped before its first move
+            fig.colorbar(art, ax=ax, label="trials")
+            ax.legend(loc="upper center", fontsize=8, ncols=2)
         (low, high), rise = spec.ladder_gaps, max(spec.rise, 0.01)
         ax.set_xlim(low - 0.02, high + 0.02)
         ax.set_ylim(-1.25 * rise, 1.25 * rise)
@@ -225,7 +231,6 @@ def envelope_map(spec: EnvelopeSpec, grid: Sequence[dict], ladders: Sequence[dic
         s = ladders_summary(ladders)
         ax.set_title(f"{s['ladders']} random ladders: {s['moves_learned']}/{s['moves']} moves "
                      f"learned, {s['crossed']} crossed")
-        ax.legend(loc="upper center", fontsize=8, ncols=2)
     fig.savefig(path, dpi=110)
     plt.close(fig)
 
