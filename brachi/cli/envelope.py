@@ -163,6 +163,11 @@ def _summary(done) -> None:
                       f"move, {lad['crossed']} crossed by the replay; {lad['moves_learned']} "
                       f"of {lad['moves']} moves learned, trials a move {_spread(lad['trials'])}"
                       f"; rails acted {lad['rails']} times", soft_wrap=True)
+        along = ", ".join(f"{m['move']}: {m['learned']}/{m['moves']}"
+                          + (f" ({m['trials']['median']:g})" if m["trials"] else "")
+                          for m in lad["by_move"])
+        console.print(f"moves learned by move index (median trials): {along}",
+                      soft_wrap=True)
         for row in (r for r in done.ladders if "error" in r):
             console.print(f"ladder {row['ladder']} stopped on an error (--resume runs it "
                           f"again): {row['error']}", soft_wrap=True, markup=False)

@@ -182,14 +182,23 @@ def grid_summary(rows: Sequence[dict]) -> dict:
 
 def ladders_summary(rows: Sequence[dict]) -> dict:
     """Ladders with every move learned, ladders crossed by the replay, moves learned, trials
-    a learned move (median, worst), rails summed, ladders stopped by an error."""
+    a learned move (median, worst), rails summed, ladders stopped by an error; and by move
+    index along the ladder (`by_move`: the moves tried there, learned, their trials), where a
+    state that drifts from move to move shows."""
     moves = [m for r in rows for m in r["moves"]]
+    at: dict[int, list[dict]] = {}
+    for m in moves:
+        at.setdefault(m["move"], []).append(m)
     return {"ladders": len(rows), "learned": sum(r["learned"] for r in rows),
             "crossed": sum(r["crossed"] for r in rows),
             "moves": len(moves), "moves_learned": sum(m["learned"] for m in moves),
             "trials": _spread([m["trials"] for m in moves if m["learned"]]),
             "rails": sum(m["rails"] for m in moves),
-            "errors": sum("error" in r for r in rows)}
+            "errors": sum("error" in r for r in rows),
+            "by_move": [{"move": k, "moves": len(at[k]),
+                         "learned": sum(m["learned"] for m in at[k]),
+                         "trials": _spread([m["trials"] for m in at[k] if m["learned"]])}
+                        for k in sorted(at)]}
 
 
 def envelope_map(spec: EnvelopeSpec, grid: Sequence[dict], ladders: Sequence[dict],

@@ -29,3 +29,20 @@ def test_a_ladder_stopped_by_an_error_is_a_row_and_runs_again_on_resume(tmp_path
 
     job.envelope_job(spec, out, workers=1, resume=True)
     assert calls == [0, 1, 0, 1]  # an error row is not a finished ladder
+
+
+def test_the_ladders_summary_counts_moves_by_their_place_along_the_ladder():
+    from brachi.studies.envelope import ladders_summary
+
+    def move(k, learned, trials):
+        return {"move": k, "gap": 0.4, "rise": 0.0, "learned": learned, "trials": trials,
+                "rails": 0}
+
+    rows = [{"ladder": 0, "learned": False, "crossed": False,
+             "moves": [move(0, True, 9), move(1, True, 10), move(2, False, 67)]},
+            {"ladder": 1, "learned": True, "crossed": True,
+             "moves": [move(0, True, 7), move(1, True, 30), move(2, True, 45)]}]
+    by = ladders_summary(rows)["by_move"]
+    assert [(m["move"], m["moves"], m["learned"]) for m in by] == [(0, 2, 2), (1, 2, 2),
+                                                                   (2, 2, 1)]
+    assert by[1]["trials"]["median"] == 20 and by[2]["trials"]["worst"] == 45
