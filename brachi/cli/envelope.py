@@ -143,9 +143,9 @@ def _row_line(row: dict) -> str:
         return (f"{'ok' if row['success'] else '--'} gap {row['gap']:.3f} rise "
                 f"{row['rise']:+.3f} seed {row['seed']}: {row['trials']} trials, rails "
                 f"{row['rails']}")
-    ok = sum(m["learned"] for m in row["moves"])
     if "error" in row:
         return f"-- ladder {row['ladder']}: stopped on an error: {row['error']}"
+    ok = sum(m["learned"] for m in row["moves"])
     return (f"{'ok' if row['learned'] else '--'} ladder {row['ladder']}: {ok}/"
             f"{len(row['moves'])} moves learned, {sum(m['trials'] for m in row['moves'])} "
             f"trials, replay {row['replay_moves']} moves{', fell' if row['fell'] else ''}")

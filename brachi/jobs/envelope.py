@@ -61,13 +61,10 @@ def run_ladder_cell(spec: EnvelopeSpec, index: int, out: Path) -> dict:
     file, run_dir = folder / f"seed-{seed}.yaml", folder / f"seed-{seed}"
     if not file.is_file():
         write_atomic(file, spec.ladder_text(index))
-    run = str(run_dir.relative_to(out))
+    run, result = str(run_dir.relative_to(out)), None
     try:
         _learn_ladder(spec, seed, file, run_dir)
-    except (ConfigError, RunFolderError) as err:
-        return {**ladder_row(seed, ladder, None, None), "run": run, "error": str(err)}
-    result = RunFolder(run_dir).read_result()
-    try:
+        result = RunFolder(run_dir).read_result()
         replay = replay_job(run_dir, video=False).doc
     except (ConfigError, RunFolderError) as err:
         return {**ladder_row(seed, ladder, result, None), "run": run, "error": str(err)}
