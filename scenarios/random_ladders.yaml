@@ -2,13 +2,15 @@
 # Over-hand brachiation on any ladder in the envelope (gaps 0.30-0.50 m, rises up to 0.08 m):
 # scenarios/irregular.yaml with targets that follow each move's gap and rise (`targets:` for
 # the first move, `continuous.targets:` for the later ones) and a first move that learns the
-# swing's energy r1, as scenarios/overhand.yaml. Its own ladder is irregular.yaml's; give it
-# another with `brachi learn random_ladders --ladder FILE` (a file of `brachi ladder
-# random`), or learn many with `brachi envelope random_ladders --no-grid --ladders 20`
-# (docs/design.md, "Targets over the envelope"). Lengths in m, angles in rad, times in s.
+# swing's energy r1, as scenarios/overhand.yaml; its later moves also learn each arm's
+# shoulder roll apart from its reach and lift (r7, r8 of behaviours/overhand_roll.yaml).
+# Its own ladder is irregular.yaml's; give it another with `brachi learn random_ladders
+# --ladder FILE` (a file of `brachi ladder random`), or learn many with `brachi envelope
+# random_ladders --no-grid --ladders 20` (docs/design.md, "Targets over the envelope").
+# Lengths in m, angles in rad, times in s.
 name: random_ladders
 description: Gorilla Robot II learns to cross a ladder of any gaps and rises in the envelope.
-behaviour: ../behaviours/overhand.yaml
+behaviour: ../behaviours/overhand_roll.yaml   # overhand.yaml, the arms' rolls apart
 seed: 0
 
 robot:
@@ -130,7 +132,8 @@ learning:                   # the first move's, as scenarios/overhand.yaml's
   bounds: [0.1, 3.0]        # every learned coefficient (the later moves' too) within these:
                             # wider than the default [0.25, 2.5], where later moves pressed
                             # on r4 and r5; 42 of 60 random ladders learned, 27 in the
-                            # default box (docs/design.md, "Targets over the envelope")
+                            # default box (with six later-move coefficients; docs/design.md,
+                            # "Targets over the envelope")
 
 # Continuous locomotion: after each sensed catch the robot hangs from both bars for
 # release_delay (its swing settles), the rear hand lets go, and the tree from secondary_from
@@ -144,8 +147,10 @@ continuous:
   release_delay: 1.0
   moves: 9                  # bar 0 -> 1 as scenarios/overhand.yaml, then 1 -> 2, ..., 8 -> 9
   # a later move starts swinging: the leg swing's amplitude r1 (its energy) is learned in
-  # place of the second body rotation's timing t4
-  coefficients: [r1, r3, r4, r5, r6, t3]
+  # place of the second body rotation's timing t4; and r7 and r8, how far the free and the
+  # supporting arm roll (the hand's and the body's place along the bars) apart from how far
+  # they reach and lift (docs/design.md, "Targets over the envelope")
+  coefficients: [r1, r3, r4, r5, r6, t3, r7, r8]
   # ... and reaches the bar in its own posture: it is learned to where the hand and the
   # centre of gravity arrive, and to the hand arriving slowly (a jaw closes below
   # grip.max_speed, 0.5 m/s), not to the first move's posture at the catch
@@ -160,13 +165,13 @@ continuous:
       target: 0.1
       tolerance: 0.15
   learner: damped           # Levenberg-Marquardt on an affine fit of all its trials
-  max_steps: 12             # a later move's budget: 67 trials (then up to 3 more attempts)
+  max_steps: 12             # a later move's budget: 89 trials (then up to 3 more attempts)
   success: catch_and_tolerance  # every move learned into tolerance, not only held
   attempts: 4               # starts a move may take (each retry a safety rail)
   backtrack: 3              # a move not learned from where the catch before left the robot
                             # is tried again from up to 3 other held catches of the move
-                            # before, learned again (a safety rail): on 20 random ladders 14
-                            # learned every move (docs/design.md, "Targets over the envelope")
+                            # before, learned again (a safety rail): on 20 random ladders
+                            # (seeds 0-19) 19 learned every move (docs/design.md)
 
   # the later moves' targets over each move's gap and rise, as the first move's: target
   # motions of a later move (after a 0.40 m level first move) designed at each node by
