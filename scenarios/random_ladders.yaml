@@ -170,8 +170,9 @@ continuous:
   attempts: 4               # starts a move may take (each retry a safety rail)
   backtrack: 3              # a move not learned from where the catch before left the robot
                             # is tried again from up to 3 other held catches of the move
-                            # before, learned again (a safety rail): on 20 random ladders
-                            # (seeds 0-19) 19 learned every move (docs/design.md)
+                            # before, learned again (a safety rail): every move learned on
+                            # 19 of 20 random ladders (seeds 0-19), 65 of 80 over seeds 0-79
+                            # (docs/design.md, "Targets over the envelope")
 
   # the later moves' targets over each move's gap and rise, as the first move's: target
   # motions of a later move (after a 0.40 m level first move) designed at each node by
