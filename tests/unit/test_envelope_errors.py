@@ -1,10 +1,11 @@
-"""A random ladder that stops on an error is a row of the study, not the study's end."""
+"""The random ladders' side of `brachi envelope`: a ladder that stops on an error is a row of
+the study, not the study's end; the summary counts the moves by their place along the ladder."""
 
 import json
 
 from brachi.jobs import envelope as job
 from brachi.jobs.errors import JobError
-from brachi.studies.envelope import EnvelopeSpec
+from brachi.studies.envelope import EnvelopeSpec, ladders_summary
 
 
 def test_a_ladder_stopped_by_an_error_is_a_row_and_runs_again_on_resume(tmp_path,
@@ -32,8 +33,6 @@ def test_a_ladder_stopped_by_an_error_is_a_row_and_runs_again_on_resume(tmp_path
 
 
 def test_the_ladders_summary_counts_moves_by_their_place_along_the_ladder():
-    from brachi.studies.envelope import ladders_summary
-
     def move(k, learned, trials):
         return {"move": k, "gap": 0.4, "rise": 0.0, "learned": learned, "trials": trials,
                 "rails": 0}
